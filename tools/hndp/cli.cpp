@@ -1,0 +1,39 @@
+#include "cli.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+
+namespace hndp::cli {
+
+std::vector<std::pair<std::string, RegisterFn>>& Registry() {
+  static std::vector<std::pair<std::string, RegisterFn>> registry;
+  return registry;
+}
+
+Registrar::Registrar(std::string group, RegisterFn fn) {
+  Registry().emplace_back(std::move(group), std::move(fn));
+}
+
+std::vector<double> ParseDoubleList(const std::string& text, const std::string& what) {
+  std::vector<double> out;
+  size_t start = 0;
+  while (start <= text.size()) {
+    size_t end = text.find(',', start);
+    if (end == std::string::npos) end = text.size();
+    const std::string item = text.substr(start, end - start);
+    char* stop = nullptr;
+    errno = 0;
+    const double v = std::strtod(item.c_str(), &stop);
+    if (item.empty() || stop != item.c_str() + item.size() || errno == ERANGE || !std::isfinite(v)) {
+      throw UserError(what + ": item " + std::to_string(out.size() + 1) + " ('" + item +
+                      "') is not a finite number");
+    }
+    out.push_back(v);
+    start = end + 1;
+  }
+  return out;
+}
+
+}  // namespace hndp::cli

@@ -1,0 +1,48 @@
+// Shared plumbing of the `hndp` command-line tool.
+//
+// Each command group lives in its own cmd_<group>.cpp and registers itself with
+// a static Registrar, so adding a command never touches main.cpp:
+//
+//   static hndp::cli::Registrar reg("dmp", [](CLI::App& app) { ... });
+//
+// Errors: throw UserError for anything the user can fix (bad file, bad field,
+// bad flag value). main() prints it as one line "hndp: error: <message>" and
+// exits with kExitUsage. The message names the file, line or field.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace hndp::cli {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;  // the job ran and its verdict is "no" (e.g. regression)
+inline constexpr int kExitUsage = 2;    // bad input: flags, files, fields
+inline constexpr int kExitInternal = 3; // a bug: please report
+
+struct UserError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Thrown by a command to end with a given exit code after printing its own report.
+struct ExitWith {
+  int code;
+};
+
+using RegisterFn = std::function<void(CLI::App& app)>;
+
+struct Registrar {
+  Registrar(std::string group, RegisterFn fn);
+};
+
+// All registered groups, sorted by name (so --help is stable).
+std::vector<std::pair<std::string, RegisterFn>>& Registry();
+
+// "0.1,-0.2,0.3" -> {0.1,-0.2,0.3}; throws UserError naming `what` on bad input.
+std::vector<double> ParseDoubleList(const std::string& text, const std::string& what);
+
+}  // namespace hndp::cli

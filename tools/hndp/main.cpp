@@ -1,0 +1,37 @@
+// hndp — train, inspect, run and replay Hierarchical Neural Dynamic Policies.
+#include <algorithm>
+#include <cstdio>
+#include <exception>
+
+#include "cli.h"
+#include "hndp/version.h"
+
+int main(int argc, char** argv) {
+  using namespace hndp::cli;
+  CLI::App app{"hndp " HNDP_VERSION_STRING
+               " — learn dynamic manipulation from demonstrations (H-NDP): "
+               "fit DMPs, train, inspect, run and replay models"};
+  app.set_version_flag("--version", std::string(HNDP_VERSION_STRING));
+  app.require_subcommand(1);
+  app.fallthrough(false);
+
+  auto& registry = Registry();
+  std::stable_sort(registry.begin(), registry.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (auto& [name, fn] : registry) fn(app);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitUsage;
+  } catch (const UserError& e) {
+    std::fprintf(stderr, "hndp: error: %s\n", e.what());
+    return kExitUsage;
+  } catch (const ExitWith& e) {
+    return e.code;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hndp: internal error: %s\n", e.what());
+    return kExitInternal;
+  }
+  return kExitOk;
+}

@@ -1,0 +1,16 @@
+# hndp::trainer — datasets, Ceres local fits, CNN training, H-NDP loop,
+# baselines, simulated tasks, export. Deps: runtime, Ceres, Eigen, OpenCV.
+add_library(hndp_trainer src/trainer_version.cpp)
+add_library(hndp::trainer ALIAS hndp_trainer)
+set_target_properties(hndp_trainer PROPERTIES EXPORT_NAME trainer)
+target_include_directories(hndp_trainer PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(hndp_trainer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(hndp_trainer PUBLIC hndp::runtime Ceres::ceres ${OpenCV_LIBS}
+                                          nlohmann_json::nlohmann_json Threads::Threads)
+hndp_target_defaults(hndp_trainer)
+
+# Modules (io, fit, kinematics, tasks, nn, hndp, ...) live in src/<module>/ and
+# add their sources through src/<module>/module.cmake.
+hndp_include_modules(${CMAKE_CURRENT_SOURCE_DIR}/src)
