@@ -1,0 +1,284 @@
+// Fast kernels, written once with GCC vector extensions and compiled per ISA.
+//
+// Included by fast_<isa>.cpp only, each compiled with its own -m flags and
+// defining before inclusion:
+//   HNDP_KERNELS_ISA          the Isa enumerator of this translation unit
+//   HNDP_KERNELS_TABLE        name of the KernelSet accessor to define
+//   HNDP_CONV_PIXELS_1/2      output pixels per register tile for 1 / 2
+//                             blocks of 16 output channels
+// Everything here has internal linkage (anonymous namespace) so that no code
+// compiled with wider instructions leaks into other translation units; only
+// the accessor is exported. Include nothing but freestanding headers.
+//
+// The vector type is 16 floats: one zmm on AVX-512, split by the compiler
+// into 2 ymm (AVX2), 4 xmm (SSE2) or 4 NEON q registers. Multiply-adds are
+// contracted to FMA (-ffp-contract=fast on these files).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+
+#include "kernels/kernels.h"
+#include "kernels/resize_geometry.h"
+
+namespace hndp::kernels::detail {
+namespace {
+
+typedef float V __attribute__((vector_size(64)));
+typedef int32_t VI __attribute__((vector_size(64)));
+constexpr int kL = 16;  // lanes of V
+static_assert(kL == kConvBlock, "a packed conv block is one vector");
+
+inline V Load(const float* p) {
+  V v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void Store(float* p, V v) { std::memcpy(p, &v, sizeof v); }
+// x - 0 (not x + 0) folds to a plain broadcast, even as an FMA memory operand.
+inline V Splat(float x) { return x - V{}; }
+inline V Max(V a, V b) { return a > b ? a : b; }
+
+// ---- conv2d -----------------------------------------------------------------------
+// Direct convolution over HWC with the packed weights [block][kh][kw][ic][16].
+// A register tile is P consecutive output pixels of one row times NB blocks of
+// 16 output channels (P*NB accumulators). Because the input is HWC and pad was
+// removed beforehand, for a fixed kernel row kh the reduction over (kw, ic) is
+// one contiguous run of kw*in_c floats starting at each pixel's first input,
+// and the packed weights of that kernel row are contiguous as well.
+struct ConvGeometry {
+  const float* in;  // unpadded (or padded copy) input
+  size_t in_row;    // floats between input rows
+  size_t px_step;   // floats between the inputs of neighbouring output pixels
+  int kernel_h;
+  int run;            // kernel_w * in_c
+  size_t block_step;  // floats between packed weight blocks
+  int out_c;
+  int stride;
+};
+
+template <int P, int NB>
+inline void ConvTile(const ConvGeometry& g, int oh, int ow, int block, const float* packed,
+                     const float* bias, bool relu, float* out_px) {
+  V acc[P][NB];
+  for (int b = 0; b < NB; ++b) {
+    const int o0 = (block + b) * kL;
+    V bv = V{};
+    if (bias) {
+      if (o0 + kL <= g.out_c) {
+        bv = Load(bias + o0);
+      } else {
+        for (int l = 0; o0 + l < g.out_c; ++l) bv[l] = bias[o0 + l];
+      }
+    }
+#pragma GCC unroll 32
+    for (int p = 0; p < P; ++p) acc[p][b] = bv;
+  }
+  const float* x0 = g.in + size_t(oh) * g.stride * g.in_row + size_t(ow) * g.px_step;
+  const float* w0 = packed + size_t(block) * g.block_step;
+  for (int kh = 0; kh < g.kernel_h; ++kh) {
+    const float* x = x0 + kh * g.in_row;
+    const float* w = w0 + size_t(kh) * g.run * kL;
+    for (int r = 0; r < g.run; ++r) {
+      V wv[NB];
+#pragma GCC unroll 8
+      for (int b = 0; b < NB; ++b) wv[b] = Load(w + b * g.block_step + size_t(r) * kL);
+#pragma GCC unroll 32
+      for (int p = 0; p < P; ++p) {
+        const V xv = Splat(x[p * g.px_step + r]);
+#pragma GCC unroll 8
+        for (int b = 0; b < NB; ++b) acc[p][b] += xv * wv[b];
+      }
+    }
+  }
+#pragma GCC unroll 32
+  for (int p = 0; p < P; ++p) {
+    float* o = out_px + size_t(p) * g.out_c;
+#pragma GCC unroll 8
+    for (int b = 0; b < NB; ++b) {
+      V v = relu ? Max(acc[p][b], V{}) : acc[p][b];
+      const int o0 = (block + b) * kL;
+      if (o0 + kL <= g.out_c) {
+        Store(o + o0, v);
+      } else {
+        for (int l = 0; o0 + l < g.out_c; ++l) o[o0 + l] = v[l];
+      }
+    }
+  }
+}
+
+// Remainder tiles: one instantiation per pixel count below P.
+template <int NB, int P>
+inline void ConvTileN(int n, const ConvGeometry& g, int oh, int ow, int block, const float* packed,
+                      const float* bias, bool relu, float* out_px) {
+  if constexpr (P > 0) {
+    if (n == P) return ConvTile<P, NB>(g, oh, ow, block, packed, bias, relu, out_px);
+    return ConvTileN<NB, P - 1>(n, g, oh, ow, block, packed, bias, relu, out_px);
+  }
+}
+
+template <int NB, int P>
+void ConvBlocks(const ConvGeometry& g, int out_h, int out_w, int block, const float* packed,
+                const float* bias, bool relu, float* out) {
+  for (int oh = 0; oh < out_h; ++oh) {
+    float* out_row = out + size_t(oh) * out_w * g.out_c;
+    int ow = 0;
+    for (; ow + P <= out_w; ow += P)
+      ConvTile<P, NB>(g, oh, ow, block, packed, bias, relu, out_row + size_t(ow) * g.out_c);
+    if (ow < out_w)
+      ConvTileN<NB, P - 1>(out_w - ow, g, oh, ow, block, packed, bias, relu,
+                           out_row + size_t(ow) * g.out_c);
+  }
+}
+
+void Conv2d(const ConvShape& s, const float* in, const float* packed, const float* bias, bool relu,
+            float* scratch, float* out) noexcept {
+  int in_h = s.in_h, in_w = s.in_w;
+  if (s.pad > 0) {
+    // Copy into a zero-bordered image so that the tiles need no bounds checks.
+    in_h += 2 * s.pad;
+    in_w += 2 * s.pad;
+    std::memset(scratch, 0, sizeof(float) * size_t(in_h) * in_w * s.in_c);
+    for (int y = 0; y < s.in_h; ++y)
+      std::memcpy(scratch + (size_t(y + s.pad) * in_w + s.pad) * s.in_c,
+                  in + size_t(y) * s.in_w * s.in_c, sizeof(float) * size_t(s.in_w) * s.in_c);
+    in = scratch;
+  }
+  const ConvGeometry g{in,
+                       size_t(in_w) * s.in_c,
+                       size_t(s.stride) * s.in_c,
+                       s.kernel_h,
+                       s.kernel_w * s.in_c,
+                       size_t(s.kernel_h) * s.kernel_w * s.in_c * kL,
+                       s.out_c,
+                       s.stride};
+  const int blocks = (s.out_c + kL - 1) / kL;
+  int block = 0;
+  for (; block + 2 <= blocks; block += 2)
+    ConvBlocks<2, HNDP_CONV_PIXELS_2>(g, s.out_h(), s.out_w(), block, packed, bias, relu, out);
+  if (block < blocks)
+    ConvBlocks<1, HNDP_CONV_PIXELS_1>(g, s.out_h(), s.out_w(), block, packed, bias, relu, out);
+}
+
+// ---- dense ------------------------------------------------------------------------
+void Dense(int in_n, int out_n, const float* x, const float* w, const float* b, bool relu,
+           float* y) noexcept {
+  for (int o = 0; o < out_n; ++o) {
+    const float* wr = w + size_t(o) * in_n;
+    V acc = V{};
+    int i = 0;
+    for (; i + kL <= in_n; i += kL) acc += Load(wr + i) * Load(x + i);
+    float sum = b ? b[o] : 0.0f;
+    for (int l = 0; l < kL; ++l) sum += acc[l];
+    for (; i < in_n; ++i) sum += wr[i] * x[i];
+    y[o] = relu && sum < 0.0f ? 0.0f : sum;
+  }
+}
+
+// ---- spatial softmax ----------------------------------------------------------------
+// exp for x <= 0 (arguments are shifted by the maximum): Cody-Waite reduction
+// x = n ln2 + r, |r| <= ln2/2, degree-6 polynomial for e^r, 2^n via the
+// exponent bits; results below ~1e-38 flush to 0. Max relative error ~2 ulp.
+inline V ExpNonPositive(V x) {
+  const V kLog2e = Splat(1.44269504088896341f);
+  const V kLn2Hi = Splat(0.693359375f), kLn2Lo = Splat(-2.12194440e-4f);
+  const V y = x * kLog2e + 0.5f;
+  VI n = __builtin_convertvector(y, VI);     // truncates toward zero ...
+  n += (__builtin_convertvector(n, V) > y);  // ... so fix to floor (true is -1)
+  const V nf = __builtin_convertvector(n, V);
+  V r = x - nf * kLn2Hi;
+  r = r - nf * kLn2Lo;
+  V p = Splat(1.9875691500e-4f);
+  p = p * r + 1.3981999507e-3f;
+  p = p * r + 8.3334519073e-3f;
+  p = p * r + 4.1665795894e-2f;
+  p = p * r + 1.6666665459e-1f;
+  p = p * r + 5.0000001201e-1f;
+  p = p * (r * r) + r + 1.0f;
+  const VI bits = (n + 127) << 23;
+  V scale;
+  std::memcpy(&scale, &bits, sizeof scale);
+  V e = p * scale;
+  return x < -87.0f ? V{} : e;
+}
+
+void SpatialSoftmax(int h, int w, int c, float temperature, const float* in, float* out) noexcept {
+  const size_t n = size_t(h) * w;
+  // Channels in groups of 16 lanes; the order of the sums over pixels is the
+  // reference's, only exp() differs.
+  for (int c0 = 0; c0 < c; c0 += kL) {
+    const int lanes = c - c0 < kL ? c - c0 : kL;
+    auto load = [&](size_t i) {
+      const float* p = in + i * c + c0;
+      if (lanes == kL) return Load(p);
+      V v = V{};
+      for (int l = 0; l < lanes; ++l) v[l] = p[l];
+      return v;
+    };
+    V peak = Splat(-__builtin_inff());
+    for (size_t i = 0; i < n; ++i) peak = Max(peak, load(i) / temperature);
+    V sum = V{}, sum_x = V{}, sum_y = V{};
+    for (int yy = 0; yy < h; ++yy) {
+      const float pos_y = h > 1 ? -1.0f + 2.0f * float(yy) / float(h - 1) : 0.0f;
+      for (int xx = 0; xx < w; ++xx) {
+        const float pos_x = w > 1 ? -1.0f + 2.0f * float(xx) / float(w - 1) : 0.0f;
+        const V e = ExpNonPositive(load(size_t(yy) * w + xx) / temperature - peak);
+        sum += e;
+        sum_x += e * pos_x;
+        sum_y += e * pos_y;
+      }
+    }
+    const V ex = sum_x / sum, ey = sum_y / sum;
+    for (int l = 0; l < lanes; ++l) {
+      out[c0 + l] = ex[l];
+      out[c + c0 + l] = ey[l];
+    }
+  }
+}
+
+// ---- resize + normalise ---------------------------------------------------------------
+// Same arithmetic as the reference, organised so the compiler can vectorise
+// the per-channel affine map; resize is ~1% of an inference.
+void ResizeNormalize(const ImageU8& src, int dst_w, int dst_h, const float* mean,
+                     const float* std_dev, float* dst) noexcept {
+  const int ch_n = src.channels;
+  if (ch_n < 1 || ch_n > 4) return;  // gray, RGB (or RGBA); validated at load
+  float scale[4], offset[4];
+  for (int c = 0; c < ch_n; ++c) {
+    scale[c] = 1.0f / (255.0f * std_dev[c]);
+    offset[c] = mean[c] / std_dev[c];
+  }
+  for (int dy = 0; dy < dst_h; ++dy) {
+    const Tap ty = ResizeTap(dy, src.height, dst_h);
+    const uint8_t* row0 = src.data + size_t(ty.i0) * src.row_bytes;
+    const uint8_t* row1 = src.data + size_t(ty.i1) * src.row_bytes;
+    float* d = dst + size_t(dy) * dst_w * ch_n;
+    for (int dx = 0; dx < dst_w; ++dx) {
+      const Tap tx = ResizeTap(dx, src.width, dst_w);
+      const int a = tx.i0 * ch_n, b = tx.i1 * ch_n;
+      for (int c = 0; c < ch_n; ++c) {
+        const float top = float(row0[a + c]) * (1.0f - tx.f) + float(row0[b + c]) * tx.f;
+        const float bottom = float(row1[a + c]) * (1.0f - tx.f) + float(row1[b + c]) * tx.f;
+        const float p = top * (1.0f - ty.f) + bottom * ty.f;
+        d[dx * ch_n + c] = p * scale[c] - offset[c];
+      }
+    }
+  }
+}
+
+void Relu(float* x, size_t n) noexcept {
+  size_t i = 0;
+  for (; i + kL <= n; i += kL) Store(x + i, Max(Load(x + i), V{}));
+  for (; i < n; ++i) x[i] = x[i] < 0.0f ? 0.0f : x[i];
+}
+
+}  // namespace
+
+const KernelSet& HNDP_KERNELS_TABLE() noexcept {
+  static constexpr KernelSet kSet{HNDP_KERNELS_ISA, Conv2d,          Dense,
+                                  SpatialSoftmax,   ResizeNormalize, Relu};
+  return kSet;
+}
+
+}  // namespace hndp::kernels::detail
