@@ -1,0 +1,43 @@
+// Inverse kinematics for the simulated experts (trainer only): damped least
+// squares on the tool pose with joint-limit avoidance in the null space, and
+// path tracking seeded by the previous solution (so the joint trajectory is
+// continuous and the 7th DoF does not jump between branches).
+#pragma once
+
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "hndp/robot.h"
+#include "hndp/trainer/min_jerk.h"
+#include "hndp/trainer/task.h"
+
+namespace hndp::trainer {
+
+struct IkOptions {
+  int max_iterations = 200;
+  double damping = 0.02;                // lambda of (J J^T + lambda^2 I)
+  double position_tolerance = 1e-4;     // [m]
+  double orientation_tolerance = 1e-3;  // [rad]
+  double null_space_gain = 0.2;         // pull toward `rest` / limit centre
+  double limit_margin = 0.05;           // [rad] keep at least this far from q_min/q_max
+  double max_step = 0.2;                // [rad] per iteration and joint
+};
+
+// Conversions between the runtime's plain Pose and Eigen.
+Eigen::Isometry3d ToEigen(const Pose& pose);
+Pose FromEigen(const Eigen::Isometry3d& t);
+
+// Solves the tool pose starting from `seed` (rad, robot.dof values); the null
+// space pulls toward `rest` (nullptr: the seed) while staying inside the
+// limits minus the margin. Writes the best solution to `q` and returns true
+// if it is within the tolerances.
+bool SolveIk(const RobotModel& robot, const Eigen::Isometry3d& target, const double* seed,
+             const double* rest, double* q, const IkOptions& options = {});
+
+// Tracks a sampled Cartesian path: point k is solved from point k-1.
+// Throws std::runtime_error naming the sample and the residual if IK fails.
+JointTrajectory TrackCartesianPath(const RobotModel& robot, const double* start_q,
+                                   const std::vector<CartesianSample>& path, double period,
+                                   const IkOptions& options = {});
+
+}  // namespace hndp::trainer

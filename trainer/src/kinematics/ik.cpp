@@ -1,0 +1,116 @@
+#include "hndp/trainer/ik.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "hndp/kinematics.h"
+
+namespace hndp::trainer {
+
+Eigen::Isometry3d ToEigen(const Pose& pose) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) t.linear()(r, c) = pose.rotation[r * 3 + c];
+    t.translation()[r] = pose.position[r];
+  }
+  return t;
+}
+
+Pose FromEigen(const Eigen::Isometry3d& t) {
+  Pose p;
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) p.rotation[r * 3 + c] = t.linear()(r, c);
+    p.position[r] = t.translation()[r];
+  }
+  return p;
+}
+
+namespace {
+
+// Pose error as a 6-vector: position [m] and rotation vector [rad], base frame.
+Eigen::Matrix<double, 6, 1> PoseError(const Eigen::Isometry3d& target,
+                                      const Eigen::Isometry3d& current) {
+  Eigen::Matrix<double, 6, 1> e;
+  e.head<3>() = target.translation() - current.translation();
+  const Eigen::AngleAxisd aa(target.linear() * current.linear().transpose());
+  e.tail<3>() = aa.angle() * aa.axis();
+  return e;
+}
+
+}  // namespace
+
+bool SolveIk(const RobotModel& robot, const Eigen::Isometry3d& target, const double* seed,
+             const double* rest, double* q, const IkOptions& o) {
+  const int n = robot.dof;
+  Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(seed, n);
+  const Eigen::VectorXd q_rest = rest ? Eigen::Map<const Eigen::VectorXd>(rest, n) : x;
+  Eigen::VectorXd lo(n), hi(n), range(n);
+  for (int i = 0; i < n; ++i) {
+    lo[i] = robot.limits[i].q_min + o.limit_margin;
+    hi[i] = robot.limits[i].q_max - o.limit_margin;
+    range[i] = robot.limits[i].q_max - robot.limits[i].q_min;
+  }
+  x = x.cwiseMax(lo).cwiseMin(hi);
+  Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::RowMajor> jac(6, n);
+  bool converged = false;
+  for (int it = 0; it < o.max_iterations; ++it) {
+    Pose tool;
+    ToolJacobian(robot, x.data(), jac.data(), &tool);
+    const Eigen::Matrix<double, 6, 1> e = PoseError(target, ToEigen(tool));
+    converged =
+        e.head<3>().norm() < o.position_tolerance && e.tail<3>().norm() < o.orientation_tolerance;
+    if (converged) break;
+    const Eigen::MatrixXd jjt =
+        jac * jac.transpose() + o.damping * o.damping * Eigen::MatrixXd::Identity(6, 6);
+    const Eigen::MatrixXd pinv =
+        jac.transpose() * jjt.ldlt().solve(Eigen::MatrixXd::Identity(6, 6));
+    // Secondary task: toward the rest posture, pushed harder near the limits
+    // (gradient of sum ((q - q_rest)/range)^2 plus a barrier on the margin).
+    Eigen::VectorXd secondary(n);
+    for (int i = 0; i < n; ++i) {
+      const double to_rest = (q_rest[i] - x[i]) / (range[i] * range[i]);
+      const double d_lo = std::max(x[i] - lo[i], 1e-3), d_hi = std::max(hi[i] - x[i], 1e-3);
+      secondary[i] = to_rest + 0.002 * (1.0 / (d_lo * d_lo) - 1.0 / (d_hi * d_hi));
+    }
+    Eigen::VectorXd dx =
+        pinv * e + (Eigen::MatrixXd::Identity(n, n) - pinv * jac) * (o.null_space_gain * secondary);
+    const double biggest = dx.cwiseAbs().maxCoeff();
+    if (biggest > o.max_step) dx *= o.max_step / biggest;
+    x = (x + dx).cwiseMax(lo).cwiseMin(hi);
+  }
+  std::copy(x.data(), x.data() + n, q);
+  return converged;
+}
+
+JointTrajectory TrackCartesianPath(const RobotModel& robot, const double* start_q,
+                                   const std::vector<CartesianSample>& path, double period,
+                                   const IkOptions& options) {
+  JointTrajectory out;
+  out.dof = robot.dof;
+  out.period = period;
+  out.q.resize(path.size() * robot.dof);
+  const double* prev = start_q;
+  for (size_t k = 0; k < path.size(); ++k) {
+    Eigen::Isometry3d target = Eigen::Isometry3d::Identity();
+    target.linear() = path[k].orientation.toRotationMatrix();
+    target.translation() = path[k].position;
+    double* q = out.point(static_cast<int>(k));
+    // Rest = start posture: the experts stay close to the demonstrated arm
+    // configuration instead of drifting along the self-motion manifold.
+    if (!SolveIk(robot, target, prev, start_q, q, options)) {
+      Pose tool;
+      ForwardKinematics(robot, q, &tool);
+      std::ostringstream msg;
+      msg << "IK failed at sample " << k << " (t=" << (k + 1) * period << " s): target ("
+          << target.translation().transpose() << "), reached (" << tool.position[0] << " "
+          << tool.position[1] << " " << tool.position[2] << ")";
+      throw std::runtime_error(msg.str());
+    }
+    prev = q;
+  }
+  return out;
+}
+
+}  // namespace hndp::trainer
