@@ -79,8 +79,10 @@ struct ModelSpec {
   std::string task;
   uint64_t seed = 0;
   std::string created_utc;
-  // Tests only: write this schema version instead of kSchemaVersion.
+  // Tests only: write this schema version instead of kSchemaVersion, and
+  // write the float arrays 4 bytes off their 64-byte alignment.
   uint32_t schema_version = kSchemaVersion;
+  bool misalign_weights_for_tests = false;
 };
 
 enum class Task { kScoop, kPour, kWrite };

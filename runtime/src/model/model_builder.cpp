@@ -230,8 +230,10 @@ using flatbuffers::FlatBufferBuilder;
 using flatbuffers::Offset;
 
 Offset<flatbuffers::Vector<float>> AlignedFloats(FlatBufferBuilder& fbb,
-                                                 const std::vector<float>& v) {
-  fbb.ForceVectorAlignment(v.size(), sizeof(float), kWeightAlignment);
+                                                 const std::vector<float>& v,
+                                                 bool misalign = false) {
+  // Aligning for one element more puts the data 4 bytes before a boundary.
+  fbb.ForceVectorAlignment(v.size() + (misalign ? 1 : 0), sizeof(float), kWeightAlignment);
   return fbb.CreateVector(v);
 }
 
@@ -261,7 +263,7 @@ std::vector<uint8_t> BuildModel(const ModelSpec& spec) {
     Offset<void> op;
     switch (l.kind) {
       case LayerKind::kConv2D: {
-        auto w = AlignedFloats(fbb, l.weights);
+        auto w = AlignedFloats(fbb, l.weights, spec.misalign_weights_for_tests);
         auto b = AlignedFloats(fbb, l.bias);
         op = fbs::CreateConv2D(fbb, uint32_t(l.in_channels), uint32_t(l.out_channels),
                                uint32_t(l.kernel_h), uint32_t(l.kernel_w), uint32_t(l.stride),
