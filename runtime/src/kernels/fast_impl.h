@@ -121,14 +121,23 @@ inline void ConvTileN(int n, const ConvGeometry& g, int oh, int ow, int block, c
 template <int NB, int P>
 void ConvBlocks(const ConvGeometry& g, int out_h, int out_w, int block, const float* packed,
                 const float* bias, bool relu, float* out) {
+  // Split each row into tiles of nearly equal width (e.g. 105 = 7 x 13 + 14)
+  // rather than full tiles plus one thin remainder, which runs at low FMA
+  // utilisation.
+  const int tiles = (out_w + P - 1) / P;
+  const int narrow = out_w / tiles, wide_tiles = out_w % tiles;
   for (int oh = 0; oh < out_h; ++oh) {
     float* out_row = out + size_t(oh) * out_w * g.out_c;
     int ow = 0;
-    for (; ow + P <= out_w; ow += P)
-      ConvTile<P, NB>(g, oh, ow, block, packed, bias, relu, out_row + size_t(ow) * g.out_c);
-    if (ow < out_w)
-      ConvTileN<NB, P - 1>(out_w - ow, g, oh, ow, block, packed, bias, relu,
-                           out_row + size_t(ow) * g.out_c);
+    for (int t = 0; t < tiles; ++t) {
+      const int n = narrow + (t < wide_tiles ? 1 : 0);
+      float* o = out_row + size_t(ow) * g.out_c;
+      if (n == P)
+        ConvTile<P, NB>(g, oh, ow, block, packed, bias, relu, o);
+      else
+        ConvTileN<NB, P - 1>(n, g, oh, ow, block, packed, bias, relu, o);
+      ow += n;
+    }
   }
 }
 
@@ -205,6 +214,8 @@ inline V ExpNonPositive(V x) {
 
 void SpatialSoftmax(int h, int w, int c, float temperature, const float* in, float* out) noexcept {
   const size_t n = size_t(h) * w;
+  // x * (1/t) instead of x / t: within 1 ulp, and no division per element.
+  const float inv_t = 1.0f / temperature;
   // Channels in groups of 16 lanes; the order of the sums over pixels is the
   // reference's, only exp() differs.
   for (int c0 = 0; c0 < c; c0 += kL) {
@@ -217,13 +228,13 @@ void SpatialSoftmax(int h, int w, int c, float temperature, const float* in, flo
       return v;
     };
     V peak = Splat(-__builtin_inff());
-    for (size_t i = 0; i < n; ++i) peak = Max(peak, load(i) / temperature);
+    for (size_t i = 0; i < n; ++i) peak = Max(peak, load(i) * inv_t);
     V sum = V{}, sum_x = V{}, sum_y = V{};
     for (int yy = 0; yy < h; ++yy) {
       const float pos_y = h > 1 ? -1.0f + 2.0f * float(yy) / float(h - 1) : 0.0f;
       for (int xx = 0; xx < w; ++xx) {
         const float pos_x = w > 1 ? -1.0f + 2.0f * float(xx) / float(w - 1) : 0.0f;
-        const V e = ExpNonPositive(load(size_t(yy) * w + xx) / temperature - peak);
+        const V e = ExpNonPositive(load(size_t(yy) * w + xx) * inv_t - peak);
         sum += e;
         sum_x += e * pos_x;
         sum_y += e * pos_y;
@@ -238,8 +249,28 @@ void SpatialSoftmax(int h, int w, int c, float temperature, const float* in, flo
 }
 
 // ---- resize + normalise ---------------------------------------------------------------
-// Same arithmetic as the reference, organised so the compiler can vectorise
-// the per-channel affine map; resize is ~1% of an inference.
+// Same arithmetic as the reference; the column taps are computed once per
+// chunk of columns (on the stack) instead of once per pixel.
+struct ColumnTap {
+  int a, b;  // byte offsets of the two source pixels in a row
+  float f;
+};
+
+template <int kCh>
+inline void ResizeColumns(const ColumnTap* taps, int n, const uint8_t* row0, const uint8_t* row1,
+                          float fy, const float* scale, const float* offset, float* d) {
+  for (int i = 0; i < n; ++i) {
+    const ColumnTap& t = taps[i];
+#pragma GCC unroll 4
+    for (int c = 0; c < kCh; ++c) {
+      const float top = float(row0[t.a + c]) * (1.0f - t.f) + float(row0[t.b + c]) * t.f;
+      const float bottom = float(row1[t.a + c]) * (1.0f - t.f) + float(row1[t.b + c]) * t.f;
+      const float p = top * (1.0f - fy) + bottom * fy;
+      d[i * kCh + c] = p * scale[c] - offset[c];
+    }
+  }
+}
+
 void ResizeNormalize(const ImageU8& src, int dst_w, int dst_h, const float* mean,
                      const float* std_dev, float* dst) noexcept {
   const int ch_n = src.channels;
@@ -249,19 +280,32 @@ void ResizeNormalize(const ImageU8& src, int dst_w, int dst_h, const float* mean
     scale[c] = 1.0f / (255.0f * std_dev[c]);
     offset[c] = mean[c] / std_dev[c];
   }
-  for (int dy = 0; dy < dst_h; ++dy) {
-    const Tap ty = ResizeTap(dy, src.height, dst_h);
-    const uint8_t* row0 = src.data + size_t(ty.i0) * src.row_bytes;
-    const uint8_t* row1 = src.data + size_t(ty.i1) * src.row_bytes;
-    float* d = dst + size_t(dy) * dst_w * ch_n;
-    for (int dx = 0; dx < dst_w; ++dx) {
-      const Tap tx = ResizeTap(dx, src.width, dst_w);
-      const int a = tx.i0 * ch_n, b = tx.i1 * ch_n;
-      for (int c = 0; c < ch_n; ++c) {
-        const float top = float(row0[a + c]) * (1.0f - tx.f) + float(row0[b + c]) * tx.f;
-        const float bottom = float(row1[a + c]) * (1.0f - tx.f) + float(row1[b + c]) * tx.f;
-        const float p = top * (1.0f - ty.f) + bottom * ty.f;
-        d[dx * ch_n + c] = p * scale[c] - offset[c];
+  constexpr int kChunk = 256;
+  ColumnTap taps[kChunk];
+  for (int x0 = 0; x0 < dst_w; x0 += kChunk) {
+    const int n = dst_w - x0 < kChunk ? dst_w - x0 : kChunk;
+    for (int i = 0; i < n; ++i) {
+      const Tap t = ResizeTap(x0 + i, src.width, dst_w);
+      taps[i] = ColumnTap{t.i0 * ch_n, t.i1 * ch_n, t.f};
+    }
+    for (int dy = 0; dy < dst_h; ++dy) {
+      const Tap ty = ResizeTap(dy, src.height, dst_h);
+      const uint8_t* row0 = src.data + size_t(ty.i0) * src.row_bytes;
+      const uint8_t* row1 = src.data + size_t(ty.i1) * src.row_bytes;
+      float* d = dst + (size_t(dy) * dst_w + x0) * ch_n;
+      switch (ch_n) {
+        case 1:
+          ResizeColumns<1>(taps, n, row0, row1, ty.f, scale, offset, d);
+          break;
+        case 3:
+          ResizeColumns<3>(taps, n, row0, row1, ty.f, scale, offset, d);
+          break;
+        case 2:
+          ResizeColumns<2>(taps, n, row0, row1, ty.f, scale, offset, d);
+          break;
+        default:
+          ResizeColumns<4>(taps, n, row0, row1, ty.f, scale, offset, d);
+          break;
       }
     }
   }
