@@ -1,0 +1,209 @@
+// Forward against direct definitions and backward against central finite
+// differences (double) for conv2d, ReLU, spatial softmax (incl. temperature),
+// dense and the losses.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "gradient_check.h"
+#include "hndp/trainer/nn/conv2d.h"
+#include "hndp/trainer/nn/dense.h"
+#include "hndp/trainer/nn/losses.h"
+#include "hndp/trainer/nn/relu.h"
+#include "hndp/trainer/nn/spatial_softmax.h"
+
+namespace hndp::trainer::nn {
+namespace {
+
+using test::Dot;
+using test::GradientError;
+using test::RandomVector;
+using test::SomeIndices;
+
+// Direct 7-loop convolution: the definition in conv2d.h.
+std::vector<double> DirectConv(const Conv2dShape& s, const std::vector<double>& p,
+                               const std::vector<double>& in) {
+  std::vector<double> out(s.out_size());
+  for (int oy = 0; oy < s.out_h(); ++oy)
+    for (int ox = 0; ox < s.out_w(); ++ox)
+      for (int o = 0; o < s.out_c; ++o) {
+        double acc = p[s.weight_count() + o];
+        for (int ky = 0; ky < s.kernel; ++ky)
+          for (int kx = 0; kx < s.kernel; ++kx)
+            for (int i = 0; i < s.in_c; ++i) {
+              const int iy = oy * s.stride - s.pad + ky, ix = ox * s.stride - s.pad + kx;
+              if (iy < 0 || ix < 0 || iy >= s.in_h || ix >= s.in_w) continue;
+              acc += p[((o * s.kernel + ky) * s.kernel + kx) * s.in_c + i] *
+                     in[(iy * s.in_w + ix) * s.in_c + i];
+            }
+        out[(oy * s.out_w() + ox) * s.out_c + o] = acc;
+      }
+  return out;
+}
+
+class Conv2dShapes : public ::testing::TestWithParam<Conv2dShape> {};
+
+TEST_P(Conv2dShapes, ForwardMatchesDirectConvolution) {
+  const Conv2dShape s = GetParam();
+  std::mt19937_64 rng(1);
+  const auto p = RandomVector(s.param_count(), rng), in = RandomVector(s.in_size(), rng);
+  std::vector<double> out(s.out_size()), scratch;
+  Conv2d<double>(s).Forward(p.data(), in.data(), out.data(), scratch);
+  const auto ref = DirectConv(s, p, in);
+  for (size_t i = 0; i < out.size(); ++i) ASSERT_NEAR(out[i], ref[i], 1e-12) << i;
+
+  // Float path (the one training uses) against the double reference.
+  std::vector<float> pf(p.begin(), p.end()), inf(in.begin(), in.end()), outf(s.out_size()), sf;
+  Conv2d<float>(s).Forward(pf.data(), inf.data(), outf.data(), sf);
+  for (size_t i = 0; i < out.size(); ++i) ASSERT_NEAR(outf[i], ref[i], 1e-4) << i;
+}
+
+TEST_P(Conv2dShapes, GradientsMatchFiniteDifferences) {
+  const Conv2dShape s = GetParam();
+  std::mt19937_64 rng(2);
+  auto p = RandomVector(s.param_count(), rng), in = RandomVector(s.in_size(), rng);
+  const auto r = RandomVector(s.out_size(), rng);  // L = r . out
+  Conv2d<double> conv(s);
+  std::vector<double> out(s.out_size()), scratch, din(s.in_size()), dp(s.param_count(), 0.0);
+  auto loss = [&] {
+    conv.Forward(p.data(), in.data(), out.data(), scratch);
+    return Dot(r, out);
+  };
+  conv.Backward(p.data(), in.data(), r.data(), din.data(), dp.data(), scratch);
+  EXPECT_LT(GradientError(p, dp, loss, SomeIndices(p.size(), 300, rng)), 1e-7);
+  EXPECT_LT(GradientError(in, din, loss, SomeIndices(in.size(), 300, rng)), 1e-7);
+  // Backward accumulates into dparams and leaves din alone when it is null.
+  std::vector<double> dp2 = dp;
+  conv.Backward(p.data(), in.data(), r.data(), nullptr, dp2.data(), scratch);
+  for (size_t i = 0; i < dp.size(); ++i) ASSERT_NEAR(dp2[i], 2 * dp[i], 1e-9);
+}
+
+INSTANTIATE_TEST_SUITE_P(Shapes, Conv2dShapes,
+                         ::testing::Values(Conv2dShape{9, 11, 3, 4, 3, 1, 0},
+                                           Conv2dShape{13, 12, 2, 5, 7, 2, 0},
+                                           Conv2dShape{8, 8, 3, 2, 5, 1, 2},
+                                           Conv2dShape{10, 7, 1, 3, 3, 2, 1},
+                                           Conv2dShape{6, 6, 4, 6, 1, 1, 0}));
+
+TEST(Conv2d, RejectsEmptyOutput) {
+  EXPECT_THROW(Conv2d<float>(Conv2dShape{4, 4, 1, 2, 5, 1, 0}), std::invalid_argument);
+  EXPECT_THROW(Conv2d<float>(Conv2dShape{8, 8, 1, 2, 3, 0, 0}), std::invalid_argument);
+}
+
+TEST(Conv2d, PaperTrunkShapesAt224) {
+  // NETWORK.md: 224x224x3 -> 109x109x64 -> 105x105x32 -> 101x101x32, 1.876 GFLOP.
+  const Conv2dShape a{224, 224, 3, 64, 7, 2, 0};
+  const Conv2dShape b{a.out_h(), a.out_w(), 64, 32, 5, 1, 0};
+  const Conv2dShape c{b.out_h(), b.out_w(), 32, 32, 5, 1, 0};
+  EXPECT_EQ(a.out_h(), 109);
+  EXPECT_EQ(b.out_h(), 105);
+  EXPECT_EQ(c.out_w(), 101);
+  EXPECT_NEAR((a.forward_flops() + b.forward_flops() + c.forward_flops()) / 1e9, 1.876, 0.002);
+}
+
+TEST(Relu, ForwardAndBackward) {
+  std::vector<double> x{-2, -0.5, 0.25, 3}, dy{1, 2, 3, 4}, dx(4);
+  ReluForward(x.data(), 4);
+  EXPECT_EQ(x, (std::vector<double>{0, 0, 0.25, 3}));
+  ReluBackward(x.data(), dy.data(), dx.data(), 4);
+  EXPECT_EQ(dx, (std::vector<double>{0, 0, 3, 4}));
+}
+
+TEST(SpatialSoftmax, SharpPeakGivesItsCoordinates) {
+  // One channel peaks at (h=1, w=4) of 5x6, the other at (4, 0); t small -> argmax.
+  const int h = 5, w = 6, c = 2;
+  std::vector<double> a(h * w * c, 0.0), out(2 * c), s;
+  a[(1 * w + 4) * c + 0] = 1;
+  a[(4 * w + 0) * c + 1] = 1;
+  const double t = 0.01;
+  SpatialSoftmax<double>(h, w, c).Forward(&t, a.data(), out.data(), s);
+  EXPECT_NEAR(out[0], -1 + 2.0 * 4 / 5, 1e-12);  // ex_0
+  EXPECT_NEAR(out[1], -1.0, 1e-12);              // ex_1
+  EXPECT_NEAR(out[2], -1 + 2.0 * 1 / 4, 1e-12);  // ey_0
+  EXPECT_NEAR(out[3], 1.0, 1e-12);               // ey_1
+  // A flat map gives the centre.
+  std::vector<double> flat(h * w * c, 0.3);
+  const double t1 = 1;
+  SpatialSoftmax<double>(h, w, c).Forward(&t1, flat.data(), out.data(), s);
+  for (double v : out) EXPECT_NEAR(v, 0.0, 1e-12);
+}
+
+TEST(SpatialSoftmax, GradientsIncludingTemperatureMatchFiniteDifferences) {
+  const int h = 7, w = 5, c = 3;
+  std::mt19937_64 rng(3);
+  auto a = RandomVector(h * w * c, rng, -2, 2);
+  const auto r = RandomVector(2 * c, rng);
+  std::vector<double> t{0.7}, out(2 * c), s, da(a.size()), dt{0.0};
+  SpatialSoftmax<double> layer(h, w, c);
+  auto loss = [&] {
+    layer.Forward(t.data(), a.data(), out.data(), s);
+    return Dot(r, out);
+  };
+  loss();
+  layer.Backward(t.data(), a.data(), s, out.data(), r.data(), da.data(), dt.data());
+  EXPECT_LT(GradientError(a, da, loss, SomeIndices(a.size(), 1000, rng)), 1e-7);
+  EXPECT_LT(GradientError(t, dt, loss, {0}), 1e-7);
+  EXPECT_GT(std::abs(dt[0]), 1e-6);  // the temperature does matter
+}
+
+TEST(Dense, ForwardAndGradients) {
+  std::mt19937_64 rng(4);
+  Dense<double> layer(6, 4);
+  auto p = RandomVector(layer.param_count(), rng), x = RandomVector(6, rng);
+  const auto r = RandomVector(4, rng);
+  std::vector<double> y(4), dx(6), dp(p.size(), 0.0);
+  layer.Forward(p.data(), x.data(), y.data());
+  for (int o = 0; o < 4; ++o) {
+    double ref = p[24 + o];
+    for (int i = 0; i < 6; ++i) ref += p[o * 6 + i] * x[i];
+    EXPECT_NEAR(y[o], ref, 1e-14);
+  }
+  auto loss = [&] {
+    layer.Forward(p.data(), x.data(), y.data());
+    return Dot(r, y);
+  };
+  layer.Backward(p.data(), x.data(), r.data(), dx.data(), dp.data());
+  EXPECT_LT(GradientError(p, dp, loss, SomeIndices(p.size(), 100, rng)), 1e-8);
+  EXPECT_LT(GradientError(x, dx, loss, SomeIndices(x.size(), 100, rng)), 1e-8);
+}
+
+TEST(Losses, TrajectoryAndVelocityMseGradients) {
+  std::mt19937_64 rng(5);
+  const int points = 9, dof = 3;
+  auto y = RandomVector(points * dof, rng);
+  const auto target = RandomVector(points * dof, rng);
+  std::vector<double> g(y.size(), 0.0);
+  auto loss = [&] {
+    std::vector<double> scratch(y.size(), 0.0);
+    return TrajectoryMse(y.data(), target.data(), points, dof, 0.5, scratch.data()) +
+           VelocityMse(y.data(), target.data(), points, dof, 0.02, 0.1, scratch.data());
+  };
+  const double l = TrajectoryMse(y.data(), target.data(), points, dof, 0.5, g.data()) +
+                   VelocityMse(y.data(), target.data(), points, dof, 0.02, 0.1, g.data());
+  EXPECT_GT(l, 0);
+  EXPECT_LT(GradientError(y, g, loss, SomeIndices(y.size(), 100, rng)), 1e-7);
+  // A perfect prediction costs nothing.
+  std::vector<double> g0(y.size(), 0.0);
+  EXPECT_EQ(TrajectoryMse(target.data(), target.data(), points, dof, 1.0, g0.data()), 0.0);
+}
+
+TEST(Losses, CrossEntropyValueAndGradient) {
+  std::mt19937_64 rng(6);
+  auto z = RandomVector(10, rng, -3, 3);
+  std::vector<double> g(10, 0.0);
+  const double l = CrossEntropy(z.data(), 10, 7, g.data());
+  double zsum = 0;
+  for (double v : z) zsum += std::exp(v);
+  EXPECT_NEAR(l, std::log(zsum) - z[7], 1e-12);
+  auto loss = [&] {
+    std::vector<double> s(10, 0.0);
+    return CrossEntropy(z.data(), 10, 7, s.data());
+  };
+  EXPECT_LT(GradientError(z, g, loss, SomeIndices(10, 10, rng)), 1e-8);
+  EXPECT_THROW(CrossEntropy(z.data(), 10, 10, g.data()), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace hndp::trainer::nn

@@ -1,0 +1,52 @@
+// Minibatch gradients on all cores, deterministically: each sample's gradient
+// goes into its own slot, and the slots are summed in sample order, so the
+// result (and hence a trained model) is byte-identical for any thread count.
+#ifndef HNDP_TRAINER_NN_MINIBATCH_H_
+#define HNDP_TRAINER_NN_MINIBATCH_H_
+
+#include <functional>
+#include <vector>
+
+#include "hndp/trainer/nn/adam.h"
+#include "hndp/trainer/nn/network.h"
+
+namespace hndp::trainer::nn {
+
+template <typename S>
+class MinibatchTrainer {
+ public:
+  using Workspace = typename Network<S>::Workspace;
+  // Returns sample `index`'s inputs. Called from worker threads: must be thread-safe.
+  using InputFn = std::function<SampleInput<S>(int index)>;
+  // After the forward pass of sample `index`: returns its loss and sets the
+  // output gradients in `ws` (already zeroed). Called from worker threads.
+  using LossFn = std::function<double(int index, Workspace& ws)>;
+
+  // threads <= 0: DefaultThreadCount().
+  explicit MinibatchTrainer(const Network<S>* network, int threads = 0);
+
+  int threads() const { return threads_; }
+
+  // Mean loss over the batch; gradient() = mean of the per-sample gradients.
+  double ComputeGradient(int batch_size, const InputFn& input, const LossFn& loss);
+  const std::vector<S>& gradient() const { return gradient_; }
+
+  // Forward only (e.g. evaluation): calls `visit(index, ws)` after each sample's forward.
+  void ForwardEach(int count, const InputFn& input,
+                   const std::function<void(int index, const Workspace& ws)>& visit);
+
+ private:
+  const Network<S>* network_;
+  int threads_;
+  std::vector<Workspace> workspaces_;  // one per thread
+  std::vector<S> slots_;               // batch x parameters
+  std::vector<double> losses_;
+  std::vector<S> gradient_;
+};
+
+extern template class MinibatchTrainer<float>;
+extern template class MinibatchTrainer<double>;
+
+}  // namespace hndp::trainer::nn
+
+#endif  // HNDP_TRAINER_NN_MINIBATCH_H_
