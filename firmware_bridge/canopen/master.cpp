@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "hndp/bridge/bus_load.h"
 #include "hndp/bridge/canopen.h"
 
 namespace hndp::bridge {
@@ -235,6 +236,16 @@ bool CanopenMaster::BringUpNode(int j) {
 }
 
 bool CanopenMaster::BringUp() {
+  const BusLoad load = EstimateBusLoad(cfg_, 1.0 / period_);
+  bus_load_ = load.load;
+  if (load.load > cfg_.max_bus_load) {
+    Fail(FaultCause::kBusLoad, -1,
+         "estimated bus load %.1f%% (worst-case stuffing: %d nodes, %.0f Hz, %.0f bit/cycle, "
+         "%u kbit/s) exceeds the allowed %.0f%%; lower --rate or raise max_bus_load",
+         100.0 * load.load, cfg_.joints, 1.0 / period_, load.bits_per_cycle, cfg_.bitrate / 1000,
+         100.0 * cfg_.max_bus_load);
+    return false;
+  }
   for (int j = 0; j < cfg_.joints; ++j)
     if (!BringUpNode(j)) return false;
   for (int j = 0; j < cfg_.joints; ++j)

@@ -14,7 +14,8 @@ using cia402::State;
 double kGoal[7] = {0.4, -0.3, 0.2, -1.9, 0.1, 1.9, 0.5};
 
 struct StreamRig : Rig {
-  explicit StreamRig(double rate = 50.0, int points = 350) : Rig(rate) {
+  explicit StreamRig(double rate = 50.0, int points = 350, BusConfig cfg = PandaConfig())
+      : Rig(rate, cfg) {
     traj = MinJerk(kPandaHome, kGoal, 7, points);
     view.points = points;
     view.dof = 7;
@@ -60,8 +61,11 @@ TEST(Streamer, BringUpAndStream350PointsEndsAtFinalTargetWithinOneCount) {
 }
 
 TEST(Streamer, InterpolatesAt1kHzAndReachesTheSameFinalTarget) {
+  // 7 nodes at 1 kHz need ~170% of a 1 Mbit/s bus: the master refuses that
+  // (tested in master_test); the in-process bus has no bit rate, so allow it here.
   BusConfig cfg = PandaConfig();
-  StreamRig rig(1000.0, 50);
+  cfg.max_bus_load = 2.0;
+  StreamRig rig(1000.0, 50, cfg);
   ASSERT_TRUE(rig.master->BringUp()) << rig.master->fault().message;
   TrajectoryFeed feed(rig.view);
   Streamer s(*rig.master, rig.clock, {0.2, 5});

@@ -44,7 +44,7 @@ class InProcPort final : public CanEndpoint {
 
  private:
   friend class InProcBus;
-  static constexpr int kQueue = 2048;
+  static constexpr int kQueue = 512;
   void Push(const CanFrame& f);
   InProcBus* bus_ = nullptr;
   BusNode* node_ = nullptr;  // set: frames go to the node instead of the queue
@@ -93,7 +93,7 @@ class InProcBus {
     int to = -1;  // -1 = broadcast (not yet fanned out)
     int64_t at = 0;
   };
-  static constexpr int kPending = 4096;
+  static constexpr int kPending = 1024;
   TxStatus Submit(InProcPort* from, const CanFrame& frame);
   void Pump();
   void Deliver(const CanFrame& frame, int to);

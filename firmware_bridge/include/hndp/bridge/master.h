@@ -4,7 +4,7 @@
 //   if (!master.BringUp()) die(master.fault().message);
 //   while (...) if (!master.Cycle(q_target_rad)) break;   // quick stop already sent
 //
-// BringUp (per node): NMT reset communication, wait for boot-up, check 0x1000,
+// BringUp: refuses if the estimated bus load exceeds max_bus_load; then per node: NMT reset communication, wait for boot-up, check 0x1000,
 // fault reset if the drive is in Fault, SDO-configure 0x6060=8, 0x60C2,
 // 0x1006, 0x1017, RPDO1 = 0x607A+0x6040 and TPDO1 = 0x6064+0x6041 (both
 // synchronous), read the position, set 0x607A to it; then NMT start and the
@@ -58,6 +58,9 @@ class CanopenMaster {
   int32_t sent_counts(int j) const { return guard_[j].last(); }
   const TargetGuard& guard(int j) const { return guard_[j]; }
   uint64_t warnings() const { return warnings_; }
+  // Estimated bus load (fraction of the bit rate), computed by BringUp (which
+  // refuses to start above BusConfig::max_bus_load).
+  double bus_load() const { return bus_load_; }
 
   // Expedited SDO client (also used by tools). False + fault() on abort or timeout.
   bool SdoWrite(int joint, uint16_t index, uint8_t sub, uint32_t value, int bytes);
@@ -97,6 +100,7 @@ class CanopenMaster {
   uint64_t clamped_ = 0;
   uint64_t warnings_ = 0;
   bool streaming_ = false;
+  double bus_load_ = 0;
   FaultReport fault_;
 };
 
