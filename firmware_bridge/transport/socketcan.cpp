@@ -152,32 +152,27 @@ int SocketCanEndpoint::Write(const CanFrame& f) {
   return n < 0 ? errno : EIO;
 }
 
-void SocketCanEndpoint::Enqueue(const CanFrame& f) {
-  // Newest wins: a queued frame with the same id is replaced in place (keeps bus order).
-  for (int i = 0; i < queue_count_; ++i) {
-    CanFrame& q = queue_[static_cast<size_t>((queue_head_ + i) % kRetryQueue)];
-    if (q.id == f.id && q.flags == f.flags) {
-      q = f;
+TxStatus SocketCanEndpoint::Enqueue(const CanFrame& f) {
+  switch (queue_.Push(f)) {
+    case TxRetryQueue::Result::kQueued:
+      ++counters_.tx_queued;
+      return TxStatus::kQueued;
+    case TxRetryQueue::Result::kReplaced:
       ++counters_.tx_replaced;
-      return;
-    }
+      return TxStatus::kQueued;
+    case TxRetryQueue::Result::kDroppedOldest:
+      ++counters_.tx_queued;
+      ++counters_.tx_dropped;
+      return TxStatus::kDropped;
   }
-  if (queue_count_ == kRetryQueue) {  // full: drop the oldest
-    queue_head_ = (queue_head_ + 1) % kRetryQueue;
-    --queue_count_;
-    ++counters_.tx_dropped;
-  }
-  queue_[static_cast<size_t>((queue_head_ + queue_count_) % kRetryQueue)] = f;
-  ++queue_count_;
-  ++counters_.tx_queued;
+  return TxStatus::kError;
 }
 
 void SocketCanEndpoint::Flush() {
-  while (queue_count_ > 0) {
-    const int err = Write(queue_[static_cast<size_t>(queue_head_)]);
+  while (!queue_.empty()) {
+    const int err = Write(queue_.front());
     if (err == ENOBUFS || err == EAGAIN) return;
-    queue_head_ = (queue_head_ + 1) % kRetryQueue;
-    --queue_count_;
+    queue_.Pop();
     if (err == 0) ++counters_.tx_frames;
   }
 }
@@ -186,20 +181,13 @@ TxStatus SocketCanEndpoint::Send(const CanFrame& f) {
   if (fd_ < 0) return TxStatus::kError;
   if (state_ == CanBusState::kBusOff) return TxStatus::kBusOff;
   Flush();
-  if (queue_count_ > 0) {  // keep order behind frames still waiting
-    const uint64_t dropped = counters_.tx_dropped;
-    Enqueue(f);
-    return counters_.tx_dropped != dropped ? TxStatus::kDropped : TxStatus::kQueued;
-  }
+  if (!queue_.empty()) return Enqueue(f);  // keep order behind frames still waiting
   const int err = Write(f);
   if (err == 0) {
     ++counters_.tx_frames;
     return TxStatus::kSent;
   }
-  if (err == ENOBUFS || err == EAGAIN) {
-    Enqueue(f);
-    return TxStatus::kQueued;
-  }
+  if (err == ENOBUFS || err == EAGAIN) return Enqueue(f);
   if (err == ENETDOWN) return TxStatus::kBusOff;  // interface down (e.g. bus-off without restart-ms)
   return TxStatus::kError;
 }
@@ -248,7 +236,7 @@ bool SocketCanEndpoint::Receive(CanFrame* out, int64_t deadline_ns, Clock& clock
     const int64_t now = clock.Now();
     if (now >= deadline_ns) return false;
     pollfd p{fd_, POLLIN, 0};
-    if (queue_count_ > 0) p.events |= POLLOUT;
+    if (!queue_.empty()) p.events |= POLLOUT;
     const int64_t wait_us = (deadline_ns - now + 999) / 1000;
     timespec ts{static_cast<time_t>(wait_us / 1000000), static_cast<long>((wait_us % 1000000) * 1000)};
     ppoll(&p, 1, &ts, nullptr);

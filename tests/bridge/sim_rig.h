@@ -48,6 +48,7 @@ struct Rig {
     drives = std::make_unique<SimDriveBank>(bus, cfg, limits.data(), q0, start_in_fault);
     port = bus.AddEndpoint();
     drives->PowerOn(clock.Now());
+    clock.SleepUntil(clock.Now() + 10 * kNsPerMs);  // power-on boot-up messages are out
     master = std::make_unique<CanopenMaster>(*port, clock, cfg, limits.data(), rate);
   }
   VirtualClock clock{1000000000};

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "hndp/bridge/can_endpoint.h"
+#include "hndp/bridge/tx_retry_queue.h"
 
 namespace hndp::bridge {
 
@@ -29,7 +30,6 @@ struct SocketCanOptions {
 
 class SocketCanEndpoint final : public CanEndpoint {
  public:
-  static constexpr int kRetryQueue = 32;
   SocketCanEndpoint() = default;
   ~SocketCanEndpoint() override;
   SocketCanEndpoint(const SocketCanEndpoint&) = delete;
@@ -46,7 +46,7 @@ class SocketCanEndpoint final : public CanEndpoint {
   bool Receive(CanFrame* out, int64_t deadline_ns, Clock& clock) override;
   CanBusState bus_state() const override { return state_; }
   const EndpointCounters& counters() const override { return counters_; }
-  int queued() const { return queue_count_; }
+  int queued() const { return queue_.size(); }
   int fd() const { return fd_; }
 
   // True if this kernel can create a CAN socket at all (for tests and --bus checks).
@@ -55,14 +55,13 @@ class SocketCanEndpoint final : public CanEndpoint {
  private:
   int Write(const CanFrame& f);  // 0, or errno
   void Flush();
-  void Enqueue(const CanFrame& f);
+  TxStatus Enqueue(const CanFrame& f);
   int fd_ = -1;
   bool fd_frames_ = false;
   std::string iface_;
   CanBusState state_ = CanBusState::kErrorActive;
   EndpointCounters counters_{};
-  std::array<CanFrame, kRetryQueue> queue_{};
-  int queue_head_ = 0, queue_count_ = 0;
+  TxRetryQueue queue_;
 };
 
 }  // namespace hndp::bridge

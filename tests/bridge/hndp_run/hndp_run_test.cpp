@@ -1,0 +1,216 @@
+// hndp-run as an operator runs it: a model file, an image file, simulated
+// drives; checks the exit code, the messages, and the recording it leaves.
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "hndp/model.h"
+#include "hndp/model_builder.h"
+#include "hndp/policy.h"
+#include "hndp/recording.h"
+#include "image_io.h"
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string out;  // stdout + stderr
+};
+
+Result Run(const std::string& args) {
+  Result r;
+  const std::string cmd = std::string(HNDP_RUN_EXE) + " " + args + " 2>&1";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int status = ::pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+bool Contains(const std::string& haystack, const std::string& needle) {
+  return haystack.find(needle) != std::string::npos;
+}
+
+class HndpRun : public ::testing::Test {
+ protected:
+  static std::string dir_;
+  static hndp::deploy::Image image_;
+
+  static void SetUpTestSuite() {
+    dir_ = ::testing::TempDir() + "/hndp_run_test_" + std::to_string(::getpid());
+    ::mkdir(dir_.c_str(), 0755);
+    hndp::ModelSpec spec = hndp::SmallModelSpec(hndp::PandaRobotSpec());
+    hndp::FillRandomWeights(&spec, 3);
+    ASSERT_TRUE(hndp::WriteModelFile(spec, dir_ + "/m.hndp").ok());
+    // A 64x48 scene: a bright blob on a gradient, so the spatial softmax has something to find.
+    image_.width = 64;
+    image_.height = 48;
+    image_.channels = 3;
+    image_.pixels.resize(64 * 48 * 3);
+    for (int y = 0; y < 48; ++y)
+      for (int x = 0; x < 64; ++x)
+        for (int c = 0; c < 3; ++c) {
+          const bool blob = (x - 40) * (x - 40) + (y - 20) * (y - 20) < 36;
+          image_.pixels[size_t((y * 64 + x) * 3 + c)] = uint8_t(blob ? 250 - 40 * c : x + y * 2 + c * 10);
+        }
+    std::vector<uint8_t> png;
+    std::string error;
+    ASSERT_TRUE(hndp::deploy::EncodePng(image_, &png, &error)) << error;
+    FILE* f = std::fopen((dir_ + "/scene.png").c_str(), "wb");
+    ASSERT_NE(f, nullptr);
+    std::fwrite(png.data(), 1, png.size(), f);
+    std::fclose(f);
+  }
+
+  static std::string Path(const std::string& name) { return dir_ + "/" + name; }
+};
+std::string HndpRun::dir_;
+hndp::deploy::Image HndpRun::image_;
+
+TEST_F(HndpRun, InfersStreamsAndRecords) {
+  const std::string rec = Path("rec_basic");
+  Result r = Run("--model " + Path("m.hndp") + " --image " + Path("scene.png") + " --bus sim --record " + rec);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(Contains(r.out, "safety ok")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "stream  done after 125 cycles")) << r.out;  // 100 points + 0.5 s hold at 50 Hz
+  EXPECT_TRUE(Contains(r.out, "record  " + rec + "/run-0001 (approved)")) << r.out;
+
+  hndp::Recording recording;
+  const hndp::RecordingError e = hndp::ReadRecording(rec, &recording);
+  ASSERT_TRUE(e.ok()) << e.message;
+  ASSERT_EQ(recording.runs.size(), 1u);
+  const hndp::RecordedRun& run = recording.runs[0];
+  EXPECT_TRUE(run.approved);
+  EXPECT_EQ(run.bus, "sim");
+  EXPECT_EQ(run.stream_state, "done");
+  EXPECT_EQ(recording.header.joint_names.size(), 7u);
+  EXPECT_EQ(recording.header.joint_names[6], "j7");
+
+  // The recorded image is exactly the pixels the policy saw.
+  hndp::deploy::Image back;
+  std::string error;
+  ASSERT_TRUE(hndp::deploy::LoadImageFile(recording.ImagePath(run), 3, &back, &error)) << error;
+  EXPECT_EQ(back.pixels, image_.pixels);
+
+  // The sim drives start mid-range: that is the joint state hndp-run read.
+  hndp::Model probe;
+  ASSERT_TRUE(hndp::Model::Load(Path("m.hndp").c_str(), &probe).ok());
+  ASSERT_EQ(run.q.size(), 7u);
+  for (int j = 0; j < 7; ++j) {
+    const hndp::JointLimits& l = probe.robot().limits[j];
+    EXPECT_NEAR(run.q[size_t(j)], 0.5 * (l.q_min + l.q_max), 1e-5) << "joint " << j;
+  }
+  EXPECT_EQ(run.model_hash, probe.content_hash());
+
+  // The recorded trajectory is what the policy computes from that image and state.
+  auto model = std::make_shared<hndp::Model>(std::move(probe));
+  std::unique_ptr<hndp::Policy> policy;
+  ASSERT_TRUE(hndp::Policy::Create(model, &policy).ok());
+  hndp::JointState state;
+  state.position = run.q.data();
+  state.dof = 7;
+  hndp::TrajectoryView traj;
+  ASSERT_TRUE(policy->Infer(image_.view(), state, &traj).ok());
+  ASSERT_EQ(run.points, traj.points);
+  for (int i = 0; i < traj.points * 7; ++i) ASSERT_EQ(run.trajectory[size_t(i)], traj.position[i]) << i;
+
+  // Stream log: one row per cycle; it ends holding the last point, and the
+  // simulated drives have followed it there.
+  ASSERT_EQ(run.stream_cycles(), 125);
+  for (int j = 0; j < 7; ++j) {
+    const double last = traj.q(traj.points - 1, j);
+    EXPECT_NEAR(run.stream_target[size_t(124 * 7 + j)], last, 1e-6) << "joint " << j;
+    EXPECT_NEAR(run.stream_actual[size_t(124 * 7 + j)], last, 1e-4) << "joint " << j;
+  }
+  EXPECT_NEAR(run.stream_time[1] - run.stream_time[0], 0.02, 1e-9);
+}
+
+TEST_F(HndpRun, AppendsRunsAndUsesTheGivenSimStart) {
+  const std::string rec = Path("rec_append");
+  const std::string q = "0.1,-0.7,0.05,-2.2,0.02,1.6,0.8";
+  ASSERT_EQ(Run("--quiet --model " + Path("m.hndp") + " --image " + Path("scene.png") + " --record " + rec).code, 0);
+  Result r = Run("--model " + Path("m.hndp") + " --image " + Path("scene.png") + " --sim-start " + q +
+                 " --record " + rec);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(Contains(r.out, "joint state 0.1000 -0.7000 0.0500 -2.2000 0.0200 1.6000 0.8000 rad")) << r.out;
+  hndp::Recording recording;
+  ASSERT_TRUE(hndp::ReadRecording(rec, &recording).ok());
+  ASSERT_EQ(recording.runs.size(), 2u);
+  EXPECT_EQ(recording.runs[1].id, "run-0002");
+  EXPECT_NEAR(recording.runs[1].q[3], -2.2, 1e-5);
+}
+
+TEST_F(HndpRun, RefusesAnUnsafeTrajectoryAndRecordsWhy) {
+  const std::string rec = Path("rec_unsafe");
+  // Limits scaled down to 0.1 %: the same trajectory now exceeds the velocity limits.
+  Result r = Run("--model " + Path("m.hndp") + " --image " + Path("scene.png") + " --limit-scale 0.001 --record " + rec);
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_TRUE(Contains(r.out, "safety REFUSED")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "rad/s")) << r.out;  // a FormatViolation line
+  EXPECT_FALSE(Contains(r.out, "stream  ")) << r.out;
+  hndp::Recording recording;
+  ASSERT_TRUE(hndp::ReadRecording(rec, &recording).ok());
+  ASSERT_EQ(recording.runs.size(), 1u);
+  EXPECT_FALSE(recording.runs[0].approved);
+  EXPECT_FALSE(recording.runs[0].safety_ok);
+  EXPECT_EQ(recording.runs[0].stream_state, "not_streamed");
+  EXPECT_EQ(recording.runs[0].stream_cycles(), 0);
+  EXPECT_FALSE(recording.runs[0].violations.empty());
+}
+
+TEST_F(HndpRun, NoStreamOnlyChecks) {
+  Result r = Run("--model " + Path("m.hndp") + " --image " + Path("scene.png") + " --no-stream");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(Contains(r.out, "safety ok")) << r.out;
+  EXPECT_FALSE(Contains(r.out, "stream  ")) << r.out;
+}
+
+TEST_F(HndpRun, BadInputIsOneLineAndExitTwo) {
+  Result r = Run("--model " + Path("nope.hndp") + " --image " + Path("scene.png"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(Contains(r.out, "hndp-run: error: " + Path("nope.hndp") + ": io_error")) << r.out;
+
+  r = Run("--model " + Path("m.hndp") + " --image " + Path("missing.png"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(Contains(r.out, "hndp-run: error: " + Path("missing.png") + ": cannot read or decode")) << r.out;
+
+  r = Run("--model " + Path("m.hndp") + " --image " + Path("m.hndp"));  // not an image
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(Contains(r.out, "cannot read or decode")) << r.out;
+
+  r = Run("--model " + Path("m.hndp") + " --image " + Path("scene.png") + " --sim-start 1,2,x");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(Contains(r.out, "--sim-start: 'x' is not a number")) << r.out;
+
+  r = Run("--model " + Path("m.hndp") + " --image " + Path("scene.png") + " --sim-start 1,2");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(Contains(r.out, "--sim-start needs 7 values, got 2")) << r.out;
+
+  r = Run("--model " + Path("m.hndp") + " --frobnicate");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(Contains(r.out, "unknown option '--frobnicate'")) << r.out;
+
+  r = Run("--model " + Path("m.hndp"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(Contains(r.out, "give exactly one of --image FILE or --camera DEV")) << r.out;
+}
+
+TEST_F(HndpRun, ARealBusNamesTheInterface) {
+  // This machine's kernel may have no CAN at all; either way the error names the interface.
+  Result r = Run("--model " + Path("m.hndp") + " --image " + Path("scene.png") + " --bus hndpcan9");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(Contains(r.out, "hndp-run: error: --bus hndpcan9: ")) << r.out;
+}
+
+}  // namespace
