@@ -40,10 +40,18 @@ class Exportable(torch.nn.Module):
         ys = torch.linspace(-1.0, 1.0, oh).repeat_interleave(ow)
         self.register_buffer("coords", torch.stack([xs, ys], 1))  # (HW, 2)
         self.c, self.hw = c, oh * ow
+        # (Also why the normalisation is one affine map: mean and std are often equal.)
+        self.register_buffer("scale", 1.0 / (255.0 * net.std))
+        self.register_buffer("shift", net.mean / net.std)
+        # torch.onnx.export merges equal initializers (e.g. two all-zero biases)
+        # into an Identity node, which OpenCV 4.6 cannot import: drop zero biases.
+        for lin in net.dense:
+            if not torch.any(lin.bias):
+                lin.bias = None
 
     def forward(self, image):  # (1, C, H, W) float, 0..255
         net = self.net
-        x = (image / 255.0 - net.mean) / net.std
+        x = image * self.scale - self.shift  # = (image / 255 - mean) / std
         for conv in net.convs:
             x = torch.relu(conv(x))
         s = torch.softmax(x.reshape(1, self.c, self.hw) / net.temperature, dim=2)

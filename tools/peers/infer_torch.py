@@ -28,8 +28,10 @@ def load(base):
             n = int(np.prod(shape))
             off = int(off)
             # Entries without data carry their value in the shape column.
-            out[name] = data[off:off + n].reshape(shape) if off + n <= data.size and name not in (
-                "flops",) and not name.endswith(".stride") else shape[0]
+            if name == "flops" or name.endswith((".stride", ".padding")):
+                out[name] = shape[0]
+            else:
+                out[name] = data[off:off + n].reshape(shape)
     return out
 
 
@@ -42,7 +44,8 @@ class Net(torch.nn.Module):
         self.convs = torch.nn.ModuleList()
         for i in (1, 2, 3):
             w = torch.tensor(t[f"conv{i}.weight"]).permute(0, 3, 1, 2).contiguous()  # OHWI -> OIHW
-            conv = torch.nn.Conv2d(w.shape[1], w.shape[0], w.shape[2:], stride=t[f"conv{i}.stride"])
+            conv = torch.nn.Conv2d(w.shape[1], w.shape[0], w.shape[2:], stride=t[f"conv{i}.stride"],
+                                   padding=t[f"conv{i}.padding"])
             conv.weight.data.copy_(w)
             conv.bias.data.copy_(torch.tensor(t[f"conv{i}.bias"]))
             self.convs.append(conv)
