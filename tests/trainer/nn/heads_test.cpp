@@ -33,7 +33,10 @@ class NdpHeadModes : public ::testing::TestWithParam<ForcingMode> {};
 TEST_P(NdpHeadModes, ForwardDecodesGoalsAndWeightsLikeTheIntegrator) {
   const DmpSettings s = Settings(GetParam());
   const std::vector<float> gs{0.5f, 1.0f, 2.0f}, ws{30.0f, 10.0f, 5.0f};
-  NdpHead<double> head(s, gs, ws);
+  const double period = 0.02;  // k = tau / (T * period) = 1.25
+  NdpHead<double> head(s, period, gs, ws);
+  const double k = DmpTimeScale(s, period);
+  EXPECT_DOUBLE_EQ(head.time_scale(), k);
   std::mt19937_64 rng(7);
   const auto o = RandomVector(head.input_size(), rng);
   const auto q = RandomVector(3, rng), dq = RandomVector(3, rng, -0.2, 0.2);
@@ -47,18 +50,22 @@ TEST_P(NdpHeadModes, ForwardDecodesGoalsAndWeightsLikeTheIntegrator) {
     for (int i = 0; i < s.n_basis; ++i)
       w[d * s.n_basis + i] = ws[d] * o[d * (s.n_basis + 1) + 1 + i];
   }
+  // The runtime's convention: dq is physical, the DMP starts at dy0 = dq / k.
+  std::vector<double> dy0(3);
+  for (int d = 0; d < 3; ++d) dy0[d] = dq[d] / k;
   std::vector<double> yr(y.size()), dyr(y.size()), ddyr(y.size());
-  DmpIntegrate<double>(s, w.data(), goal.data(), q.data(), dq.data(), yr.data(), dyr.data(),
+  DmpIntegrate<double>(s, w.data(), goal.data(), q.data(), dy0.data(), yr.data(), dyr.data(),
                        ddyr.data());
   for (size_t i = 0; i < y.size(); ++i) {
     ASSERT_NEAR(y[i], yr[i], 1e-9 * (1 + std::abs(yr[i]))) << i;
-    ASSERT_NEAR(dy[i], dyr[i], 1e-8 * (1 + std::abs(dyr[i]))) << i;
+    ASSERT_NEAR(dy[i], k * dyr[i], 1e-8 * (1 + std::abs(dyr[i]))) << i;
+    ASSERT_NEAR(ddy[i], k * k * ddyr[i], 1e-7 * (1 + std::abs(ddyr[i]))) << i;
   }
 }
 
 TEST_P(NdpHeadModes, GradientThroughTheDmpMatchesFiniteDifferences) {
   const DmpSettings s = Settings(GetParam());
-  NdpHead<double> head(s, {0.5f, 1.0f, 2.0f}, {30.0f, 10.0f, 5.0f});
+  NdpHead<double> head(s, 0.03, {0.5f, 1.0f, 2.0f}, {30.0f, 10.0f, 5.0f});
   std::mt19937_64 rng(8);
   auto o = RandomVector(head.input_size(), rng);
   const auto q = RandomVector(3, rng), dq = RandomVector(3, rng, -0.2, 0.2);
@@ -92,7 +99,7 @@ INSTANTIATE_TEST_SUITE_P(Forcing, NdpHeadModes,
 TEST(NdpHead, RestingAtZeroOutputsStaysAtTheStart) {
   // goal_raw = 0 and w = 0: g = y0, no forcing -> the DMP holds y0.
   const DmpSettings s = Settings(ForcingMode::kUnscaled);
-  NdpHead<float> head(s, {1, 1, 1}, {10, 10, 10});
+  NdpHead<float> head(s, 0.02, {1, 1, 1}, {10, 10, 10});
   std::vector<float> o(head.input_size(), 0.0f), q{0.1f, -0.4f, 1.2f}, y(s.points * 3);
   auto work = head.MakeWorkspace();
   head.Forward(o.data(), q.data(), nullptr, work, y.data(), nullptr, nullptr);
@@ -101,7 +108,7 @@ TEST(NdpHead, RestingAtZeroOutputsStaysAtTheStart) {
 }
 
 TEST(NdpHead, RejectsScalesOfTheWrongLength) {
-  EXPECT_THROW(NdpHead<float>(Settings(ForcingMode::kScaled), {1, 1}, {1, 1, 1}),
+  EXPECT_THROW(NdpHead<float>(Settings(ForcingMode::kScaled), 0.02, {1, 1}, {1, 1, 1}),
                std::invalid_argument);
 }
 

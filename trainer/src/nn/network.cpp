@@ -69,7 +69,7 @@ Network<S>::Network(const NetworkSpec& spec)
   params_[temperature_offset_] = S(spec_.initial_temperature);
 
   if (spec_.head == HeadType::kNdp)
-    ndp_.emplace_back(spec_.dmp, spec_.goal_scale, spec_.weight_scale);
+    ndp_.emplace_back(spec_.dmp, spec_.control_period, spec_.goal_scale, spec_.weight_scale);
   if (spec_.head == HeadType::kVanilla) {
     const int knots = spec_.vanilla_knots > 0 ? spec_.vanilla_knots : spec_.dmp.points;
     vanilla_.emplace_back(spec_.dmp.dof, spec_.dmp.points, knots,

@@ -28,7 +28,7 @@ template <typename S>
 struct SampleInput {
   const S* image = nullptr;
   const S* q = nullptr;   // dof [rad]
-  const S* dq = nullptr;  // dof [rad/s]; null = at rest
+  const S* dq = nullptr;  // dof [rad/s] (physical time); null = at rest
 };
 
 template <typename S>

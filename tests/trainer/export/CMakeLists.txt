@@ -1,0 +1,2 @@
+hndp_add_gtest(NAME trainer_export_test SOURCES export_test.cpp
+               LIBS hndp::trainer LABELS trainer)
