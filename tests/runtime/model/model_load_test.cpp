@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include "hndp/kinematics.h"
@@ -185,6 +186,53 @@ TEST(ModelLoad, CheckedInVersion1ModelStillLoads) {
   EXPECT_EQ(m.head().points, 100);
   EXPECT_EQ(m.layer(0).weight_count, size_t(8 * 3 * 3 * 3));
   // What it computes is checked against the network oracle in policy_oracle_test.
+}
+
+// The fuzzer's seed corpus (tests/data/model/fuzz_corpus): valid_* files load,
+// bad_* files fail with a named error. HNDP_WRITE_TEST_DATA=1 regenerates it.
+TEST(ModelLoad, FuzzCorpusSeedsBehave) {
+  const std::filesystem::path dir = std::string(HNDP_TEST_DATA_DIR) + "/model/fuzz_corpus";
+  if (std::getenv("HNDP_WRITE_TEST_DATA")) {
+    auto put = [&](const std::string& name, std::vector<uint8_t> bytes) {
+      ASSERT_TRUE(WriteFileAtomic((dir / name).string(), bytes.data(), bytes.size()).ok());
+    };
+    put("valid_small_rgb.hndp", BuildModel(test::SmallSpec(1)));
+    put("valid_small_gray.hndp", BuildModel(test::SmallSpec(2, 1)));
+    put("valid_vanilla.hndp", BuildModel(test::VanillaSmallSpec(3)));
+    ModelSpec unscaled = test::SmallSpec(4);
+    unscaled.head.forcing_scaled = false;
+    unscaled.head.substeps = 2;
+    put("valid_unscaled_substeps.hndp", BuildModel(unscaled));
+    auto good = BuildModel(test::SmallSpec(5));
+    put("bad_truncated.hndp",
+        std::vector<uint8_t>(good.begin(), good.begin() + long(good.size() / 2)));
+    auto id = good;
+    std::memcpy(&id[4], "HNDQ", 4);
+    put("bad_identifier.hndp", id);
+    ModelSpec nan = test::SmallSpec(6);
+    nan.layers[0].weights[0] = NAN;
+    put("bad_nan.hndp", BuildModel(nan));
+    ModelSpec shape = test::SmallSpec(7);
+    shape.layers[2].in_channels = 5;
+    put("bad_shape.hndp", BuildModel(shape));
+  }
+  int valid = 0, bad = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    std::ifstream f(e.path(), std::ios::binary);
+    const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(f)), {});
+    Model m;
+    const Status s = Model::LoadBytes(bytes.data(), bytes.size(), &m);
+    const std::string name = e.path().filename().string();
+    if (name.rfind("valid_", 0) == 0) {
+      EXPECT_TRUE(s.ok()) << name << ": " << s.message();
+      ++valid;
+    } else {
+      EXPECT_FALSE(s.ok()) << name;
+      ++bad;
+    }
+  }
+  EXPECT_GE(valid, 4);
+  EXPECT_GE(bad, 4);
 }
 
 }  // namespace

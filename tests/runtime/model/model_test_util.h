@@ -16,6 +16,27 @@ inline ModelSpec SmallSpec(uint64_t seed = 7, int channels = 3) {
   return s;
 }
 
+// The small network with a vanilla (baseline) head: 60 points, a 4-term
+// polynomial time basis.
+inline ModelSpec VanillaSmallSpec(uint64_t seed = 6) {
+  ModelSpec spec = SmallSpec(seed);
+  HeadSpec& h = spec.head;
+  h.kind = HeadKind::kVanilla;
+  h.points = 60;
+  h.basis_size = 4;
+  h.basis.resize(size_t(h.points) * h.basis_size);
+  for (int t = 0; t < h.points; ++t)
+    for (int k = 0; k < h.basis_size; ++k) {
+      float v = 1;
+      for (int e = 0; e <= k; ++e) v *= float(t + 1) / float(h.points);
+      h.basis[size_t(t * h.basis_size + k)] = v;
+    }
+  h.traj_scale.assign(7, 0.01f);
+  spec.layers.back() = LayerSpec::Dense("head", 16, 7 * h.basis_size);
+  FillRandomWeights(&spec, seed);
+  return spec;
+}
+
 inline ModelSpec FullSpec(Task task, uint64_t seed = 1) {
   ModelSpec s = DefaultModelSpec(task, PandaRobotSpec());
   FillRandomWeights(&s, seed);

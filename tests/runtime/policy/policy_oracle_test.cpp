@@ -237,19 +237,7 @@ TEST(PolicyOracle, UnscaledForcingAndSubsteps) {
 }
 
 TEST(PolicyOracle, VanillaHeadWithTimeBasis) {
-  ModelSpec spec = test::SmallSpec(6);
-  HeadSpec& h = spec.head;
-  h.kind = HeadKind::kVanilla;
-  h.points = 60;
-  h.basis_size = 4;
-  h.basis.resize(size_t(h.points) * h.basis_size);
-  for (int t = 0; t < h.points; ++t)
-    for (int k = 0; k < h.basis_size; ++k)
-      h.basis[size_t(t * h.basis_size + k)] = float(std::pow((t + 1.0) / h.points, k + 1));
-  h.traj_scale.assign(7, 0.01f);
-  spec.layers.back() = LayerSpec::Dense("head", 16, 7 * h.basis_size);
-  FillRandomWeights(&spec, 6);
-  ExpectMatchesOracle(spec, 20, 20, 0, 6, false, 1e-4);
+  ExpectMatchesOracle(test::VanillaSmallSpec(6), 20, 20, 0, 6, false, 1e-4);
 }
 
 TEST(PolicyOracle, CheckedInVersion1Model) {
