@@ -1,0 +1,248 @@
+// `hndp model init`, `hndp inspect`, `hndp infer` end to end, including every
+// kind of bad model file (named error, exit 2) and an unsafe model (exit 1).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "hndp/kinematics.h"
+#include "hndp/model.h"
+#include "hndp/model_builder.h"
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string out;  // stdout + stderr
+};
+
+Result Shell(const std::string& cmd) {
+  Result r;
+  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int status = ::pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+bool Has(const std::string& s, const std::string& needle) {
+  return s.find(needle) != std::string::npos;
+}
+
+std::string Read(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void Write(const std::string& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary) << bytes;
+}
+
+const char* kHome = "0,-0.785398163,0,-2.35619449,0,1.570796327,0.785398163";
+
+class ModelCli : public ::testing::Test {
+ protected:
+  static std::string dir_;
+  static std::string P(const std::string& n) { return dir_ + "/" + n; }
+  static Result Hndp(const std::string& args) {
+    return Shell("SOURCE_DATE_EPOCH=1765576800 " + std::string(HNDP_EXE) + " " + args);
+  }
+
+  static void SetUpTestSuite() {
+    dir_ = ::testing::TempDir() + "/hndp_model_cli_test_" + std::to_string(::getpid());
+    ASSERT_EQ(Shell("rm -rf '" + dir_ + "' && mkdir -p '" + dir_ + "'").code, 0);
+    // A camera-sized test image: gradient + a bright disc.
+    cv::Mat img(240, 320, CV_8UC3);
+    for (int y = 0; y < img.rows; ++y)
+      for (int x = 0; x < img.cols; ++x) {
+        const bool disc = (x - 200) * (x - 200) + (y - 90) * (y - 90) < 400;
+        img.at<cv::Vec3b>(y, x) = disc ? cv::Vec3b(255, 255, 255)
+                                       : cv::Vec3b(uint8_t(x / 2), uint8_t(y), uint8_t(60));
+      }
+    ASSERT_TRUE(cv::imwrite(P("scene.png"), img));
+  }
+  static void TearDownTestSuite() { Shell("rm -rf '" + dir_ + "'"); }
+};
+std::string ModelCli::dir_;
+
+TEST_F(ModelCli, InitThenInspectShowsTheNetwork) {
+  Result r = Hndp("model init --task scoop --seed 3 --out " + P("scoop.hndp"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(Has(r.out, "wrote")) << r.out;
+  hndp::Model m;
+  ASSERT_TRUE(hndp::Model::Load(P("scoop.hndp").c_str(), &m).ok());
+  EXPECT_EQ(m.provenance().seed, 3u);
+  EXPECT_STREQ(m.provenance().created_utc, "2025-12-12T22:00:00Z");  // SOURCE_DATE_EPOCH
+
+  r = Hndp("inspect " + P("scoop.hndp"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  char hash[32];
+  std::snprintf(hash, sizeof hash, "%016" PRIx64, m.content_hash());
+  EXPECT_TRUE(Has(r.out, hash)) << r.out;
+  EXPECT_TRUE(Has(r.out, "schema v1")) << r.out;
+  EXPECT_TRUE(Has(r.out, "224x224x3 rgb8")) << r.out;
+  EXPECT_TRUE(Has(r.out, "conv2d 7x7/2 pad 0")) << r.out;
+  EXPECT_TRUE(Has(r.out, "109x109x64")) << r.out;
+  EXPECT_TRUE(Has(r.out, "101x101x32")) << r.out;
+  EXPECT_TRUE(Has(r.out, "NDP, 7 joints x (goal + 10 weights)")) << r.out;
+  EXPECT_TRUE(Has(r.out, "350 points every 0.02 s (7.00 s)")) << r.out;
+  EXPECT_TRUE(Has(r.out, "franka_panda")) << r.out;
+  EXPECT_TRUE(Has(r.out, "2.175")) << r.out;  // j1 velocity limit
+  EXPECT_TRUE(Has(r.out, "arena:")) << r.out;
+  EXPECT_TRUE(Has(r.out, std::to_string(m.arena_bytes()) + " bytes")) << r.out;
+  EXPECT_TRUE(Has(r.out, "seed 3")) << r.out;
+}
+
+TEST_F(ModelCli, InitIsDeterministicPerSeed) {
+  ASSERT_EQ(Hndp("model init --task pour --seed 9 --out " + P("a.hndp")).code, 0);
+  ASSERT_EQ(Hndp("model init --task pour --seed 9 --out " + P("b.hndp")).code, 0);
+  ASSERT_EQ(Hndp("model init --task pour --seed 10 --out " + P("c.hndp")).code, 0);
+  EXPECT_EQ(Read(P("a.hndp")), Read(P("b.hndp")));
+  EXPECT_NE(Read(P("a.hndp")), Read(P("c.hndp")));
+}
+
+TEST_F(ModelCli, InitRejectsUnknownTask) {
+  Result r = Hndp("model init --task juggle --out " + P("x.hndp"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(Has(r.out, "hndp: error: --task: 'juggle' is not one of scoop, pour, write"))
+      << r.out;
+  EXPECT_NE(access(P("x.hndp").c_str(), F_OK), 0);
+}
+
+TEST_F(ModelCli, InferWritesASafeTrajectoryCsvAndPlot) {
+  ASSERT_EQ(Hndp("model init --task scoop --seed 1 --out " + P("s.hndp")).code, 0);
+  Result r = Hndp("infer --model " + P("s.hndp") + " --image " + P("scene.png") + " --joints " +
+                  kHome + " --out " + P("traj.csv") + " --plot " + P("traj.png"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(Has(r.out, "350 points x 7 joints over 7.00 s")) << r.out;
+  EXPECT_TRUE(Has(r.out, "safety: ok")) << r.out;
+
+  std::ifstream csv(P("traj.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "t,j1,j2,j3,j4,j5,j6,j7");
+  int rows = 0;
+  double last_t = 0;
+  while (std::getline(csv, line)) {
+    std::vector<double> v;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) v.push_back(std::stod(cell));
+    ASSERT_EQ(v.size(), 8u) << line;
+    ++rows;
+    EXPECT_NEAR(v[0], rows * 0.02, 1e-9);
+    last_t = v[0];
+    for (int d = 0; d < 7; ++d) {
+      ASSERT_TRUE(std::isfinite(v[size_t(d + 1)]));
+      // A bring-up model: stays within a few centiradians of the start.
+      EXPECT_NEAR(v[size_t(d + 1)], hndp::kPandaHome[d], 0.1) << line;
+      if (rows == 1) EXPECT_NEAR(v[size_t(d + 1)], hndp::kPandaHome[d], 1e-6);  // starts at q
+    }
+  }
+  EXPECT_EQ(rows, 350);
+  EXPECT_NEAR(last_t, 7.0, 1e-9);
+  const cv::Mat plot = cv::imread(P("traj.png"));
+  ASSERT_FALSE(plot.empty());
+  EXPECT_GT(plot.cols, 500);
+}
+
+TEST_F(ModelCli, InferWriteModelConvertsColourImagesToGray) {
+  ASSERT_EQ(Hndp("model init --task write --seed 2 --out " + P("w.hndp")).code, 0);
+  EXPECT_TRUE(Has(Hndp("inspect " + P("w.hndp")).out, "100x100x1 gray8"));
+  Result r = Hndp("infer --model " + P("w.hndp") + " --image " + P("scene.png") + " --joints " +
+                  kHome + " --out " + P("w.csv"));
+  EXPECT_EQ(r.code, 0) << r.out;
+}
+
+TEST_F(ModelCli, InferBadArguments) {
+  ASSERT_EQ(Hndp("model init --task scoop --seed 1 --out " + P("s2.hndp")).code, 0);
+  Result r = Hndp("infer --model " + P("s2.hndp") + " --image " + P("scene.png") +
+                  " --joints 0,0,0 --out " + P("x.csv"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(Has(r.out, "--joints: the model's robot has 7 joints, got 3 values")) << r.out;
+  r = Hndp("infer --model " + P("s2.hndp") + " --image " + P("nope.png") + " --joints " + kHome +
+           " --out " + P("x.csv"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(Has(r.out, "nope.png: cannot read the image")) << r.out;
+  EXPECT_NE(access(P("x.csv").c_str(), F_OK), 0);
+}
+
+TEST_F(ModelCli, UnsafeModelIsRefusedWithViolationsAndNothingWritten) {
+  hndp::ModelSpec spec = hndp::DefaultModelSpec(hndp::Task::kScoop, hndp::PandaRobotSpec());
+  hndp::FillRandomWeights(&spec, 1);
+  spec.head.goal_scale.assign(7, 2000.f);
+  ASSERT_TRUE(hndp::WriteModelFile(spec, P("unsafe.hndp")).ok());
+  Result r = Hndp("infer --model " + P("unsafe.hndp") + " --image " + P("scene.png") +
+                  " --joints " + kHome + " --out " + P("unsafe.csv"));
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_TRUE(Has(r.out, "hndp: unsafe:")) << r.out;
+  EXPECT_TRUE(Has(r.out, "joint ")) << r.out;
+  EXPECT_NE(access(P("unsafe.csv").c_str(), F_OK), 0);
+}
+
+TEST_F(ModelCli, BadModelFilesAreNamedErrors) {
+  ASSERT_EQ(Hndp("model init --task scoop --seed 4 --out " + P("g.hndp")).code, 0);
+  const std::string good = Read(P("g.hndp"));
+  hndp::Model m;
+  ASSERT_TRUE(hndp::Model::Load(P("g.hndp").c_str(), &m).ok());
+  const size_t weight_at =
+      size_t(reinterpret_cast<const uint8_t*>(m.layer(2).weights + 100) - m.file_data());
+
+  struct Case {
+    std::string name, bytes, expect;
+  };
+  std::vector<Case> cases;
+  cases.push_back({"truncated", good.substr(0, good.size() / 3), "verifier_failed"});
+  std::string id = good;
+  std::memcpy(&id[4], "ONNX", 4);
+  cases.push_back({"identifier", id, "wrong_identifier"});
+  std::string flipped = good;
+  flipped[weight_at] ^= 0x10;
+  cases.push_back({"hash", flipped, "hash_mismatch"});
+  cases.push_back({"empty", "", "too_small"});
+  {
+    hndp::ModelSpec spec = hndp::DefaultModelSpec(hndp::Task::kScoop, hndp::PandaRobotSpec());
+    hndp::FillRandomWeights(&spec, 4);
+    spec.layers[4].weights[10] = NAN;
+    const auto b = hndp::BuildModel(spec);
+    cases.push_back({"nan", std::string(b.begin(), b.end()), "non_finite_weight"});
+    spec = hndp::DefaultModelSpec(hndp::Task::kScoop, hndp::PandaRobotSpec());
+    hndp::FillRandomWeights(&spec, 4);
+    spec.schema_version = hndp::kSchemaVersion + 1;
+    const auto f = hndp::BuildModel(spec);
+    cases.push_back({"future", std::string(f.begin(), f.end()), "future_schema_version"});
+  }
+  for (const Case& c : cases) {
+    const std::string path = P("bad_" + c.name + ".hndp");
+    Write(path, c.bytes);
+    Result r = Hndp("inspect " + path);
+    EXPECT_EQ(r.code, 2) << c.name << ": " << r.out;
+    EXPECT_TRUE(Has(r.out, "hndp: error: " + path)) << c.name << ": " << r.out;
+    EXPECT_TRUE(Has(r.out, "[" + c.expect + "]")) << c.name << ": " << r.out;
+    r = Hndp("infer --model " + path + " --image " + P("scene.png") + " --joints " + kHome +
+             " --out " + P("bad.csv"));
+    EXPECT_EQ(r.code, 2) << c.name << ": " << r.out;
+    EXPECT_TRUE(Has(r.out, "[" + c.expect + "]")) << c.name << ": " << r.out;
+  }
+  Result r = Hndp("inspect " + P("missing.hndp"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(Has(r.out, "missing.hndp: cannot open")) << r.out;
+  EXPECT_NE(access(P("bad.csv").c_str(), F_OK), 0);
+}
+
+}  // namespace
