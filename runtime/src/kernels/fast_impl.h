@@ -21,6 +21,7 @@
 
 #include "kernels/kernels.h"
 #include "kernels/resize_geometry.h"
+#include "kernels/winograd.h"
 
 namespace hndp::kernels::detail {
 namespace {
@@ -141,6 +142,115 @@ void ConvBlocks(const ConvGeometry& g, int out_h, int out_w, int block, const fl
   }
 }
 
+// ---- Winograd F(2x2, 5x5) (winograd.h) ----------------------------------------------
+// B^T of the points 0, 1, -1, 2, -2, inf applied to d[0], d[k], ..., d[5k].
+inline void WinoBt(const V* d, int k, V* o, int ko) {
+  const V d0 = d[0], d1 = d[k], d2 = d[2 * k], d3 = d[3 * k], d4 = d[4 * k], d5 = d[5 * k];
+  o[0] = 4.0f * d0 - 5.0f * d2 + d4;
+  o[ko] = d3 + d4 - 4.0f * (d1 + d2);
+  o[2 * ko] = 4.0f * (d1 - d2) - d3 + d4;
+  o[3 * ko] = 2.0f * (d3 - d1) - d2 + d4;
+  o[4 * ko] = 2.0f * (d1 - d3) - d2 + d4;
+  o[5 * ko] = 4.0f * d1 - 5.0f * d3 + d5;
+}
+// A^T: the two outputs of a 6-point transform.
+inline void WinoAt(const V* m, int k, V* y0, V* y1) {
+  const V m1 = m[k], m2 = m[2 * k], m3 = m[3 * k], m4 = m[4 * k];
+  *y0 = m[0] + m1 + m2 + m3 + m4;
+  *y1 = m1 - m2 + 2.0f * (m3 - m4) + m[5 * k];
+}
+
+// One chunk of n tiles of tile row ty: input transform into V [36][n][icp],
+// 36 GEMMs into M [36][n][ocp], output transform into out.
+template <int P>
+void WinogradChunk(const ConvShape& s, const float* in, int ty, int tx0, int n, const float* u,
+                   const float* bias, bool relu, float* v_buf, float* m_buf, float* out) {
+  const int icp = Round16(s.in_c), ocp = Round16(s.out_c), blocks = ocp / kL;
+  const int out_h = s.in_h - 4, out_w = s.in_w - 4;
+  for (int t = 0; t < n; ++t) {
+    const int y0 = 2 * ty, x0 = 2 * (tx0 + t);
+    for (int c0 = 0; c0 < icp; c0 += kL) {
+      const int lanes = s.in_c - c0 < kL ? s.in_c - c0 : kL;
+      V d[kWinoPoints], tmp[kWinoPoints];
+      for (int i = 0; i < kWinoTile; ++i)
+        for (int j = 0; j < kWinoTile; ++j) {
+          V x = V{};
+          if (y0 + i < s.in_h && x0 + j < s.in_w) {  // beyond: the zero of an odd size
+            const float* p = in + (size_t(y0 + i) * s.in_w + x0 + j) * s.in_c + c0;
+            if (lanes == kL)
+              x = Load(p);
+            else
+              for (int l = 0; l < lanes; ++l) x[l] = p[l];
+          }
+          d[i * kWinoTile + j] = x;
+        }
+      for (int j = 0; j < kWinoTile; ++j) WinoBt(d + j, kWinoTile, tmp + j, kWinoTile);
+      for (int a = 0; a < kWinoTile; ++a) WinoBt(tmp + a * kWinoTile, 1, d + a * kWinoTile, 1);
+      for (int xi = 0; xi < kWinoPoints; ++xi)
+        Store(v_buf + (size_t(xi) * n + t) * icp + c0, d[xi]);
+    }
+  }
+  ConvGeometry g{nullptr, 0, size_t(icp), 1, icp, size_t(icp) * kL, ocp, 1};
+  for (int xi = 0; xi < kWinoPoints; ++xi) {
+    g.in = v_buf + size_t(xi) * n * icp;
+    const float* w = u + size_t(xi) * blocks * icp * kL;
+    float* m = m_buf + size_t(xi) * n * ocp;
+    int b = 0;
+    for (; b + 2 <= blocks; b += 2) ConvTileN<2, P>(n, g, 0, 0, b, w, nullptr, false, m);
+    if (b < blocks) ConvTileN<1, P>(n, g, 0, 0, b, w, nullptr, false, m);
+  }
+  for (int t = 0; t < n; ++t) {
+    const int y0 = 2 * ty, x0 = 2 * (tx0 + t);
+    for (int b = 0; b < blocks; ++b) {
+      const int o0 = b * kL;
+      V m[kWinoPoints];
+      for (int xi = 0; xi < kWinoPoints; ++xi)
+        m[xi] = Load(m_buf + (size_t(xi) * n + t) * ocp + o0);
+      V row[2][kWinoTile];
+      for (int j = 0; j < kWinoTile; ++j) WinoAt(m + j, kWinoTile, &row[0][j], &row[1][j]);
+      V bv = V{};
+      if (bias) {
+        if (o0 + kL <= s.out_c)
+          bv = Load(bias + o0);
+        else
+          for (int l = 0; o0 + l < s.out_c; ++l) bv[l] = bias[o0 + l];
+      }
+      for (int a = 0; a < 2; ++a) {
+        if (y0 + a >= out_h) break;
+        V y[2];
+        WinoAt(row[a], 1, &y[0], &y[1]);
+        for (int c = 0; c < 2; ++c) {
+          if (x0 + c >= out_w) break;
+          V r = y[c] + bv;
+          if (relu) r = Max(r, V{});
+          float* o = out + (size_t(y0 + a) * out_w + x0 + c) * s.out_c + o0;
+          if (o0 + kL <= s.out_c)
+            Store(o, r);
+          else
+            for (int l = 0; o0 + l < s.out_c; ++l) o[l] = r[l];
+        }
+      }
+    }
+  }
+}
+
+// s: the shape of the (already padded) input, pad 0.
+void ConvWinograd(const ConvShape& s, const float* in, const float* u, const float* bias, bool relu,
+                  float* v_buf, float* m_buf, float* out) {
+  constexpr int P = HNDP_CONV_PIXELS_2 < kWinoMaxTiles ? HNDP_CONV_PIXELS_2 : kWinoMaxTiles;
+  const int tiles_h = (s.out_h() + 1) / 2, tiles_w = (s.out_w() + 1) / 2;
+  const int chunks = (tiles_w + P - 1) / P;
+  const int narrow = tiles_w / chunks, wide = tiles_w % chunks;
+  for (int ty = 0; ty < tiles_h; ++ty) {
+    int tx = 0;
+    for (int c = 0; c < chunks; ++c) {
+      const int n = narrow + (c < wide ? 1 : 0);
+      WinogradChunk<P>(s, in, ty, tx, n, u, bias, relu, v_buf, m_buf, out);
+      tx += n;
+    }
+  }
+}
+
 void Conv2d(const ConvShape& s, const float* in, const float* packed, const float* bias, bool relu,
             float* scratch, float* out) noexcept {
   int in_h = s.in_h, in_w = s.in_w;
@@ -153,6 +263,13 @@ void Conv2d(const ConvShape& s, const float* in, const float* packed, const floa
       std::memcpy(scratch + (size_t(y + s.pad) * in_w + s.pad) * s.in_c,
                   in + size_t(y) * s.in_w * s.in_c, sizeof(float) * size_t(s.in_w) * s.in_c);
     in = scratch;
+    scratch += size_t(in_h) * in_w * s.in_c;
+  }
+  if (UseWinograd(s)) {
+    const ConvShape padded{in_h, in_w, s.in_c, s.out_c, 5, 5, 1, 0};
+    float* v_buf = scratch;
+    float* m_buf = v_buf + size_t(kWinoPoints) * kWinoMaxTiles * Round16(s.in_c);
+    return ConvWinograd(padded, in, packed, bias, relu, v_buf, m_buf, out);
   }
   const ConvGeometry g{in,
                        size_t(in_w) * s.in_c,

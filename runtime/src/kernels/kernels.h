@@ -56,13 +56,15 @@ struct ConvShape {
 
 // ---- Conv weight packing (done once, at load) --------------------------------
 // Packed layout: [ceil(out_c/16)][kh][kw][in_c][16], output channels beyond
-// out_c zero-filled. Same layout for every ISA, so packing does not depend on
-// the dispatch decision.
+// out_c zero-filled; 5x5 stride-1 layers instead hold their Winograd
+// transform, [36][ceil(out_c/16)][round16(in_c)][16] (winograd.h). The same
+// for every ISA, so packing does not depend on the dispatch decision.
 size_t PackedConvWeightsFloats(const ConvShape& s) noexcept;
 void PackConvWeights(const ConvShape& s, const float* ohwi, float* packed) noexcept;
 
-// Scratch the dispatched conv needs for this shape (floats; 0 when pad == 0:
-// a padded input is copied into scratch). Largest over all ISAs.
+// Scratch the dispatched conv needs for this shape (floats): a zero-bordered
+// copy of the input when pad > 0, plus the Winograd tile buffers for 5x5
+// stride-1 layers (~150 KB for the default net). Largest over all ISAs.
 size_t ConvScratchFloats(const ConvShape& s) noexcept;
 
 // ---- Image input ---------------------------------------------------------------

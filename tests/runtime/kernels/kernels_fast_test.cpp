@@ -3,6 +3,7 @@
 // multiples of 16), plus the proof that the kernels never allocate.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -100,6 +101,20 @@ TEST_P(FastKernels, ConvMatchesReferenceOnTheDefaultNetworkLayers) {
   CheckConv(k(), hk::ConvShape{19, 33, 32, 32, 5, 5, 1, 0}, true, rng);
 }
 
+// 5x5 stride 1 runs as Winograd F(2x2, 5x5): odd and even output sizes (the
+// last tile half outside), 1x1 outputs, padding, channel counts off 16.
+TEST_P(FastKernels, WinogradConvMatchesReference) {
+  std::mt19937 rng(9);
+  for (const hk::ConvShape& s :
+       {hk::ConvShape{5, 5, 1, 1, 5, 5, 1, 0}, hk::ConvShape{6, 6, 3, 16, 5, 5, 1, 0},
+        hk::ConvShape{9, 12, 17, 20, 5, 5, 1, 0}, hk::ConvShape{8, 31, 64, 32, 5, 5, 1, 2},
+        hk::ConvShape{11, 70, 32, 33, 5, 5, 1, 1}, hk::ConvShape{30, 5, 5, 7, 5, 5, 1, 0},
+        hk::ConvShape{3, 3, 8, 48, 5, 5, 1, 2}}) {
+    CheckConv(k(), s, true, rng);
+    CheckConv(k(), s, false, rng);
+  }
+}
+
 TEST_P(FastKernels, DenseMatchesReference) {
   std::mt19937 rng(3);
   for (auto [in_n, out_n] : {std::pair{74, 40}, {40, 40}, {40, 77}, {1, 1}, {16, 3}, {33, 5}}) {
@@ -175,7 +190,9 @@ TEST_P(FastKernels, DefaultNetworkChainAllocatesNothing) {
   const hk::ConvShape c1{224, 224, 3, 64, 7, 7, 2, 0}, c2{109, 109, 64, 32, 5, 5, 1, 0},
       c3{105, 105, 32, 32, 5, 5, 1, 1};  // pad 1 here to exercise the scratch path
   std::vector<float> w1(hk::PackedConvWeightsFloats(c1)), w2(hk::PackedConvWeightsFloats(c2)),
-      w3(hk::PackedConvWeightsFloats(c3)), b(64, 0.1f), scratch(hk::ConvScratchFloats(c3));
+      w3(hk::PackedConvWeightsFloats(c3)), b(64, 0.1f),
+      scratch(std::max(
+          {hk::ConvScratchFloats(c1), hk::ConvScratchFloats(c2), hk::ConvScratchFloats(c3)}));
   const auto raw1 = Random(c1.weight_floats(), rng), raw2 = Random(c2.weight_floats(), rng),
              raw3 = Random(c3.weight_floats(), rng);
   hk::PackConvWeights(c1, raw1.data(), w1.data());
@@ -188,8 +205,8 @@ TEST_P(FastKernels, DefaultNetworkChainAllocatesNothing) {
   const hk::KernelSet& ks = k();
   hndp::test::AllocationScope scope;
   ks.resize_normalize({img.data(), 320, 240, 3, 320 * 3}, 224, 224, mean, sd, x0.data());
-  ks.conv2d(c1, x0.data(), w1.data(), b.data(), true, nullptr, x1.data());
-  ks.conv2d(c2, x1.data(), w2.data(), b.data(), false, nullptr, x2.data());
+  ks.conv2d(c1, x0.data(), w1.data(), b.data(), true, scratch.data(), x1.data());
+  ks.conv2d(c2, x1.data(), w2.data(), b.data(), false, scratch.data(), x2.data());
   ks.relu(x2.data(), x2.size());
   ks.conv2d(c3, x2.data(), w3.data(), b.data(), true, scratch.data(), x3.data());
   ks.spatial_softmax(c3.out_h(), c3.out_w(), 32, 1.0f, x3.data(), feat.data());
