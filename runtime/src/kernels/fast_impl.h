@@ -169,25 +169,32 @@ void WinogradChunk(const ConvShape& s, const float* in, int ty, int tx0, int n, 
   const int out_h = s.in_h - 4, out_w = s.in_w - 4;
   for (int t = 0; t < n; ++t) {
     const int y0 = 2 * ty, x0 = 2 * (tx0 + t);
+    const bool inside = y0 + kWinoTile <= s.in_h && x0 + kWinoTile <= s.in_w;
     for (int c0 = 0; c0 < icp; c0 += kL) {
       const int lanes = s.in_c - c0 < kL ? s.in_c - c0 : kL;
-      V d[kWinoPoints], tmp[kWinoPoints];
-      for (int i = 0; i < kWinoTile; ++i)
-        for (int j = 0; j < kWinoTile; ++j) {
-          V x = V{};
-          if (y0 + i < s.in_h && x0 + j < s.in_w) {  // beyond: the zero of an odd size
-            const float* p = in + (size_t(y0 + i) * s.in_w + x0 + j) * s.in_c + c0;
-            if (lanes == kL)
-              x = Load(p);
-            else
-              for (int l = 0; l < lanes; ++l) x[l] = p[l];
+      // Rows first (d B), straight from the input, then columns (B^T .).
+      V r[kWinoPoints];
+      for (int i = 0; i < kWinoTile; ++i) {
+        V d[kWinoTile];
+        const float* p = in + (size_t(y0 + i) * s.in_w + x0) * s.in_c + c0;
+        if (inside && lanes == kL) {
+          for (int j = 0; j < kWinoTile; ++j) d[j] = Load(p + j * s.in_c);
+        } else {
+          for (int j = 0; j < kWinoTile; ++j) {
+            d[j] = V{};
+            if (y0 + i < s.in_h && x0 + j < s.in_w)  // beyond: the zero of an odd size
+              for (int l = 0; l < lanes; ++l) d[j][l] = p[j * s.in_c + l];
           }
-          d[i * kWinoTile + j] = x;
         }
-      for (int j = 0; j < kWinoTile; ++j) WinoBt(d + j, kWinoTile, tmp + j, kWinoTile);
-      for (int a = 0; a < kWinoTile; ++a) WinoBt(tmp + a * kWinoTile, 1, d + a * kWinoTile, 1);
-      for (int xi = 0; xi < kWinoPoints; ++xi)
-        Store(v_buf + (size_t(xi) * n + t) * icp + c0, d[xi]);
+        WinoBt(d, 1, r + i * kWinoTile, 1);
+      }
+      float* v = v_buf + size_t(t) * icp + c0;
+      const size_t v_step = size_t(n) * icp;  // between transform points
+      for (int b = 0; b < kWinoTile; ++b) {
+        V col[kWinoTile];
+        WinoBt(r + b, kWinoTile, col, 1);
+        for (int a = 0; a < kWinoTile; ++a) Store(v + (a * kWinoTile + b) * v_step, col[a]);
+      }
     }
   }
   ConvGeometry g{nullptr, 0, size_t(icp), 1, icp, size_t(icp) * kL, ocp, 1};
