@@ -1,0 +1,5 @@
+hndp_add_gtest(NAME writing_test
+  SOURCES digit_strokes_test.cpp handwriting_test.cpp digit_recogniser_test.cpp
+          write_task_test.cpp
+  LIBS hndp::trainer
+  LABELS trainer)
