@@ -72,7 +72,8 @@ bool ParseBusConfig(const std::string& text, const std::string& source, BusConfi
       throw Bad{"heartbeat_timeout_ms: must be larger than heartbeat_ms (" +
                 std::to_string(c.heartbeat_ms) + ")"};
     c.sdo_timeout_ms = Number<uint16_t>(j, "sdo_timeout_ms", "", 1, 65535, c.sdo_timeout_ms, false);
-    c.boot_timeout_ms = Number<uint16_t>(j, "boot_timeout_ms", "", 1, 65535, c.boot_timeout_ms, false);
+    c.boot_timeout_ms =
+        Number<uint16_t>(j, "boot_timeout_ms", "", 1, 65535, c.boot_timeout_ms, false);
     c.following_error_rad =
         Number<double>(j, "following_error_rad", "", 1e-6, 10.0, c.following_error_rad, false);
     c.max_missed_tpdo = Number<int>(j, "max_missed_tpdo", "", 0, 100, c.max_missed_tpdo, false);
@@ -90,20 +91,22 @@ bool ParseBusConfig(const std::string& text, const std::string& source, BusConfi
       JointMapping& m = c.joint[i];
       std::string name = "j" + std::to_string(i + 1);
       if (auto it = e.find("name"); it != e.end()) {
-        if (!it->is_string() || it->get<std::string>().empty() || it->get<std::string>().size() >= 16)
+        if (!it->is_string() || it->get<std::string>().empty() ||
+            it->get<std::string>().size() >= 16)
           throw Bad{where + "name: must be a string of 1..15 characters"};
         name = it->get<std::string>();
       }
       CopyName(m.name, sizeof m.name, name);
       m.node_id = Number<uint8_t>(e, "node_id", where, 1, 127, 0, true);
       m.counts_per_rad = Number<double>(e, "counts_per_rad", where, 1e-3, 1e9, 0, true);
-      m.offset_counts = Number<int32_t>(e, "offset_counts", where, -2147483648.0, 2147483647.0, 0, false);
+      m.offset_counts =
+          Number<int32_t>(e, "offset_counts", where, -2147483648.0, 2147483647.0, 0, false);
       m.direction = Number<int>(e, "direction", where, -1, 1, 1, false);
       if (m.direction == 0) throw Bad{where + "direction: must be 1 or -1"};
       for (int k = 0; k < i; ++k)
         if (c.joint[k].node_id == m.node_id)
-          throw Bad{where + "node_id: " + std::to_string(m.node_id) + " is already used by joints[" +
-                    std::to_string(k) + "]"};
+          throw Bad{where + "node_id: " + std::to_string(m.node_id) +
+                    " is already used by joints[" + std::to_string(k) + "]"};
     }
     *out = c;
     return true;

@@ -51,8 +51,10 @@ bool CanopenMaster::Send(const CanFrame& f) {
       ++warnings_;
       return true;  // policy of the transport (newest wins); the next cycle resends anyway
     case TxStatus::kBusOff:
-      Fail(FaultCause::kBusOff, -1, "CAN controller is bus-off (frame 0x%03X not sent); "
-           "check wiring/termination, then restart the interface (ip link set can0 type can restart-ms 100)",
+      Fail(FaultCause::kBusOff, -1,
+           "CAN controller is bus-off (frame 0x%03X not sent); "
+           "check wiring/termination, then restart the interface (ip link set can0 type can "
+           "restart-ms 100)",
            f.id);
       return false;
     case TxStatus::kError:
@@ -83,7 +85,8 @@ bool CanopenMaster::SdoWrite(int j, uint16_t index, uint8_t sub, uint32_t value,
       fault_.sdo_abort = r.value;
       return false;
     }
-    Fail(FaultCause::kSdoAbort, j, "SDO write 0x%04X:%02X: unexpected reply 0x%02X", index, sub, f.data[0]);
+    Fail(FaultCause::kSdoAbort, j, "SDO write 0x%04X:%02X: unexpected reply 0x%02X", index, sub,
+         f.data[0]);
     return false;
   }
   Fail(FaultCause::kSdoTimeout, j, "no SDO reply within %u ms writing 0x%04X:%02X",
@@ -113,8 +116,10 @@ bool CanopenMaster::SdoRead(int j, uint16_t index, uint8_t sub, uint32_t* value)
       fault_.sdo_abort = r.value;
       return false;
     }
-    Fail(FaultCause::kSdoAbort, j, "SDO read 0x%04X:%02X: unexpected reply 0x%02X (segmented "
-         "transfers are not supported)", index, sub, f.data[0]);
+    Fail(FaultCause::kSdoAbort, j,
+         "SDO read 0x%04X:%02X: unexpected reply 0x%02X (segmented "
+         "transfers are not supported)",
+         index, sub, f.data[0]);
     return false;
   }
   Fail(FaultCause::kSdoTimeout, j, "no SDO reply within %u ms reading 0x%04X:%02X",
@@ -132,9 +137,10 @@ bool CanopenMaster::WaitBootUp(int j, int64_t deadline) {
     Handle(f);
     if (faulted()) return false;
   }
-  Fail(FaultCause::kBootTimeout, j, "no boot-up message (0x%03X#00) within %u ms after NMT reset "
-       "communication; is the drive powered and set to node id %u?", kHeartbeatBase + node,
-       cfg_.boot_timeout_ms, node);
+  Fail(FaultCause::kBootTimeout, j,
+       "no boot-up message (0x%03X#00) within %u ms after NMT reset "
+       "communication; is the drive powered and set to node id %u?",
+       kHeartbeatBase + node, cfg_.boot_timeout_ms, node);
   return false;
 }
 
@@ -157,8 +163,9 @@ bool CanopenMaster::Expect(int j, uint16_t cw, State want) {
   status_[j] = static_cast<uint16_t>(sw);
   const State got = cia402::DecodeStatusword(static_cast<uint16_t>(sw));
   if (got != want) {
-    Fail(FaultCause::kStateMachine, j, "controlword 0x%04X should give '%s' but statusword is 0x%04X ('%s')",
-         cw, cia402::StateName(want), sw, cia402::StateName(got));
+    Fail(FaultCause::kStateMachine, j,
+         "controlword 0x%04X should give '%s' but statusword is 0x%04X ('%s')", cw,
+         cia402::StateName(want), sw, cia402::StateName(got));
     return false;
   }
   return true;
@@ -187,28 +194,32 @@ bool CanopenMaster::BringUpNode(int j) {
   uint32_t v = 0;
   if (!SdoRead(j, cia402::kDeviceType, 0, &v)) return false;
   if ((v & 0xFFFF) != 0x0192) {
-    Fail(FaultCause::kWrongDevice, j, "0x1000 device type is 0x%08X, not a CiA 402 drive (profile 0x0192)", v);
+    Fail(FaultCause::kWrongDevice, j,
+         "0x1000 device type is 0x%08X, not a CiA 402 drive (profile 0x0192)", v);
     return false;
   }
   if (!SdoRead(j, cia402::kStatusword, 0, &v)) return false;
   if (cia402::DecodeStatusword(static_cast<uint16_t>(v)) == State::kFault) {
     uint32_t code = 0;
     SdoRead(j, cia402::kErrorCode, 0, &code);
-    std::fprintf(stderr, "hndp bridge: node %u (%s) starts in Fault (0x603F = 0x%04X %s): fault reset\n",
+    std::fprintf(stderr,
+                 "hndp bridge: node %u (%s) starts in Fault (0x603F = 0x%04X %s): fault reset\n",
                  node, cfg_.joint[j].name, code, EmcyText(static_cast<uint16_t>(code)));
     if (!SdoWrite(j, cia402::kControlword, 0, 0x0000, 2)) return false;  // bit 7 edge: 0 -> 1
     if (!SdoWrite(j, cia402::kControlword, 0, cia402::kCwFaultReset, 2)) return false;
     if (!SdoRead(j, cia402::kStatusword, 0, &v)) return false;
     if (cia402::DecodeStatusword(static_cast<uint16_t>(v)) == State::kFault) {
-      Fail(FaultCause::kDriveFault, j, "fault reset failed, drive stays in Fault (error code 0x%04X %s)",
-           code, EmcyText(static_cast<uint16_t>(code)));
+      Fail(FaultCause::kDriveFault, j,
+           "fault reset failed, drive stays in Fault (error code 0x%04X %s)", code,
+           EmcyText(static_cast<uint16_t>(code)));
       return false;
     }
   }
   uint8_t ip_value = 0;
   int8_t ip_exp = -3;
   InterpolationPeriod(period_, &ip_value, &ip_exp);
-  if (!SdoWrite(j, cia402::kModesOfOperation, 0, static_cast<uint8_t>(cia402::kModeCyclicSyncPosition), 1) ||
+  if (!SdoWrite(j, cia402::kModesOfOperation, 0,
+                static_cast<uint8_t>(cia402::kModeCyclicSyncPosition), 1) ||
       !SdoWrite(j, cia402::kInterpolationPeriod, 1, ip_value, 1) ||
       !SdoWrite(j, cia402::kInterpolationPeriod, 2, static_cast<uint8_t>(ip_exp), 1) ||
       !SdoWrite(j, cia402::kCyclePeriod, 0, static_cast<uint32_t>(std::lround(period_ * 1e6)), 4) ||
@@ -228,14 +239,15 @@ bool CanopenMaster::BringUpNode(int j) {
   if (!SdoRead(j, cia402::kPositionActual, 0, &v)) return false;
   measured_[j] = actual_[j] = static_cast<int32_t>(v);
   if (!guard_[j].Reset(measured_[j])) {
-    Fail(FaultCause::kOutOfLimits, j, "measured position %.4f rad is outside the joint limits [%.4f, %.4f]",
+    Fail(FaultCause::kOutOfLimits, j,
+         "measured position %.4f rad is outside the joint limits [%.4f, %.4f]",
          CountsToRad(cfg_.joint[j], measured_[j]), limits_[j].q_min, limits_[j].q_max);
     return false;
   }
   return SdoWrite(j, cia402::kTargetPosition, 0, static_cast<uint32_t>(measured_[j]), 4);
 }
 
-bool CanopenMaster::BringUp() {
+bool CanopenMaster::Connect() {
   const BusLoad load = EstimateBusLoad(cfg_, 1.0 / period_);
   bus_load_ = load.load;
   if (load.load > cfg_.max_bus_load) {
@@ -248,6 +260,15 @@ bool CanopenMaster::BringUp() {
   }
   for (int j = 0; j < cfg_.joints; ++j)
     if (!BringUpNode(j)) return false;
+  connected_ = true;
+  return true;
+}
+
+bool CanopenMaster::Enable() {
+  if (!connected_) {
+    Fail(FaultCause::kStateMachine, -1, "Enable() before a successful Connect()");
+    return false;
+  }
   for (int j = 0; j < cfg_.joints; ++j)
     if (!Send(NmtFrame(NmtCommand::kStart, cfg_.joint[j].node_id))) return false;
   const int64_t now = clock_.Now();
@@ -265,6 +286,8 @@ bool CanopenMaster::BringUp() {
   return true;
 }
 
+bool CanopenMaster::BringUp() { return Connect() && Enable(); }
+
 // Cyclic operation -----------------------------------------------------------
 
 void CanopenMaster::Handle(const CanFrame& f) {
@@ -273,8 +296,10 @@ void CanopenMaster::Handle(const CanFrame& f) {
     char text[160];
     DescribeError(e, text, sizeof text);
     if (e.bus_off) {
-      Fail(FaultCause::kBusOff, -1, "CAN controller is bus-off (%s); restart the interface "
-           "(ip link set can0 type can restart-ms 100)", text);
+      Fail(FaultCause::kBusOff, -1,
+           "CAN controller is bus-off (%s); restart the interface "
+           "(ip link set can0 type can restart-ms 100)",
+           text);
     } else if (e.error_passive || e.no_ack) {
       Fail(FaultCause::kBusError, -1, "CAN controller: %s", text);
     } else if (!e.restarted) {
@@ -346,7 +371,8 @@ bool CanopenMaster::Cycle(const double* q) {
     missed_[j] = 0;
     const State s = cia402::DecodeStatusword(status_[j]);
     if (s == State::kFault || s == State::kFaultReactionActive) {
-      Fail(FaultCause::kDriveFault, j, "statusword 0x%04X: drive in %s", status_[j], cia402::StateName(s));
+      Fail(FaultCause::kDriveFault, j, "statusword 0x%04X: drive in %s", status_[j],
+           cia402::StateName(s));
       break;
     }
     if (s != State::kOperationEnabled) {
@@ -354,10 +380,12 @@ bool CanopenMaster::Cycle(const double* q) {
            status_[j], cia402::StateName(s));
       break;
     }
-    const double err = std::fabs(static_cast<double>(active_[j]) - actual_[j]) / cfg_.joint[j].counts_per_rad;
+    const double err =
+        std::fabs(static_cast<double>(active_[j]) - actual_[j]) / cfg_.joint[j].counts_per_rad;
     if (err > cfg_.following_error_rad) {
-      Fail(FaultCause::kFollowingError, j, "following error %.4f rad > window %.4f rad (target %d, actual %d counts)",
-           err, cfg_.following_error_rad, active_[j], actual_[j]);
+      Fail(FaultCause::kFollowingError, j,
+           "following error %.4f rad > window %.4f rad (target %d, actual %d counts)", err,
+           cfg_.following_error_rad, active_[j], actual_[j]);
       break;
     }
   }

@@ -14,7 +14,8 @@ void TargetGuard::Configure(const JointMapping& m, const JointLimits& lim, doubl
   const double lo = std::ceil(std::min(a, b)), hi = std::floor(std::max(a, b));
   lo_ = static_cast<int32_t>(std::clamp(lo, -2147483647.0, 2147483647.0));
   hi_ = static_cast<int32_t>(std::clamp(hi, -2147483647.0, 2147483647.0));
-  step_ = static_cast<int32_t>(std::clamp(std::floor(lim.v_max * period * m.counts_per_rad), 0.0, 2147483647.0));
+  step_ = static_cast<int32_t>(
+      std::clamp(std::floor(lim.v_max * period * m.counts_per_rad), 0.0, 2147483647.0));
   last_ = lo_;
 }
 

@@ -23,7 +23,8 @@ SimDriveBank::SimDriveBank(InProcBus& bus, const BusConfig& c, const JointLimits
     p.initial_position = RadToCounts(m, q0 ? q0[j] : 0.0);
     p.max_velocity = 1.5 * limits[j].v_max * m.counts_per_rad;
     p.max_acceleration = 3.0 * limits[j].a_max * m.counts_per_rad;
-    p.quick_stop_deceleration = static_cast<uint32_t>(std::fmin(4e9, 2.0 * limits[j].a_max * m.counts_per_rad));
+    p.quick_stop_deceleration =
+        static_cast<uint32_t>(std::fmin(4e9, 2.0 * limits[j].a_max * m.counts_per_rad));
     p.start_in_fault = start_in_fault;
     nodes_[j] = std::make_unique<Node>(p);
     nodes_[j]->port = bus.Attach(nodes_[j].get());

@@ -71,7 +71,8 @@ void SimDrive::BootUp(int64_t now_ns) {
   nmt_ = NmtState::kPreOperational;
   const uint8_t b = 0x00;
   Emit(CanFrame::Classic(kHeartbeatBase + p_.node_id, &b, 1));
-  next_heartbeat_ = now_ns;  // first heartbeat one period after boot-up (set when 0x1017 is written)
+  next_heartbeat_ =
+      now_ns;  // first heartbeat one period after boot-up (set when 0x1017 is written)
 }
 
 void SimDrive::PowerOn(int64_t now_ns) {
@@ -162,7 +163,8 @@ void SimDrive::HandleSdo(const CanFrame& f, int64_t now_ns) {
       return;
     }
     const int bytes = (cs & 0x01) ? 4 - ((cs >> 2) & 0x03) : 4;
-    const uint32_t value = GetU32(f.data + 4) & (bytes == 4 ? 0xFFFFFFFFu : ((1u << (8 * bytes)) - 1));
+    const uint32_t value =
+        GetU32(f.data + 4) & (bytes == 4 ? 0xFFFFFFFFu : ((1u << (8 * bytes)) - 1));
     const uint32_t abort = Write(index, sub, value, (cs & 0x01) ? bytes : 0, now_ns);
     if (abort != 0) {
       Emit(SdoAbort(tx, index, sub, abort));
@@ -198,7 +200,9 @@ void SimDrive::HandleSdo(const CanFrame& f, int64_t now_ns) {
 
 // Object dictionary ----------------------------------------------------------
 
-static bool MappableRx(uint32_t entry) { return entry == 0x607A0020 || entry == 0x60400010 || entry == 0x60600008; }
+static bool MappableRx(uint32_t entry) {
+  return entry == 0x607A0020 || entry == 0x60400010 || entry == 0x60600008;
+}
 static bool MappableTx(uint32_t entry) {
   return entry == 0x60640020 || entry == 0x60410010 || entry == 0x60610008 || entry == 0x603F0010;
 }
@@ -221,26 +225,41 @@ uint32_t SimDrive::Read(uint16_t index, uint8_t sub, uint32_t* v, int* n) const 
     return kAbortNoSubindex;
   };
   switch (index) {
-    case cia402::kDeviceType: return sub == 0 ? out(cia402::kDeviceTypeServo, 4) : kAbortNoSubindex;
-    case cia402::kErrorRegister: return sub == 0 ? out(error_register_, 1) : kAbortNoSubindex;
-    case cia402::kCyclePeriod: return sub == 0 ? out(cycle_us_, 4) : kAbortNoSubindex;
-    case cia402::kHeartbeatTime: return sub == 0 ? out(heartbeat_ms_, 2) : kAbortNoSubindex;
-    case cia402::kRpdo1Comm: return pdo_read(rpdo_, false);
-    case cia402::kRpdo1Map: return pdo_read(rpdo_, true);
-    case cia402::kTpdo1Comm: return pdo_read(tpdo_, false);
-    case cia402::kTpdo1Map: return pdo_read(tpdo_, true);
-    case cia402::kErrorCode: return sub == 0 ? out(error_code_, 2) : kAbortNoSubindex;
-    case cia402::kControlword: return sub == 0 ? out(controlword_, 2) : kAbortNoSubindex;
-    case cia402::kStatusword: return sub == 0 ? out(statusword(), 2) : kAbortNoSubindex;
+    case cia402::kDeviceType:
+      return sub == 0 ? out(cia402::kDeviceTypeServo, 4) : kAbortNoSubindex;
+    case cia402::kErrorRegister:
+      return sub == 0 ? out(error_register_, 1) : kAbortNoSubindex;
+    case cia402::kCyclePeriod:
+      return sub == 0 ? out(cycle_us_, 4) : kAbortNoSubindex;
+    case cia402::kHeartbeatTime:
+      return sub == 0 ? out(heartbeat_ms_, 2) : kAbortNoSubindex;
+    case cia402::kRpdo1Comm:
+      return pdo_read(rpdo_, false);
+    case cia402::kRpdo1Map:
+      return pdo_read(rpdo_, true);
+    case cia402::kTpdo1Comm:
+      return pdo_read(tpdo_, false);
+    case cia402::kTpdo1Map:
+      return pdo_read(tpdo_, true);
+    case cia402::kErrorCode:
+      return sub == 0 ? out(error_code_, 2) : kAbortNoSubindex;
+    case cia402::kControlword:
+      return sub == 0 ? out(controlword_, 2) : kAbortNoSubindex;
+    case cia402::kStatusword:
+      return sub == 0 ? out(statusword(), 2) : kAbortNoSubindex;
     case cia402::kModesOfOperation:
     case cia402::kModesDisplay:
       return sub == 0 ? out(static_cast<uint8_t>(mode_), 1) : kAbortNoSubindex;
     case cia402::kPositionActual:
       return sub == 0 ? out(static_cast<uint32_t>(position()), 4) : kAbortNoSubindex;
-    case cia402::kFollowingErrorWindow: return sub == 0 ? out(fe_window_, 4) : kAbortNoSubindex;
-    case cia402::kFollowingErrorTimeout: return sub == 0 ? out(fe_timeout_ms_, 2) : kAbortNoSubindex;
-    case cia402::kTargetPosition: return sub == 0 ? out(static_cast<uint32_t>(target_), 4) : kAbortNoSubindex;
-    case cia402::kQuickStopDeceleration: return sub == 0 ? out(qs_decel_, 4) : kAbortNoSubindex;
+    case cia402::kFollowingErrorWindow:
+      return sub == 0 ? out(fe_window_, 4) : kAbortNoSubindex;
+    case cia402::kFollowingErrorTimeout:
+      return sub == 0 ? out(fe_timeout_ms_, 2) : kAbortNoSubindex;
+    case cia402::kTargetPosition:
+      return sub == 0 ? out(static_cast<uint32_t>(target_), 4) : kAbortNoSubindex;
+    case cia402::kQuickStopDeceleration:
+      return sub == 0 ? out(qs_decel_, 4) : kAbortNoSubindex;
     case cia402::kInterpolationPeriod:
       if (sub == 0) return out(2, 1);
       if (sub == 1) return out(ip_value_, 1);
@@ -319,10 +338,14 @@ uint32_t SimDrive::Write(uint16_t index, uint8_t sub, uint32_t value, int bytes,
       heartbeat_ms_ = static_cast<uint16_t>(value);
       next_heartbeat_ = now_ns;
       return 0;
-    case cia402::kRpdo1Comm: return pdo_write(rpdo_, false, true);
-    case cia402::kRpdo1Map: return pdo_write(rpdo_, true, true);
-    case cia402::kTpdo1Comm: return pdo_write(tpdo_, false, false);
-    case cia402::kTpdo1Map: return pdo_write(tpdo_, true, false);
+    case cia402::kRpdo1Comm:
+      return pdo_write(rpdo_, false, true);
+    case cia402::kRpdo1Map:
+      return pdo_write(rpdo_, true, true);
+    case cia402::kTpdo1Comm:
+      return pdo_write(tpdo_, false, false);
+    case cia402::kTpdo1Map:
+      return pdo_write(tpdo_, true, false);
     case cia402::kControlword:
       if (sub != 0) return kAbortNoSubindex;
       if (!size_ok(2)) return kAbortLength;
@@ -406,11 +429,20 @@ void SimDrive::RaiseFault(uint16_t code, int64_t now_ns) {
   // 0x1001 bits: 0 generic, 1 current, 2 voltage, 3 temperature, 4 communication, 5 profile.
   uint8_t reg = 0x01;
   switch (code & 0xF000) {
-    case 0x2000: reg |= 0x02; break;
-    case 0x3000: reg |= 0x04; break;
-    case 0x4000: reg |= 0x08; break;
-    case 0x8000: reg |= (code & 0xFF00) == 0x8100 ? 0x10 : 0x20; break;
-    default: break;
+    case 0x2000:
+      reg |= 0x02;
+      break;
+    case 0x3000:
+      reg |= 0x04;
+      break;
+    case 0x4000:
+      reg |= 0x08;
+      break;
+    case 0x8000:
+      reg |= (code & 0xFF00) == 0x8100 ? 0x10 : 0x20;
+      break;
+    default:
+      break;
   }
   error_register_ = reg;
   Emcy e;
@@ -439,7 +471,8 @@ void SimDrive::ApplyRpdo(const uint8_t* data, int len, int64_t now_ns) {
     bit += nbits;
     const uint16_t index = static_cast<uint16_t>(e >> 16);
     if (index == cia402::kControlword) {
-      if (static_cast<uint16_t>(v) != controlword_) WriteControlword(static_cast<uint16_t>(v), now_ns);
+      if (static_cast<uint16_t>(v) != controlword_)
+        WriteControlword(static_cast<uint16_t>(v), now_ns);
     } else if (index == cia402::kTargetPosition) {
       target_ = static_cast<int32_t>(v);
     } else if (index == cia402::kModesOfOperation) {
@@ -449,7 +482,8 @@ void SimDrive::ApplyRpdo(const uint8_t* data, int len, int64_t now_ns) {
 }
 
 void SimDrive::StepMotion(double dt, int64_t now_ns) {
-  const bool following = state_ == State::kOperationEnabled && mode_ == cia402::kModeCyclicSyncPosition;
+  const bool following =
+      state_ == State::kOperationEnabled && mode_ == cia402::kModeCyclicSyncPosition;
   if (freeze_) {
     vel_ = 0;
   } else if (following) {

@@ -39,7 +39,8 @@ void HermiteSampler::Sample(double t, double* q) const {
   const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s;
   const double h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
   for (int j = 0; j < view_.dof; ++j) {
-    q[j] = h00 * Knot(i, j) + h10 * h * Tangent(i, j) + h01 * Knot(i + 1, j) + h11 * h * Tangent(i + 1, j);
+    q[j] = h00 * Knot(i, j) + h10 * h * Tangent(i, j) + h01 * Knot(i + 1, j) +
+           h11 * h * Tangent(i + 1, j);
   }
 }
 

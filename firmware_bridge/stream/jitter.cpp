@@ -23,7 +23,8 @@ JitterSummary JitterStats::Summarize() const {
   std::vector<int64_t> v = samples_;
   std::sort(v.begin(), v.end());
   auto at = [&](double q) {
-    const size_t i = std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5));
+    const size_t i =
+        std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5));
     return static_cast<double>(v[i]) / 1000.0;
   };
   s.count = static_cast<int64_t>(v.size());

@@ -16,7 +16,8 @@ void Streamer::Start(const TrajectoryFeed& feed) {
   period_ns_ = static_cast<int64_t>(std::llround(master_.period() * 1e9));
   traj_cycles_ = static_cast<uint64_t>(std::ceil(sampler_.duration() / master_.period() - 1e-9));
   hold_cycles_ = static_cast<uint64_t>(std::ceil(opt_.hold_s / master_.period() - 1e-9));
-  jitter_.Reserve(static_cast<int64_t>(traj_cycles_ + hold_cycles_ + opt_.stop_cycles + 8), period_ns_);
+  jitter_.Reserve(static_cast<int64_t>(traj_cycles_ + hold_cycles_ + opt_.stop_cycles + 8),
+                  period_ns_);
   cycle_ = 0;
   t0_ = clock_.Now();
   stop_requested_.store(false);
@@ -64,9 +65,10 @@ StreamState Streamer::Step() {
   const int needed = sampler_.KnotsNeeded(t);
   if (!feed_->closed() && feed_->published() < needed) {
     char msg[160];
-    std::snprintf(msg, sizeof msg, "trajectory producer stalled: point %d not available at cycle %llu "
-                  "(t = %.3f s, %d published)", needed, static_cast<unsigned long long>(cycle_), t,
-                  feed_->published());
+    std::snprintf(msg, sizeof msg,
+                  "trajectory producer stalled: point %d not available at cycle %llu "
+                  "(t = %.3f s, %d published)",
+                  needed, static_cast<unsigned long long>(cycle_), t, feed_->published());
     master_.Abort(FaultCause::kProducerStalled, msg);
     Finish(true);
     return state_;

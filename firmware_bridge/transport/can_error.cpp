@@ -9,10 +9,14 @@ namespace hndp::bridge {
 
 const char* CanBusStateName(CanBusState s) {
   switch (s) {
-    case CanBusState::kErrorActive: return "error-active";
-    case CanBusState::kErrorWarning: return "error-warning";
-    case CanBusState::kErrorPassive: return "error-passive";
-    case CanBusState::kBusOff: return "bus-off";
+    case CanBusState::kErrorActive:
+      return "error-active";
+    case CanBusState::kErrorWarning:
+      return "error-warning";
+    case CanBusState::kErrorPassive:
+      return "error-passive";
+    case CanBusState::kBusOff:
+      return "bus-off";
   }
   return "?";
 }

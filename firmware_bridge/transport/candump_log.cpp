@@ -25,8 +25,8 @@ int HexValue(char c) {
 int FormatCandumpLine(const CanFrame& f, int64_t t, const char* iface, char* buf, int size) {
   if (t < 0) t = 0;
   int n = std::snprintf(buf, static_cast<size_t>(size), "(%lld.%06lld) %s ",
-                        static_cast<long long>(t / 1000000000), static_cast<long long>((t / 1000) % 1000000),
-                        iface);
+                        static_cast<long long>(t / 1000000000),
+                        static_cast<long long>((t / 1000) % 1000000), iface);
   auto put = [&](char c) {
     if (n < size - 1) buf[n++] = c;
   };
@@ -45,7 +45,8 @@ int FormatCandumpLine(const CanFrame& f, int64_t t, const char* iface, char* buf
   put('#');
   if (f.fd()) {
     put('#');
-    put(kHex[((f.flags & CanFrame::kFdBrs) ? CANFD_BRS : 0) | ((f.flags & CanFrame::kFdEsi) ? CANFD_ESI : 0)]);
+    put(kHex[((f.flags & CanFrame::kFdBrs) ? CANFD_BRS : 0) |
+             ((f.flags & CanFrame::kFdEsi) ? CANFD_ESI : 0)]);
   } else if (f.remote()) {
     put('R');
     if (f.len > 0) put(kHex[f.len & 0xF]);
@@ -92,7 +93,8 @@ bool ParseCandumpLine(const std::string& line, CanFrame* out, int64_t* time_ns, 
   while (!frame.empty() && (frame.back() == '\r' || frame.back() == ' ')) frame.pop_back();
   const size_t hash = frame.find('#');
   if (hash == std::string::npos) return fail("missing '#' in frame '" + frame + "'");
-  if (hash != 3 && hash != 8) return fail("CAN id '" + frame.substr(0, hash) + "' must have 3 or 8 hex digits");
+  if (hash != 3 && hash != 8)
+    return fail("CAN id '" + frame.substr(0, hash) + "' must have 3 or 8 hex digits");
   uint32_t id = 0;
   for (size_t i = 0; i < hash; ++i) {
     const int v = HexValue(frame[i]);
@@ -137,8 +139,10 @@ bool ParseCandumpLine(const std::string& line, CanFrame* out, int64_t* time_ns, 
     if (frame[i] != '.') hex += frame[i];  // cansend allows '.' separators
   if (hex.size() % 2) return fail("odd number of hex digits in payload '" + hex + "'");
   const int n = static_cast<int>(hex.size() / 2);
-  if (n > max) return fail("payload of " + std::to_string(n) + " bytes exceeds " + std::to_string(max));
-  if (f.fd() && CanFdRoundUpLength(n) != n) return fail("CAN FD payload length " + std::to_string(n) + " is not a valid FD length");
+  if (n > max)
+    return fail("payload of " + std::to_string(n) + " bytes exceeds " + std::to_string(max));
+  if (f.fd() && CanFdRoundUpLength(n) != n)
+    return fail("CAN FD payload length " + std::to_string(n) + " is not a valid FD length");
   for (int i = 0; i < n; ++i) {
     const int hi = HexValue(hex[2 * i]), lo = HexValue(hex[2 * i + 1]);
     if (hi < 0 || lo < 0) return fail("payload '" + hex + "' is not hexadecimal");

@@ -8,11 +8,16 @@ namespace hndp::bridge {
 
 const char* TxStatusName(TxStatus s) {
   switch (s) {
-    case TxStatus::kSent: return "sent";
-    case TxStatus::kQueued: return "queued (ENOBUFS)";
-    case TxStatus::kDropped: return "dropped";
-    case TxStatus::kBusOff: return "bus-off";
-    case TxStatus::kError: return "error";
+    case TxStatus::kSent:
+      return "sent";
+    case TxStatus::kQueued:
+      return "queued (ENOBUFS)";
+    case TxStatus::kDropped:
+      return "dropped";
+    case TxStatus::kBusOff:
+      return "bus-off";
+    case TxStatus::kError:
+      return "error";
   }
   return "?";
 }
@@ -49,7 +54,8 @@ void InProcPort::Push(const CanFrame& f) {
 }
 
 InProcBus::InProcBus() {
-  for (int i = 0; i < kMaxPorts; ++i) rng_[static_cast<size_t>(i)] = 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(i);
+  for (int i = 0; i < kMaxPorts; ++i)
+    rng_[static_cast<size_t>(i)] = 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(i);
 }
 
 InProcPort* InProcBus::AddEndpoint() { return Attach(nullptr); }
@@ -152,7 +158,8 @@ void InProcBus::Pump() {
     }
     if (pick < 0) break;
     const Pending item = pending_[static_cast<size_t>(pick)];
-    std::copy(pending_.begin() + pick + 1, pending_.begin() + pending_count_, pending_.begin() + pick);
+    std::copy(pending_.begin() + pick + 1, pending_.begin() + pending_count_,
+              pending_.begin() + pick);
     --pending_count_;
     if (item.to >= 0) {
       Deliver(item.frame, item.to);

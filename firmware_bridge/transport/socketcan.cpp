@@ -76,7 +76,8 @@ void SocketCanEndpoint::Close() {
   fd_ = -1;
 }
 
-bool SocketCanEndpoint::Open(const std::string& iface, const SocketCanOptions& o, std::string* error) {
+bool SocketCanEndpoint::Open(const std::string& iface, const SocketCanOptions& o,
+                             std::string* error) {
   Close();
   iface_ = iface;
   const std::string p = iface + ": ";
@@ -110,8 +111,9 @@ bool SocketCanEndpoint::Open(const std::string& iface, const SocketCanOptions& o
       filters[i].can_id = o.filter_id[static_cast<size_t>(i)];
       filters[i].can_mask = o.filter_mask[static_cast<size_t>(i)];
     }
-    if (setsockopt(fd_, SOL_CAN_RAW, CAN_RAW_FILTER, filters,
-                   static_cast<socklen_t>(sizeof(can_filter) * static_cast<size_t>(o.filter_count))) < 0)
+    if (setsockopt(
+            fd_, SOL_CAN_RAW, CAN_RAW_FILTER, filters,
+            static_cast<socklen_t>(sizeof(can_filter) * static_cast<size_t>(o.filter_count))) < 0)
       return fail("CAN_RAW_FILTER");
   }
   if (o.error_frames) {
@@ -188,7 +190,8 @@ TxStatus SocketCanEndpoint::Send(const CanFrame& f) {
     return TxStatus::kSent;
   }
   if (err == ENOBUFS || err == EAGAIN) return Enqueue(f);
-  if (err == ENETDOWN) return TxStatus::kBusOff;  // interface down (e.g. bus-off without restart-ms)
+  if (err == ENETDOWN)
+    return TxStatus::kBusOff;  // interface down (e.g. bus-off without restart-ms)
   return TxStatus::kError;
 }
 
@@ -238,7 +241,8 @@ bool SocketCanEndpoint::Receive(CanFrame* out, int64_t deadline_ns, Clock& clock
     pollfd p{fd_, POLLIN, 0};
     if (!queue_.empty()) p.events |= POLLOUT;
     const int64_t wait_us = (deadline_ns - now + 999) / 1000;
-    timespec ts{static_cast<time_t>(wait_us / 1000000), static_cast<long>((wait_us % 1000000) * 1000)};
+    timespec ts{static_cast<time_t>(wait_us / 1000000),
+                static_cast<long>((wait_us % 1000000) * 1000)};
     ppoll(&p, 1, &ts, nullptr);
   }
 }

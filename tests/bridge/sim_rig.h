@@ -35,7 +35,8 @@ inline std::vector<float> MinJerk(const double* a, const double* b, int dof, int
   for (int i = 0; i < points; ++i) {
     const double s = static_cast<double>(i + 1) / points;
     const double m = 10 * s * s * s - 15 * s * s * s * s + 6 * s * s * s * s * s;
-    for (int j = 0; j < dof; ++j) q[static_cast<size_t>(i * dof + j)] = static_cast<float>(a[j] + (b[j] - a[j]) * m);
+    for (int j = 0; j < dof; ++j)
+      q[static_cast<size_t>(i * dof + j)] = static_cast<float>(a[j] + (b[j] - a[j]) * m);
   }
   return q;
 }

@@ -46,18 +46,22 @@ void ExpectError(const std::string& json, const std::string& message) {
 }
 
 TEST(BusConfig, ErrorsNameTheFileAndField) {
-  ExpectError("{", "bus.json: not valid JSON ([json.exception.parse_error.101] parse error at line 1, "
-                   "column 2: syntax error while parsing object key - unexpected end of input; "
-                   "expected string literal)");
+  ExpectError("{",
+              "bus.json: not valid JSON ([json.exception.parse_error.101] parse error at line 1, "
+              "column 2: syntax error while parsing object key - unexpected end of input; "
+              "expected string literal)");
   ExpectError(R"({"joints": []})", "bus.json: joints: need 1..16 entries, got 0");
-  ExpectError(R"({"joints": [{"node_id": 0, "counts_per_rad": 1}]})", "bus.json: joints[0].node_id: 0 is not in 1..127");
+  ExpectError(R"({"joints": [{"node_id": 0, "counts_per_rad": 1}]})",
+              "bus.json: joints[0].node_id: 0 is not in 1..127");
   ExpectError(R"({"joints": [{"node_id": 3}]})", "bus.json: joints[0].counts_per_rad: missing");
-  ExpectError(R"({"joints": [{"node_id": 3, "counts_per_rad": 1}, {"node_id": 3, "counts_per_rad": 1}]})",
-              "bus.json: joints[1].node_id: 3 is already used by joints[0]");
+  ExpectError(
+      R"({"joints": [{"node_id": 3, "counts_per_rad": 1}, {"node_id": 3, "counts_per_rad": 1}]})",
+      "bus.json: joints[1].node_id: 3 is already used by joints[0]");
   ExpectError(R"({"joints": [{"node_id": 3, "counts_per_rad": 1, "direction": 0}]})",
               "bus.json: joints[0].direction: must be 1 or -1");
-  ExpectError(R"({"heartbeat_ms": 100, "heartbeat_timeout_ms": 100, "joints": [{"node_id": 1, "counts_per_rad": 1}]})",
-              "bus.json: heartbeat_timeout_ms: must be larger than heartbeat_ms (100)");
+  ExpectError(
+      R"({"heartbeat_ms": 100, "heartbeat_timeout_ms": 100, "joints": [{"node_id": 1, "counts_per_rad": 1}]})",
+      "bus.json: heartbeat_timeout_ms: must be larger than heartbeat_ms (100)");
   ExpectError(R"({"bitrate": "fast", "joints": []})", "bus.json: bitrate: must be a number");
 }
 

@@ -66,14 +66,16 @@ TEST(Cia402, StatuswordDecodingUsesTheStandardMasks) {
   EXPECT_EQ(cia402::DecodeStatusword(0x0208), State::kFault);
   EXPECT_EQ(cia402::DecodeStatusword(0x021F), State::kFaultReactionActive);
   for (int s = 0; s < 8; ++s)
-    EXPECT_EQ(cia402::DecodeStatusword(cia402::StatuswordFor(static_cast<State>(s))), static_cast<State>(s));
+    EXPECT_EQ(cia402::DecodeStatusword(cia402::StatuswordFor(static_cast<State>(s))),
+              static_cast<State>(s));
 }
 
 TEST(Cia402, ControlwordTransitions) {
-  using cia402::State;
   using cia402::NextState;
+  using cia402::State;
   EXPECT_EQ(NextState(State::kSwitchOnDisabled, 0x06, 0), State::kReadyToSwitchOn);
-  EXPECT_EQ(NextState(State::kSwitchOnDisabled, 0x0F, 0), State::kSwitchOnDisabled);  // needs shutdown first
+  EXPECT_EQ(NextState(State::kSwitchOnDisabled, 0x0F, 0),
+            State::kSwitchOnDisabled);  // needs shutdown first
   EXPECT_EQ(NextState(State::kReadyToSwitchOn, 0x07, 0x06), State::kSwitchedOn);
   EXPECT_EQ(NextState(State::kSwitchedOn, 0x0F, 0x07), State::kOperationEnabled);
   EXPECT_EQ(NextState(State::kOperationEnabled, 0x02, 0x0F), State::kQuickStopActive);

@@ -60,8 +60,8 @@ TEST(MasterBringUp, SendsTheCiA402ConfigurationSequenceByteExact) {
   // Position 0x6064 of node 1 at home (q = 0 rad) is 0 counts; node 2 at -pi/4.
   const int32_t c2 = RadToCounts(rig.cfg.joint[1], kPandaHome[1]);
   char up[64];
-  std::snprintf(up, sizeof up, "582#43646000%02X%02X%02X%02X", c2 & 0xFF, (c2 >> 8) & 0xFF, (c2 >> 16) & 0xFF,
-                (c2 >> 24) & 0xFF);
+  std::snprintf(up, sizeof up, "582#43646000%02X%02X%02X%02X", c2 & 0xFF, (c2 >> 8) & 0xFF,
+                (c2 >> 16) & 0xFF, (c2 >> 24) & 0xFF);
   EXPECT_TRUE(sniff.HasInOrder({"602#4064600000000000", up}, &missing)) << "missing " << missing;
 }
 
@@ -93,7 +93,8 @@ TEST(MasterBringUp, FirstCycleSendsRpdosThenSync) {
 TEST(MasterBringUp, DecodesSdoAbortCodes) {
   Rig rig;
   ASSERT_TRUE(rig.master->BringUp());
-  EXPECT_FALSE(rig.master->SdoWrite(0, 0x6060, 0, 3, 1));  // profile position: not supported by the sim
+  EXPECT_FALSE(
+      rig.master->SdoWrite(0, 0x6060, 0, 3, 1));  // profile position: not supported by the sim
   EXPECT_EQ(rig.master->fault().cause, FaultCause::kSdoAbort);
   EXPECT_EQ(rig.master->fault().sdo_abort, 0x06090030u);
   EXPECT_STREQ(rig.master->fault().message,
@@ -139,7 +140,8 @@ TEST(MasterBringUp, ResetsADriveThatStartsInFault) {
                                 "601#2F60600008000000"},
                                &missing))
       << "missing " << missing;
-  for (int j = 0; j < 7; ++j) EXPECT_EQ(rig.drives->drive(j).state(), cia402::State::kOperationEnabled);
+  for (int j = 0; j < 7; ++j)
+    EXPECT_EQ(rig.drives->drive(j).state(), cia402::State::kOperationEnabled);
 }
 
 TEST(MasterBringUp, RefusesConfigurationsOverTheBusLoadLimitAndPrintsTheFigure) {

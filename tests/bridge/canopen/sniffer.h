@@ -18,7 +18,10 @@ inline std::string Text(const CanFrame& f) {
 
 struct Sniffer final : BusNode {
   explicit Sniffer(InProcBus& bus) { bus.Attach(this); }
-  void OnFrame(const CanFrame& f, int64_t) override { lines.push_back(Text(f)); frames.push_back(f); }
+  void OnFrame(const CanFrame& f, int64_t) override {
+    lines.push_back(Text(f));
+    frames.push_back(f);
+  }
   void OnTime(int64_t) override {}
   // Index of the first occurrence of each `want` in order (-1 if the
   // sequence is not a subsequence of what was seen).

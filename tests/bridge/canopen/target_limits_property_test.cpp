@@ -52,7 +52,8 @@ TEST(TargetLimitsProperty, NoFrameEverCarriesATargetOutsideTheLimits) {
   // 10 bus layouts (random resolution, offset, direction) x 1000 trajectories.
   for (int layout = 0; layout < 10; ++layout) {
     BusConfig cfg = PandaConfig();
-    cfg.following_error_rad = 10.0;  // the drives may lag behind clamped jumps: not the subject here
+    cfg.following_error_rad =
+        10.0;  // the drives may lag behind clamped jumps: not the subject here
     for (int j = 0; j < 7; ++j) {
       cfg.joint[j].counts_per_rad = std::pow(10.0, 2.0 + 4.0 * u(rng));  // 1e2 .. 1e6 counts/rad
       cfg.joint[j].offset_counts = static_cast<int32_t>((u(rng) - 0.5) * 2e6);
@@ -76,15 +77,21 @@ TEST(TargetLimitsProperty, NoFrameEverCarriesATargetOutsideTheLimits) {
         const double s = static_cast<double>(k) / (len - 1);
         for (int j = 0; j < 7; ++j) {
           switch (kind) {
-            case 0: q[j] = a[j] + (b[j] - a[j]) * s; break;              // ramp (often too fast)
-            case 1: q[j] = (k % 2) ? a[j] : b[j]; break;                  // bang-bang jumps
-            case 2: q[j] = a[j] + 0.01 * std::sin(40.0 * s + j); break;    // small wiggle
-            default: {                                                    // garbage
+            case 0:
+              q[j] = a[j] + (b[j] - a[j]) * s;
+              break;  // ramp (often too fast)
+            case 1:
+              q[j] = (k % 2) ? a[j] : b[j];
+              break;  // bang-bang jumps
+            case 2:
+              q[j] = a[j] + 0.01 * std::sin(40.0 * s + j);
+              break;    // small wiggle
+            default: {  // garbage
               const double r = u(rng);
-              q[j] = r < 0.1 ? std::numeric_limits<double>::quiet_NaN()
-                   : r < 0.2 ? (u(rng) < 0.5 ? -1 : 1) * std::numeric_limits<double>::infinity()
-                   : r < 0.3 ? (u(rng) - 0.5) * 1e12
-                             : a[j];
+              q[j] = r < 0.1   ? std::numeric_limits<double>::quiet_NaN()
+                     : r < 0.2 ? (u(rng) < 0.5 ? -1 : 1) * std::numeric_limits<double>::infinity()
+                     : r < 0.3 ? (u(rng) - 0.5) * 1e12
+                               : a[j];
             }
           }
         }

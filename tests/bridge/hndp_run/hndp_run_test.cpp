@@ -62,7 +62,8 @@ class HndpRun : public ::testing::Test {
       for (int x = 0; x < 64; ++x)
         for (int c = 0; c < 3; ++c) {
           const bool blob = (x - 40) * (x - 40) + (y - 20) * (y - 20) < 36;
-          image_.pixels[size_t((y * 64 + x) * 3 + c)] = uint8_t(blob ? 250 - 40 * c : x + y * 2 + c * 10);
+          image_.pixels[size_t((y * 64 + x) * 3 + c)] =
+              uint8_t(blob ? 250 - 40 * c : x + y * 2 + c * 10);
         }
     std::vector<uint8_t> png;
     std::string error;
@@ -80,10 +81,12 @@ hndp::deploy::Image HndpRun::image_;
 
 TEST_F(HndpRun, InfersStreamsAndRecords) {
   const std::string rec = Path("rec_basic");
-  Result r = Run("--model " + Path("m.hndp") + " --image " + Path("scene.png") + " --bus sim --record " + rec);
+  Result r = Run("--model " + Path("m.hndp") + " --image " + Path("scene.png") +
+                 " --bus sim --record " + rec);
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_TRUE(Contains(r.out, "safety ok")) << r.out;
-  EXPECT_TRUE(Contains(r.out, "stream  done after 125 cycles")) << r.out;  // 100 points + 0.5 s hold at 50 Hz
+  EXPECT_TRUE(Contains(r.out, "stream  done after 125 cycles"))
+      << r.out;  // 100 points + 0.5 s hold at 50 Hz
   EXPECT_TRUE(Contains(r.out, "record  " + rec + "/run-0001 (approved)")) << r.out;
 
   hndp::Recording recording;
@@ -123,7 +126,8 @@ TEST_F(HndpRun, InfersStreamsAndRecords) {
   hndp::TrajectoryView traj;
   ASSERT_TRUE(policy->Infer(image_.view(), state, &traj).ok());
   ASSERT_EQ(run.points, traj.points);
-  for (int i = 0; i < traj.points * 7; ++i) ASSERT_EQ(run.trajectory[size_t(i)], traj.position[i]) << i;
+  for (int i = 0; i < traj.points * 7; ++i)
+    ASSERT_EQ(run.trajectory[size_t(i)], traj.position[i]) << i;
 
   // Stream log: one row per cycle; it ends holding the last point, and the
   // simulated drives have followed it there.
@@ -139,11 +143,15 @@ TEST_F(HndpRun, InfersStreamsAndRecords) {
 TEST_F(HndpRun, AppendsRunsAndUsesTheGivenSimStart) {
   const std::string rec = Path("rec_append");
   const std::string q = "0.1,-0.7,0.05,-2.2,0.02,1.6,0.8";
-  ASSERT_EQ(Run("--quiet --model " + Path("m.hndp") + " --image " + Path("scene.png") + " --record " + rec).code, 0);
-  Result r = Run("--model " + Path("m.hndp") + " --image " + Path("scene.png") + " --sim-start " + q +
-                 " --record " + rec);
+  ASSERT_EQ(Run("--quiet --model " + Path("m.hndp") + " --image " + Path("scene.png") +
+                " --record " + rec)
+                .code,
+            0);
+  Result r = Run("--model " + Path("m.hndp") + " --image " + Path("scene.png") + " --sim-start " +
+                 q + " --record " + rec);
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_TRUE(Contains(r.out, "joint state 0.1000 -0.7000 0.0500 -2.2000 0.0200 1.6000 0.8000 rad")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "joint state 0.1000 -0.7000 0.0500 -2.2000 0.0200 1.6000 0.8000 rad"))
+      << r.out;
   hndp::Recording recording;
   ASSERT_TRUE(hndp::ReadRecording(rec, &recording).ok());
   ASSERT_EQ(recording.runs.size(), 2u);
@@ -154,7 +162,8 @@ TEST_F(HndpRun, AppendsRunsAndUsesTheGivenSimStart) {
 TEST_F(HndpRun, RefusesAnUnsafeTrajectoryAndRecordsWhy) {
   const std::string rec = Path("rec_unsafe");
   // Limits scaled down to 0.1 %: the same trajectory now exceeds the velocity limits.
-  Result r = Run("--model " + Path("m.hndp") + " --image " + Path("scene.png") + " --limit-scale 0.001 --record " + rec);
+  Result r = Run("--model " + Path("m.hndp") + " --image " + Path("scene.png") +
+                 " --limit-scale 0.001 --record " + rec);
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_TRUE(Contains(r.out, "safety REFUSED")) << r.out;
   EXPECT_TRUE(Contains(r.out, "rad/s")) << r.out;  // a FormatViolation line
@@ -183,7 +192,9 @@ TEST_F(HndpRun, BadInputIsOneLineAndExitTwo) {
 
   r = Run("--model " + Path("m.hndp") + " --image " + Path("missing.png"));
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(Contains(r.out, "hndp-run: error: " + Path("missing.png") + ": cannot read or decode")) << r.out;
+  EXPECT_TRUE(
+      Contains(r.out, "hndp-run: error: " + Path("missing.png") + ": cannot read or decode"))
+      << r.out;
 
   r = Run("--model " + Path("m.hndp") + " --image " + Path("m.hndp"));  // not an image
   EXPECT_EQ(r.code, 2);

@@ -24,7 +24,8 @@ TEST(Hermite, PassesThroughKnotsAndStartsAtTheStartState) {
   // Midpoint of knots 1 (1.0, tangent (2-0.5)/0.04) and 2 (2.0, tangent (4-1)/0.04):
   // h00=h01=0.5, h10=0.125, h11=-0.125.
   h.Sample(0.03, &out);
-  const double expect = 0.5 * 1.0 + 0.125 * 0.02 * (1.5 / 0.04) + 0.5 * 2.0 - 0.125 * 0.02 * (3.0 / 0.04);
+  const double expect =
+      0.5 * 1.0 + 0.125 * 0.02 * (1.5 / 0.04) + 0.5 * 2.0 - 0.125 * 0.02 * (3.0 / 0.04);
   EXPECT_NEAR(out, expect, 1e-6);
   // Clamped beyond the end: final point, at rest.
   h.Sample(1.0, &out);

@@ -73,7 +73,8 @@ TEST(Streamer, InterpolatesAt1kHzAndReachesTheSameFinalTarget) {
   ASSERT_EQ(s.Run(), StreamState::kDone) << rig.master->fault().message;
   EXPECT_EQ(s.cycle(), 1000u + 200u);
   for (int j = 0; j < 7; ++j)
-    EXPECT_NEAR(rig.drives->drive(j).position(), RadToCounts(cfg.joint[j], rig.traj[49 * 7 + j]), 1);
+    EXPECT_NEAR(rig.drives->drive(j).position(), RadToCounts(cfg.joint[j], rig.traj[49 * 7 + j]),
+                1);
 }
 
 TEST(Streamer, CycleDoesNotAllocate) {
@@ -141,7 +142,8 @@ TEST(StreamerFaults, HeartbeatLossEndsInQuickStopWithinTwoCyclesOfTheTimeout) {
   const FaultReport& f = rig.master->fault();
   EXPECT_EQ(f.cause, FaultCause::kHeartbeatLost);
   EXPECT_EQ(f.node, 5);
-  EXPECT_NE(std::string(f.message).find("node 5 (j5): no heartbeat for"), std::string::npos) << f.message;
+  EXPECT_NE(std::string(f.message).find("node 5 (j5): no heartbeat for"), std::string::npos)
+      << f.message;
   // The last heartbeat came at most one heartbeat period before the stop;
   // detection must follow the 250 ms timeout by at most 2 cycles (40 ms).
   const int64_t detected = rig.clock.Now();

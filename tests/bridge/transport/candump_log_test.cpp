@@ -62,10 +62,12 @@ TEST(CandumpLog, FormatsTheCandumpNotation) {
 }
 
 TEST(CandumpLog, ReaderRoundTripsAndNamesBadLines) {
-  const std::vector<std::string> lines = {
-      "(1700000000.000001) can0 000#8201",      "(1700000000.000002) can0 080#",
-      "(1700000000.000003) can0 123##1DEADBEEF", "(1700000000.000004) can0 18FEF100#2F60",
-      "(1700000000.000005) can0 701#R",          "(1700000000.000006) can0 20000040#0000000000000000"};
+  const std::vector<std::string> lines = {"(1700000000.000001) can0 000#8201",
+                                          "(1700000000.000002) can0 080#",
+                                          "(1700000000.000003) can0 123##1DEADBEEF",
+                                          "(1700000000.000004) can0 18FEF100#2F60",
+                                          "(1700000000.000005) can0 701#R",
+                                          "(1700000000.000006) can0 20000040#0000000000000000"};
   for (const auto& l : lines) {
     CanFrame f;
     int64_t t;
@@ -138,8 +140,9 @@ TEST(CandumpLog, LogsOpenInCanUtilsLog2asc) {
   ss << in.rdbuf();
   const std::string text = ss.str();
   // Vector ASC lines: "<time> 1  601             Rx   d 8 2F 60 60 00 08 00 00 00"
-  EXPECT_NE(text.find("601             Rx   d 8 2F 60 60 00 08 00 00 00"), std::string::npos) << text.substr(0, 2000);
-  EXPECT_NE(text.find("80              Rx   d 0"), std::string::npos);  // SYNC
+  EXPECT_NE(text.find("601             Rx   d 8 2F 60 60 00 08 00 00 00"), std::string::npos)
+      << text.substr(0, 2000);
+  EXPECT_NE(text.find("80              Rx   d 0"), std::string::npos);        // SYNC
   EXPECT_NE(text.find("82              Rx   d 8 11 86"), std::string::npos);  // EMCY of node 2
   int data_lines = 0;
   std::istringstream ls(text);
@@ -153,8 +156,10 @@ TEST(CandumpLog, WiresharkDecodesNmtSyncPdoSdoHeartbeatAndEmcy) {
   const std::string path = WriteSessionLog(&frames);
   int status = 0;
   // One line per frame: CANopen function as Wireshark names it.
-  const std::string out = RunTool("tshark -r " + path + " -d can.subdissector,canopen -T fields -e frame.number "
-                              "-e _ws.col.Info", &status);
+  const std::string out = RunTool("tshark -r " + path +
+                                      " -d can.subdissector,canopen -T fields -e frame.number "
+                                      "-e _ws.col.Info",
+                                  &status);
   ASSERT_EQ(status, 0) << "tshark (installed by tools/bootstrap) failed: " << out;
   std::map<std::string, int> seen;
   int lines = 0;
@@ -163,9 +168,10 @@ TEST(CandumpLog, WiresharkDecodesNmtSyncPdoSdoHeartbeatAndEmcy) {
   while (std::getline(ls, l)) {
     if (l.empty() || l.find("Running as user") != std::string::npos) continue;
     ++lines;
-    for (const char* k : {"NMT: Reset communication", "NMT: Start remote node", "SYNC", "PDO1 (rx)",
-                          "PDO1 (tx)", "Default-SDO (rx)", "Default-SDO (tx)", "NMT Error Control: Boot-up",
-                          "NMT Error Control: Operational", "EMCY", "Malformed"})
+    for (const char* k :
+         {"NMT: Reset communication", "NMT: Start remote node", "SYNC", "PDO1 (rx)", "PDO1 (tx)",
+          "Default-SDO (rx)", "Default-SDO (tx)", "NMT Error Control: Boot-up",
+          "NMT Error Control: Operational", "EMCY", "Malformed"})
       if (l.find(k) != std::string::npos) ++seen[k];
   }
   EXPECT_EQ(lines, static_cast<int>(frames.size())) << out.substr(0, 3000);

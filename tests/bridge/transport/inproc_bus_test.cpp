@@ -41,9 +41,11 @@ TEST(InProcBus, DeliversToEveryOtherPortInSendOrder) {
   b->Send(F(0x100, 3));
   EXPECT_TRUE(Drain(a, clock) == (std::vector<std::string>{"101#01", "100#03", "101#03"}));
   // b hears the echo of its own frame (only the sender itself is skipped).
-  EXPECT_TRUE(Drain(b, clock) == (std::vector<std::string>{"100#01", "101#01", "200#02", "101#03"}));
+  EXPECT_TRUE(Drain(b, clock) ==
+              (std::vector<std::string>{"100#01", "101#01", "200#02", "101#03"}));
   // The echo answers right after the frame it reacts to is delivered to everyone.
-  EXPECT_TRUE(Drain(c, clock) == (std::vector<std::string>{"100#01", "101#01", "200#02", "100#03", "101#03"}));
+  EXPECT_TRUE(Drain(c, clock) ==
+              (std::vector<std::string>{"100#01", "101#01", "200#02", "100#03", "101#03"}));
   EXPECT_EQ(bus->frames_on_bus(), 5u);
 }
 

@@ -22,14 +22,14 @@ std::string Iface() {
 }
 
 // Skips unless the kernel has CAN and the interface exists.
-#define REQUIRE_CAN()                                                                      \
-  do {                                                                                     \
-    std::string why;                                                                       \
-    if (!SocketCanEndpoint::KernelHasCan(&why)) GTEST_SKIP() << "no SocketCAN: " << why;   \
-    if (if_nametoindex(Iface().c_str()) == 0)                                              \
-      GTEST_SKIP() << "no CAN interface '" << Iface()                                      \
-                   << "' (ip link add dev vcan0 type vcan && ip link set up vcan0, "       \
-                      "or set HNDP_CAN_IFACE)";                                            \
+#define REQUIRE_CAN()                                                                    \
+  do {                                                                                   \
+    std::string why;                                                                     \
+    if (!SocketCanEndpoint::KernelHasCan(&why)) GTEST_SKIP() << "no SocketCAN: " << why; \
+    if (if_nametoindex(Iface().c_str()) == 0)                                            \
+      GTEST_SKIP() << "no CAN interface '" << Iface()                                    \
+                   << "' (ip link add dev vcan0 type vcan && ip link set up vcan0, "     \
+                      "or set HNDP_CAN_IFACE)";                                          \
   } while (0)
 
 TEST(SocketCan, OpenFailsWithANamedErrorWithoutCanOrInterface) {

@@ -23,22 +23,22 @@ inline constexpr int kMaxNodes = kMaxJoints;
 
 struct JointMapping {
   char name[16] = {};
-  uint8_t node_id = 0;          // 1..127
-  double counts_per_rad = 0;    // > 0
-  int32_t offset_counts = 0;    // drive counts at q = 0
-  int direction = 1;            // +1 or -1
+  uint8_t node_id = 0;        // 1..127
+  double counts_per_rad = 0;  // > 0
+  int32_t offset_counts = 0;  // drive counts at q = 0
+  int direction = 1;          // +1 or -1
 };
 
 struct BusConfig {
   char interface[16] = "can0";
-  uint32_t bitrate = 1000000;       // [bit/s] nominal (arbitration) rate
-  uint16_t heartbeat_ms = 100;      // producer time written to 0x1017
+  uint32_t bitrate = 1000000;           // [bit/s] nominal (arbitration) rate
+  uint16_t heartbeat_ms = 100;          // producer time written to 0x1017
   uint16_t heartbeat_timeout_ms = 250;  // consumer: a node silent this long is lost
   uint16_t sdo_timeout_ms = 100;
   uint16_t boot_timeout_ms = 2000;
-  double following_error_rad = 0.05;    // |target - actual| allowed per joint
-  int max_missed_tpdo = 0;              // consecutive cycles without feedback tolerated
-  double max_bus_load = 0.70;           // refuse configurations above this
+  double following_error_rad = 0.05;  // |target - actual| allowed per joint
+  int max_missed_tpdo = 0;            // consecutive cycles without feedback tolerated
+  double max_bus_load = 0.70;         // refuse configurations above this
   int joints = 0;
   JointMapping joint[kMaxNodes];
 };

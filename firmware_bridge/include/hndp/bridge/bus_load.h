@@ -13,9 +13,9 @@ namespace hndp::bridge {
 int WorstCaseFrameBits(int bytes, bool extended = false);
 
 struct BusLoad {
-  double bits_per_cycle = 0;  // cyclic traffic: RPDOs + SYNC + TPDOs
-  double bits_per_second = 0; // cyclic + heartbeats
-  double load = 0;            // bits_per_second / bitrate
+  double bits_per_cycle = 0;   // cyclic traffic: RPDOs + SYNC + TPDOs
+  double bits_per_second = 0;  // cyclic + heartbeats
+  double load = 0;             // bits_per_second / bitrate
 };
 
 // Cyclic traffic of the CSP master: per cycle N RPDOs (6 bytes: target +

@@ -23,7 +23,7 @@ struct CanErrorInfo {
   bool protocol_violation = false;
   bool transceiver = false;
   bool bus_error = false;
-  bool restarted = false;  // controller came back after bus-off
+  bool restarted = false;                // controller came back after bus-off
   uint8_t tx_errors = 0, rx_errors = 0;  // counters if the driver reports them (data[6], data[7])
   CanBusState state = CanBusState::kErrorActive;
 };

@@ -21,11 +21,12 @@ struct CanFrame {
   static constexpr uint8_t kFdBrs = 1 << 4;     // FD: bit-rate switch
   static constexpr uint8_t kFdEsi = 1 << 5;     // FD: error state indicator
 
-  uint32_t id = 0;            // 11 or 29 bit identifier (without flag bits)
-  uint8_t len = 0;            // payload bytes: 0..8 classic, 0..64 FD (valid FD lengths only)
+  uint32_t id = 0;  // 11 or 29 bit identifier (without flag bits)
+  uint8_t len = 0;  // payload bytes: 0..8 classic, 0..64 FD (valid FD lengths only)
   uint8_t flags = 0;
   uint8_t data[kCanFdMaxData] = {};
-  int64_t timestamp_ns = -1;  // receive time (CLOCK_REALTIME for SocketCAN, bus time in-process); -1 = none
+  int64_t timestamp_ns =
+      -1;  // receive time (CLOCK_REALTIME for SocketCAN, bus time in-process); -1 = none
 
   bool extended() const { return (flags & kExtended) != 0; }
   bool fd() const { return (flags & kFd) != 0; }

@@ -51,8 +51,8 @@ struct SdoReply {
   SdoReplyKind kind = SdoReplyKind::kNotSdo;
   uint16_t index = 0;
   uint8_t sub = 0;
-  uint32_t value = 0;       // upload data (little-endian, zero-extended) or abort code
-  int bytes = 0;            // upload: data size (0 = not indicated)
+  uint32_t value = 0;  // upload data (little-endian, zero-extended) or abort code
+  int bytes = 0;       // upload: data size (0 = not indicated)
 };
 // Parses a server->client frame of `node`; kNotSdo if it is not 0x580+node.
 SdoReply ParseSdoReply(const CanFrame& f, uint8_t node);
@@ -85,7 +85,8 @@ struct Emcy {
 };
 CanFrame EmcyFrame(const Emcy& e);
 bool ParseEmcy(const CanFrame& f, Emcy* out);  // false if not an EMCY frame
-// CiA 301/402 error code classes, e.g. 0x8611 -> "following error", 0x2310 -> "continuous over current".
+// CiA 301/402 error code classes, e.g. 0x8611 -> "following error", 0x2310 -> "continuous over
+// current".
 const char* EmcyText(uint16_t code);
 
 // EMCY codes the simulated drive raises.

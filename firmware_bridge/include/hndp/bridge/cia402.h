@@ -7,25 +7,26 @@
 namespace hndp::bridge::cia402 {
 
 // Objects (index; sub 0 unless noted).
-inline constexpr uint16_t kDeviceType = 0x1000;       // u32, 0x00020192 = servo drive, profile 402
-inline constexpr uint16_t kErrorRegister = 0x1001;    // u8
-inline constexpr uint16_t kCyclePeriod = 0x1006;      // u32 [us]
-inline constexpr uint16_t kHeartbeatTime = 0x1017;    // u16 [ms], producer
-inline constexpr uint16_t kRpdo1Comm = 0x1400;        // :1 COB-ID u32, :2 transmission type u8
-inline constexpr uint16_t kRpdo1Map = 0x1600;         // :0 count, :1.. 0xIIIISSLL
+inline constexpr uint16_t kDeviceType = 0x1000;     // u32, 0x00020192 = servo drive, profile 402
+inline constexpr uint16_t kErrorRegister = 0x1001;  // u8
+inline constexpr uint16_t kCyclePeriod = 0x1006;    // u32 [us]
+inline constexpr uint16_t kHeartbeatTime = 0x1017;  // u16 [ms], producer
+inline constexpr uint16_t kRpdo1Comm = 0x1400;      // :1 COB-ID u32, :2 transmission type u8
+inline constexpr uint16_t kRpdo1Map = 0x1600;       // :0 count, :1.. 0xIIIISSLL
 inline constexpr uint16_t kTpdo1Comm = 0x1800;
 inline constexpr uint16_t kTpdo1Map = 0x1A00;
-inline constexpr uint16_t kErrorCode = 0x603F;        // u16
-inline constexpr uint16_t kControlword = 0x6040;      // u16
-inline constexpr uint16_t kStatusword = 0x6041;       // u16
-inline constexpr uint16_t kModesOfOperation = 0x6060; // i8
-inline constexpr uint16_t kModesDisplay = 0x6061;     // i8
-inline constexpr uint16_t kPositionActual = 0x6064;   // i32 [counts]
+inline constexpr uint16_t kErrorCode = 0x603F;              // u16
+inline constexpr uint16_t kControlword = 0x6040;            // u16
+inline constexpr uint16_t kStatusword = 0x6041;             // u16
+inline constexpr uint16_t kModesOfOperation = 0x6060;       // i8
+inline constexpr uint16_t kModesDisplay = 0x6061;           // i8
+inline constexpr uint16_t kPositionActual = 0x6064;         // i32 [counts]
 inline constexpr uint16_t kFollowingErrorWindow = 0x6065;   // u32 [counts], 0xFFFFFFFF = off
 inline constexpr uint16_t kFollowingErrorTimeout = 0x6066;  // u16 [ms]
-inline constexpr uint16_t kTargetPosition = 0x607A;   // i32 [counts]
+inline constexpr uint16_t kTargetPosition = 0x607A;         // i32 [counts]
 inline constexpr uint16_t kQuickStopDeceleration = 0x6085;  // u32 [counts/s^2]
-inline constexpr uint16_t kInterpolationPeriod = 0x60C2;    // :1 value u8, :2 exponent i8 (s = v*10^e)
+inline constexpr uint16_t kInterpolationPeriod =
+    0x60C2;  // :1 value u8, :2 exponent i8 (s = v*10^e)
 
 inline constexpr uint32_t kDeviceTypeServo = 0x00020192;
 inline constexpr int8_t kModeCyclicSyncPosition = 8;

@@ -12,7 +12,8 @@ enum class FaultCause : uint8_t {
   kSdoTimeout,       // no SDO reply
   kSdoAbort,         // SDO aborted by the drive (code in sdo_abort)
   kWrongDevice,      // 0x1000 is not a CiA 402 drive
-  kStateMachine,     // controlword sequence did not reach the expected state / drive left Operation enabled
+  kStateMachine,     // controlword sequence did not reach the expected state / drive left Operation
+                     // enabled
   kDriveFault,       // statusword shows Fault
   kEmcy,             // EMCY received (code in emcy_code)
   kHeartbeatLost,    // no heartbeat within heartbeat_timeout_ms
@@ -31,9 +32,9 @@ const char* FaultCauseName(FaultCause c);
 
 struct FaultReport {
   FaultCause cause = FaultCause::kNone;
-  uint8_t node = 0;        // 0 = not node specific
-  int joint = -1;          // index into the bus config, -1 = none
-  uint64_t cycle = 0;      // cycle in which it was detected
+  uint8_t node = 0;    // 0 = not node specific
+  int joint = -1;      // index into the bus config, -1 = none
+  uint64_t cycle = 0;  // cycle in which it was detected
   uint16_t emcy_code = 0;
   uint32_t sdo_abort = 0;
   char message[200] = {};  // "node 3 (j3): EMCY 0x2310 continuous over current"

@@ -26,10 +26,10 @@ class BusNode {
 
 // Faults applied to frames arriving at one receiver.
 struct LinkFaults {
-  uint32_t id_mask = 0, id_match = 0;   // applies to frames with (id & mask) == match (0/0 = all)
-  double loss_probability = 0;          // drop
-  double corrupt_probability = 0;       // flip one bit of the payload
-  int64_t delay_ns = 0;                 // deliver later
+  uint32_t id_mask = 0, id_match = 0;  // applies to frames with (id & mask) == match (0/0 = all)
+  double loss_probability = 0;         // drop
+  double corrupt_probability = 0;      // flip one bit of the payload
+  int64_t delay_ns = 0;                // deliver later
   uint32_t seed = 1;
 };
 
@@ -97,9 +97,7 @@ class InProcBus {
   TxStatus Submit(InProcPort* from, const CanFrame& frame);
   void Pump();
   void Deliver(const CanFrame& frame, int to);
-  bool Matches(const LinkFaults& f, uint32_t id) const {
-    return (id & f.id_mask) == f.id_match;
-  }
+  bool Matches(const LinkFaults& f, uint32_t id) const { return (id & f.id_mask) == f.id_match; }
   double NextRandom(int port);
 
   std::array<InProcPort, kMaxPorts> ports_{};
@@ -114,6 +112,24 @@ class InProcBus {
   uint32_t drop_id_ = 0;
   int drop_count_ = 0;
   uint64_t frames_on_bus_ = 0;
+};
+
+// A real clock that also advances the bus: `hndp stream --bus sim` runs the
+// simulated drives in real time.
+class InProcBusClock final : public Clock {
+ public:
+  InProcBusClock(Clock& inner, InProcBus& bus) : inner_(inner), bus_(bus) {
+    bus.AdvanceTo(inner.Now());
+  }
+  int64_t Now() override { return inner_.Now(); }
+  void SleepUntil(int64_t t) override {
+    inner_.SleepUntil(t);
+    bus_.AdvanceTo(inner_.Now());
+  }
+
+ private:
+  Clock& inner_;
+  InProcBus& bus_;
 };
 
 }  // namespace hndp::bridge

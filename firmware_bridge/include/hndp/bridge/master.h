@@ -4,11 +4,11 @@
 //   if (!master.BringUp()) die(master.fault().message);
 //   while (...) if (!master.Cycle(q_target_rad)) break;   // quick stop already sent
 //
-// BringUp: refuses if the estimated bus load exceeds max_bus_load; then per node: NMT reset communication, wait for boot-up, check 0x1000,
-// fault reset if the drive is in Fault, SDO-configure 0x6060=8, 0x60C2,
-// 0x1006, 0x1017, RPDO1 = 0x607A+0x6040 and TPDO1 = 0x6064+0x6041 (both
-// synchronous), read the position, set 0x607A to it; then NMT start and the
-// controlword sequence 0x06, 0x07, 0x0F with statusword checks.
+// BringUp: refuses if the estimated bus load exceeds max_bus_load; then per node: NMT reset
+// communication, wait for boot-up, check 0x1000, fault reset if the drive is in Fault,
+// SDO-configure 0x6060=8, 0x60C2, 0x1006, 0x1017, RPDO1 = 0x607A+0x6040 and TPDO1 = 0x6064+0x6041
+// (both synchronous), read the position, set 0x607A to it; then NMT start and the controlword
+// sequence 0x06, 0x07, 0x0F with statusword checks.
 //
 // Cycle: read everything received since the last cycle (TPDO feedback,
 // heartbeats, EMCY, error frames), check heartbeat consumer, feedback,
@@ -34,7 +34,13 @@ class CanopenMaster {
   CanopenMaster(CanEndpoint& port, Clock& clock, const BusConfig& config, const JointLimits* limits,
                 double rate_hz);
 
+  // Connect() + Enable().
   bool BringUp();
+  // Everything up to reading the positions; drives stay disabled (so the
+  // caller can plan from the measured state and check it before enabling).
+  bool Connect();
+  // NMT start and controlword sequence to Operation enabled.
+  bool Enable();
   bool Cycle(const double* q_target_rad);
   // Quick stop (controlword 0x02) to every node as RPDO + SYNC. Safe to repeat.
   void QuickStopAll();
@@ -72,13 +78,15 @@ class CanopenMaster {
 
  private:
   bool BringUpNode(int j);
-  bool ConfigurePdo(int j, uint16_t comm, uint16_t map, uint32_t cob, const uint32_t* entries, int n);
+  bool ConfigurePdo(int j, uint16_t comm, uint16_t map, uint32_t cob, const uint32_t* entries,
+                    int n);
   bool WaitBootUp(int j, int64_t deadline);
   bool Expect(int j, uint16_t cw, cia402::State want);
   void Drain();
   void Handle(const CanFrame& f);
   bool Send(const CanFrame& f);
-  void Fail(FaultCause cause, int joint, const char* fmt, ...) __attribute__((format(printf, 4, 5)));
+  void Fail(FaultCause cause, int joint, const char* fmt, ...)
+      __attribute__((format(printf, 4, 5)));
   int JointOfNode(uint8_t node) const { return node < 128 ? node_joint_[node] : -1; }
 
   CanEndpoint& port_;
@@ -100,6 +108,7 @@ class CanopenMaster {
   uint64_t clamped_ = 0;
   uint64_t warnings_ = 0;
   bool streaming_ = false;
+  bool connected_ = false;
   double bus_load_ = 0;
   FaultReport fault_;
 };

@@ -8,9 +8,9 @@
 namespace hndp::bridge {
 
 struct RealtimeResult {
-  bool fifo = false;    // SCHED_FIFO active
-  bool locked = false;  // memory locked
-  std::string warnings; // one line per thing that could not be done
+  bool fifo = false;     // SCHED_FIFO active
+  bool locked = false;   // memory locked
+  std::string warnings;  // one line per thing that could not be done
 };
 
 // priority 1..99 (0 = leave the scheduler alone); lock_memory: mlockall(MCL_CURRENT|MCL_FUTURE).

@@ -29,12 +29,12 @@ class FrameSink {
 
 struct SimDriveParams {
   uint8_t node_id = 1;
-  int32_t initial_position = 0;    // [counts]
-  double max_velocity = 1e6;       // [counts/s]
-  double max_acceleration = 1e7;   // [counts/s^2]
+  int32_t initial_position = 0;                // [counts]
+  double max_velocity = 1e6;                   // [counts/s]
+  double max_acceleration = 1e7;               // [counts/s^2]
   uint32_t quick_stop_deceleration = 5000000;  // [counts/s^2] default of 0x6085
-  int64_t boot_time_ns = 2000000;  // power-on / reset to boot-up message
-  bool start_in_fault = false;     // boots with a latched fault (EMCY 0x5000 "device hardware")
+  int64_t boot_time_ns = 2000000;              // power-on / reset to boot-up message
+  bool start_in_fault = false;  // boots with a latched fault (EMCY 0x5000 "device hardware")
 };
 
 class SimDrive {
@@ -109,9 +109,9 @@ class SimDrive {
   cia402::State state_ = cia402::State::kNotReadyToSwitchOn;
   uint16_t controlword_ = 0;
   int8_t mode_ = 0;
-  int32_t target_ = 0;          // 0x607A as last written
-  int32_t active_target_ = 0;   // latched at SYNC
-  double pos_ = 0, vel_ = 0;    // [counts], [counts/s]
+  int32_t target_ = 0;         // 0x607A as last written
+  int32_t active_target_ = 0;  // latched at SYNC
+  double pos_ = 0, vel_ = 0;   // [counts], [counts/s]
   uint32_t fe_window_ = 0xFFFFFFFF;
   uint16_t fe_timeout_ms_ = 0;
   int64_t fe_since_ = -1;

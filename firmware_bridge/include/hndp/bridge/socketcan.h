@@ -19,10 +19,10 @@
 namespace hndp::bridge {
 
 struct SocketCanOptions {
-  bool fd = false;              // enable CAN_RAW_FD_FRAMES
-  bool error_frames = true;     // CAN_RAW_ERR_FILTER: bus-off, passive, no-ACK, restarted, ...
-  bool receive_own = false;     // CAN_RAW_RECV_OWN_MSGS
-  bool timestamps = true;       // SO_TIMESTAMPING (software rx) or SO_TIMESTAMP fallback
+  bool fd = false;           // enable CAN_RAW_FD_FRAMES
+  bool error_frames = true;  // CAN_RAW_ERR_FILTER: bus-off, passive, no-ACK, restarted, ...
+  bool receive_own = false;  // CAN_RAW_RECV_OWN_MSGS
+  bool timestamps = true;    // SO_TIMESTAMPING (software rx) or SO_TIMESTAMP fallback
   // Receive filters (id, mask) as in struct can_filter; empty = everything.
   int filter_count = 0;
   std::array<uint32_t, 16> filter_id{}, filter_mask{};

@@ -1,0 +1,188 @@
+// `hndp stream --bus sim`: bring-up, stream, hold, summary; the candump log
+// it writes is read back and every frame checked.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <string>
+#include <vector>
+
+#include "hndp/bridge/bus_config.h"
+#include "hndp/bridge/candump_log.h"
+#include "hndp/kinematics.h"
+
+namespace {
+
+using namespace hndp::bridge;
+
+struct Result {
+  int code = -1;
+  std::string out;
+};
+
+Result Hndp(const std::string& args) {
+  Result r;
+  FILE* p = ::popen((std::string(HNDP_EXE) + " " + args + " 2>&1").c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int status = ::pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+bool Has(const std::string& s, const std::string& needle) {
+  return s.find(needle) != std::string::npos;
+}
+std::string P(const std::string& name) { return std::string(HNDP_TEST_TMP) + "/" + name; }
+
+const double kGoal[7] = {0.4, -0.3, 0.2, -1.9, 0.1, 1.9, 0.5};
+
+// Minimum-jerk from home to kGoal: "t,j1..j7", point i at (i+1)*0.02 s.
+void WriteCsv(const std::string& path, int points, std::vector<std::vector<double>>* rows) {
+  std::ofstream f(path);
+  f << "t,j1,j2,j3,j4,j5,j6,j7\n";
+  for (int i = 0; i < points; ++i) {
+    const double s = static_cast<double>(i + 1) / points;
+    const double m = 10 * s * s * s - 15 * s * s * s * s + 6 * s * s * s * s * s;
+    std::vector<double> q(7);
+    char line[400];
+    int n = std::snprintf(line, sizeof line, "%.6f", (i + 1) * 0.02);
+    for (int j = 0; j < 7; ++j) {
+      q[static_cast<size_t>(j)] = hndp::kPandaHome[j] + (kGoal[j] - hndp::kPandaHome[j]) * m;
+      n += std::snprintf(line + n, sizeof line - static_cast<size_t>(n), ",%.9f",
+                         q[static_cast<size_t>(j)]);
+    }
+    f << line << "\n";
+    if (rows) rows->push_back(q);
+  }
+}
+
+TEST(StreamCli, StreamsACsvOntoSimulatedDrivesAndLogsEveryFrame) {
+  std::vector<std::vector<double>> rows;
+  WriteCsv(P("traj.csv"), 350, &rows);
+  std::remove(P("out.log").c_str());
+  const Result r = Hndp("stream --trajectory " + P("traj.csv") +
+                        " --bus sim --virtual-time --hold 0.5 --log " + P("out.log"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(Has(r.out, "bus:        sim, 7 nodes, 1000 kbit/s, 50 Hz: estimated load 8.8%"))
+      << r.out;
+  EXPECT_TRUE(Has(r.out, "joint state: j1=0.0000 j2=-0.7854 j3=0.0000 j4=-2.3562")) << r.out;
+  EXPECT_TRUE(Has(r.out, "trajectory: 350 points x 7 joints at 50 Hz")) << r.out;
+  EXPECT_TRUE(Has(r.out, "safety:     ok")) << r.out;
+  EXPECT_TRUE(Has(r.out, "streamed:   375 cycles (7.50 s at 50 Hz")) << r.out;
+  EXPECT_TRUE(Has(r.out, "final:      all 7 drives at the last point")) << r.out;
+  EXPECT_TRUE(Has(r.out, "jitter:     wake-up lateness min 0.0 us")) << r.out;
+
+  std::vector<CandumpRecord> log;
+  std::string err;
+  ASSERT_TRUE(ReadCandumpLog(P("out.log"), &log, &err)) << err;
+  BusConfig cfg;
+  ASSERT_TRUE(LoadBusConfig(HNDP_BRIDGE_DEFAULT_CONFIG, &cfg, &err)) << err;
+  const hndp::RobotModel panda = hndp::PandaRobot();
+  std::map<uint32_t, int> count;
+  std::map<int, int32_t> last_target;
+  int syncs = 0;
+  for (const auto& rec : log) {
+    const CanFrame& f = rec.frame;
+    EXPECT_EQ(rec.iface, "can0");
+    if (f.id == 0x080) ++syncs;
+    ++count[f.id];
+    if (f.id > 0x200 && f.id <= 0x207) {
+      const int j = static_cast<int>(f.id - 0x201);
+      ASSERT_EQ(f.len, 6);
+      const int32_t c = static_cast<int32_t>(GetU32(f.data));
+      const double q = CountsToRad(cfg.joint[j], c);
+      EXPECT_GE(q, panda.limits[j].q_min);
+      EXPECT_LE(q, panda.limits[j].q_max);
+      last_target[j] = c;
+    }
+  }
+  EXPECT_EQ(log.front().frame.id, 0x000u);  // NMT reset communication of node 1 comes first
+  EXPECT_EQ(count[0x000], 7 + 7);           // 7 x reset communication, 7 x start
+  EXPECT_EQ(count[0x701], count[0x707]);
+  // 375 cycles + the shutdown RPDO after the hold.
+  EXPECT_EQ(syncs, 376);
+  for (int j = 0; j < 7; ++j) {
+    EXPECT_EQ(count[0x201u + static_cast<uint32_t>(j)], 376) << j;
+    EXPECT_EQ(count[0x181u + static_cast<uint32_t>(j)], 376) << j;  // one TPDO per SYNC
+    EXPECT_EQ(last_target[j],
+              RadToCounts(cfg.joint[j], static_cast<float>(rows.back()[static_cast<size_t>(j)])));
+  }
+  // Timestamps never go backwards and span the streamed time.
+  for (size_t i = 1; i < log.size(); ++i) ASSERT_GE(log[i].time_ns, log[i - 1].time_ns);
+  EXPECT_GE(log.back().time_ns - log.front().time_ns, 7500000000ll);
+}
+
+TEST(StreamCli, RealTimeRunPrintsJitter) {
+  WriteCsv(P("short.csv"), 25, nullptr);
+  const Result r =
+      Hndp("stream --trajectory " + P("short.csv") + " --bus sim --hold 0.1 --rate 100");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(
+      Has(r.out, "streamed:   60 cycles (0.60 s at 100 Hz, cubic Hermite between 50 Hz points)"))
+      << r.out;
+  EXPECT_TRUE(Has(r.out, "(SCHED_OTHER)") || Has(r.out, "(SCHED_FIFO")) << r.out;
+}
+
+TEST(StreamCli, StreamsAModelsTrajectoryInferredFromAnImage) {
+  ASSERT_EQ(Hndp("model init --task scoop --seed 1 --out " + P("s.hndp")).code, 0);
+  cv::Mat img(120, 160, CV_8UC3, cv::Scalar(40, 90, 160));
+  cv::circle(img, {80, 60}, 25, cv::Scalar(250, 250, 250), -1);
+  ASSERT_TRUE(cv::imwrite(P("scene.png"), img));
+  const Result r = Hndp("stream --model " + P("s.hndp") + " --image " + P("scene.png") +
+                        " --bus sim --virtual-time --hold 0.2 --log " + P("model.log"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(Has(r.out, "(infer on ")) << r.out;
+  EXPECT_TRUE(Has(r.out, "final:      all 7 drives at the last point")) << r.out;
+}
+
+TEST(StreamCli, BadInputIsANamedOneLineError) {
+  {
+    std::ofstream f(P("bad.csv"));
+    f << "t,j1,j2,j3,j4,j5,j6,j7\n0.02,0,-0.78,0,-2.35,0,1.57,0.78\n0.04,0,abc,0,-2.35,0,1.57,0."
+         "78\n";
+  }
+  Result r = Hndp("stream --trajectory " + P("bad.csv") + " --bus sim --virtual-time");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(
+      Has(r.out, "hndp: error: " + P("bad.csv") + ":3: column 3 'j2' is not a number ('abc')"))
+      << r.out;
+  {
+    std::ofstream f(P("six.csv"));
+    f << "t,j1,j2,j3,j4,j5,j6\n0.02,0,0,0,0,0,0\n";
+  }
+  r = Hndp("stream --trajectory " + P("six.csv") + " --bus sim");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(Has(r.out, ":1: 6 joint columns, the bus config has 7 joints")) << r.out;
+  WriteCsv(P("ok.csv"), 50, nullptr);
+  r = Hndp("stream --trajectory " + P("ok.csv") + " --bus sim --virtual-time --rate 1000");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(Has(r.out, "hndp: error: bring-up: estimated bus load 167.0%")) << r.out;
+  r = Hndp("stream --trajectory " + P("ok.csv") + " --bus socketcan:can0");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(Has(r.out, "hndp: error: --bus socketcan:can0: can0: ")) << r.out;
+  r = Hndp("stream --trajectory " + P("ok.csv") + " --bus ethercat");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(Has(r.out, "--bus: expected 'sim' or 'socketcan:<interface>'")) << r.out;
+}
+
+TEST(StreamCli, RefusesAnUnsafeTrajectoryBeforeEnablingTheDrives) {
+  // Starts 0.3 rad away from where the drives are: a jump.
+  WriteCsv(P("jump.csv"), 50, nullptr);
+  const Result r =
+      Hndp("stream --trajectory " + P("jump.csv") + " --bus sim --virtual-time --log " +
+           P("jump.log") + " --sim-start 0.3,-0.785398163,0,-2.35619449,0,1.570796327,0.785398163");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_TRUE(Has(r.out, "hndp: unsafe trajectory:")) << r.out;
+  EXPECT_TRUE(Has(r.out, "j1")) << r.out;
+  EXPECT_FALSE(Has(r.out, "streamed:")) << r.out;
+}
+
+}  // namespace

@@ -1,0 +1,382 @@
+// `hndp stream`: bring CiA 402 drives up and stream a trajectory to them —
+// inferred by a model from one image (--model --image) or read from a CSV
+// (--trajectory) — over SocketCAN or onto 7 simulated drives (--bus sim).
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <atomic>
+#include <cerrno>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli.h"
+#include "hndp/bridge/bus_load.h"
+#include "hndp/bridge/candump_log.h"
+#include "hndp/bridge/inproc_bus.h"
+#include "hndp/bridge/master.h"
+#include "hndp/bridge/realtime.h"
+#include "hndp/bridge/sim_bus.h"
+#include "hndp/bridge/socketcan.h"
+#include "hndp/bridge/streamer.h"
+#include "hndp/kinematics.h"
+#include "hndp/model.h"
+#include "hndp/policy.h"
+#include "hndp/safety.h"
+
+namespace {
+
+using hndp::cli::UserError;
+namespace hb = hndp::bridge;
+
+struct StreamCliOptions {
+  std::string model, image, trajectory, bus = "sim", config, log;
+  double rate = 50.0, hold = 1.0, period = 0.02, max_bus_load = -1;
+  int priority = 0;
+  bool lock_memory = false, virtual_time = false;
+  std::string sim_start;
+};
+
+std::atomic<hb::Streamer*> g_streamer{nullptr};
+std::atomic<bool> g_interrupted{false};
+extern "C" void OnSigint(int) {
+  g_interrupted.store(true);
+  if (hb::Streamer* s = g_streamer.load()) s->RequestStop();
+}
+
+// A trajectory CSV: header "t,<joints>" (seconds; point i at t_i) or
+// "k,q_0,..." (index; period from --period). One row per point.
+struct CsvTrajectory {
+  std::vector<float> q;
+  int points = 0, dof = 0;
+  double period = 0;
+};
+
+CsvTrajectory ReadTrajectoryCsv(const std::string& path, int dof, double k_period) {
+  std::ifstream in(path);
+  if (!in) throw UserError(path + ": cannot open the trajectory");
+  std::string line;
+  if (!std::getline(in, line))
+    throw UserError(path + ":1: empty file (expected a header 't,j1..' or 'k,q_0..')");
+  std::vector<std::string> header;
+  {
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) header.push_back(c);
+  }
+  if (header.empty() || (header[0] != "t" && header[0] != "k"))
+    throw UserError(path + ":1: first column must be 't' (seconds) or 'k' (point index), got '" +
+                    (header.empty() ? "" : header[0]) + "'");
+  const bool timed = header[0] == "t";
+  if (static_cast<int>(header.size()) - 1 != dof)
+    throw UserError(path + ":1: " + std::to_string(header.size() - 1) +
+                    " joint columns, the bus config has " + std::to_string(dof) + " joints");
+  CsvTrajectory t;
+  t.dof = dof;
+  std::vector<double> times;
+  int no = 1;
+  while (std::getline(in, line)) {
+    ++no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    std::stringstream ss(line);
+    std::string cell;
+    int col = 0;
+    std::vector<double> row;
+    while (std::getline(ss, cell, ',')) {
+      char* end = nullptr;
+      errno = 0;
+      const double v = std::strtod(cell.c_str(), &end);
+      if (cell.empty() || end != cell.c_str() + cell.size() || errno == ERANGE || !std::isfinite(v))
+        throw UserError(
+            path + ":" + std::to_string(no) + ": column " + std::to_string(col + 1) + " '" +
+            (col < static_cast<int>(header.size()) ? header[static_cast<size_t>(col)] : "?") +
+            "' is not a number ('" + cell + "')");
+      row.push_back(v);
+      ++col;
+    }
+    if (col != dof + 1)
+      throw UserError(path + ":" + std::to_string(no) + ": " + std::to_string(col) +
+                      " columns, expected " + std::to_string(dof + 1));
+    times.push_back(row[0]);
+    for (int j = 0; j < dof; ++j)
+      t.q.push_back(static_cast<float>(row[static_cast<size_t>(j + 1)]));
+    ++t.points;
+  }
+  if (t.points < 2)
+    throw UserError(path + ": need at least 2 trajectory points, got " + std::to_string(t.points));
+  t.period = timed ? times[1] - times[0] : k_period;
+  if (!(t.period > 0)) throw UserError(path + ":3: time must increase ('t' column)");
+  if (timed) {
+    for (int i = 1; i < t.points; ++i) {
+      if (std::fabs((times[static_cast<size_t>(i)] - times[static_cast<size_t>(i - 1)]) -
+                    t.period) > 1e-6 * std::max(1.0, t.period * 1e3))
+        throw UserError(
+            path + ":" + std::to_string(i + 2) + ": time step " +
+            std::to_string(times[static_cast<size_t>(i)] - times[static_cast<size_t>(i - 1)]) +
+            " s differs from the first step " + std::to_string(t.period) +
+            " s (uniform sampling required)");
+    }
+  }
+  return t;
+}
+
+void PrintViolations(const hndp::SafetyReport& r, const char* const* names) {
+  std::fprintf(stderr,
+               "hndp: unsafe trajectory: %d limit violation(s), nothing streamed; first %d:\n",
+               r.violation_count, r.reported);
+  char line[200];
+  for (int i = 0; i < r.reported; ++i) {
+    hndp::FormatViolation(r.violations[i], names[r.violations[i].joint], line, sizeof line);
+    std::fprintf(stderr, "  %s\n", line);
+  }
+}
+
+void RunStream(const StreamCliOptions& o) {
+  // ---- inputs that need no bus
+  if (o.model.empty() == o.trajectory.empty())
+    throw UserError("give either --model with --image, or --trajectory");
+  if (!o.model.empty() && o.image.empty()) throw UserError("--model needs --image");
+  if (!(o.rate >= 1.0 && o.rate <= 1000.0)) throw UserError("--rate: must be in 1..1000 Hz");
+  if (!(o.hold >= 0.0)) throw UserError("--hold: must be >= 0 s");
+  hb::BusConfig cfg;
+  std::string err;
+  const std::string config_path = o.config.empty() ? HNDP_BRIDGE_DEFAULT_CONFIG : o.config;
+  if (!hb::LoadBusConfig(config_path, &cfg, &err)) throw UserError(err);
+  if (o.max_bus_load > 0) cfg.max_bus_load = o.max_bus_load;
+
+  std::shared_ptr<hndp::Model> model;
+  hndp::RobotModel robot = hndp::PandaRobot();
+  if (!o.model.empty()) {
+    model = std::make_shared<hndp::Model>();
+    const hndp::Status s = hndp::Model::Load(o.model.c_str(), model.get());
+    if (!s.ok())
+      throw UserError(std::string(s.message()) + " [" + hndp::StatusCodeName(s.code()) + "]");
+    robot = model->robot();
+  }
+  if (robot.dof != cfg.joints)
+    throw UserError(config_path + ": " + std::to_string(cfg.joints) + " joints, the robot has " +
+                    std::to_string(robot.dof));
+  std::vector<const char*> names(static_cast<size_t>(cfg.joints));
+  for (int j = 0; j < cfg.joints; ++j) names[static_cast<size_t>(j)] = cfg.joint[j].name;
+
+  CsvTrajectory csv;
+  if (!o.trajectory.empty()) csv = ReadTrajectoryCsv(o.trajectory, cfg.joints, o.period);
+  cv::Mat image;
+  if (model) {
+    const int ch = model->image().channels;
+    image = cv::imread(o.image, ch == 1 ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
+    if (image.empty()) throw UserError(o.image + ": cannot read the image (PNG/JPEG expected)");
+    if (ch == 3) cv::cvtColor(image, image, cv::COLOR_BGR2RGB);
+  }
+
+  // ---- transport
+  hb::MonotonicClock mono;
+  hb::VirtualClock vclock(1000000000);
+  std::unique_ptr<hb::InProcBus> bus;
+  std::unique_ptr<hb::SimDriveBank> drives;
+  std::unique_ptr<hb::InProcBusClock> bus_clock;
+  hb::SocketCanEndpoint socket;
+  hb::CanEndpoint* port = nullptr;
+  hb::Clock* clock = &mono;
+  std::string iface = cfg.interface;
+  if (o.bus == "sim") {
+    std::vector<double> q0(static_cast<size_t>(cfg.joints), 0.0);
+    if (!o.sim_start.empty()) {
+      q0 = hndp::cli::ParseDoubleList(o.sim_start, "--sim-start");
+      if (static_cast<int>(q0.size()) != cfg.joints)
+        throw UserError("--sim-start: expected " + std::to_string(cfg.joints) + " values, got " +
+                        std::to_string(q0.size()));
+    } else if (!o.trajectory.empty()) {
+      for (int j = 0; j < cfg.joints; ++j)
+        q0[static_cast<size_t>(j)] = csv.q[static_cast<size_t>(j)];
+    } else {
+      for (int j = 0; j < cfg.joints && j < hndp::kPandaDof; ++j)
+        q0[static_cast<size_t>(j)] = hndp::kPandaHome[j];
+    }
+    bus = std::make_unique<hb::InProcBus>();
+    drives = std::make_unique<hb::SimDriveBank>(*bus, cfg, robot.limits, q0.data());
+    if (o.virtual_time) {
+      bus->DriveWith(vclock);
+      clock = &vclock;
+    } else {
+      bus_clock = std::make_unique<hb::InProcBusClock>(mono, *bus);
+      clock = bus_clock.get();
+    }
+    drives->PowerOn(clock->Now());
+    port = bus->AddEndpoint();
+  } else if (o.bus.rfind("socketcan:", 0) == 0) {
+    iface = o.bus.substr(10);
+    if (o.virtual_time) throw UserError("--virtual-time: only with --bus sim");
+    if (!socket.Open(iface, {}, &err)) throw UserError("--bus " + o.bus + ": " + err);
+    port = &socket;
+  } else {
+    throw UserError(
+        "--bus: expected 'sim' or 'socketcan:<interface>' (e.g. socketcan:can0), got '" + o.bus +
+        "'");
+  }
+  hb::CandumpWriter log;
+  std::unique_ptr<hb::LoggingEndpoint> logged;
+  if (!o.log.empty()) {
+    if (!log.Open(o.log, iface, &err)) throw UserError(err);
+    logged = std::make_unique<hb::LoggingEndpoint>(*port, log, *clock);
+    port = logged.get();
+  }
+
+  // ---- connect, read the joint state
+  hb::CanopenMaster master(*port, *clock, cfg, robot.limits, o.rate);
+  const hb::BusLoad load = hb::EstimateBusLoad(cfg, o.rate);
+  std::printf(
+      "bus:        %s, %d nodes, %u kbit/s, %.0f Hz: estimated load %.1f%% (worst-case stuffing, "
+      "limit %.0f%%)\n",
+      o.bus.c_str(), cfg.joints, cfg.bitrate / 1000, o.rate, 100 * load.load,
+      100 * cfg.max_bus_load);
+  auto fail = [&](const char* stage) {
+    const hb::FaultReport& f = master.fault();
+    std::string e;
+    log.Close(&e);
+    throw UserError(std::string(stage) + ": " + f.message + " [" + hb::FaultCauseName(f.cause) +
+                    "]");
+  };
+  if (!master.Connect()) fail("bring-up");
+  std::vector<double> q0(static_cast<size_t>(cfg.joints));
+  std::printf("joint state:");
+  for (int j = 0; j < cfg.joints; ++j) {
+    q0[static_cast<size_t>(j)] = master.measured_rad(j);
+    std::printf(" %s=%.4f", cfg.joint[j].name, q0[static_cast<size_t>(j)]);
+  }
+  std::printf(" rad\n");
+
+  // ---- the trajectory: infer or CSV, then the safety check
+  hndp::TrajectoryView traj;
+  std::unique_ptr<hndp::Policy> policy;
+  hndp::SafetyReport report;
+  if (model) {
+    hndp::Status s = hndp::Policy::Create(model, &policy);
+    if (!s.ok()) throw UserError(s.message());
+    s = policy->Infer(
+        hndp::ImageView{image.data, image.cols, image.rows, image.channels(), image.step[0]},
+        hndp::JointState{q0.data(), nullptr, cfg.joints}, &traj);
+    if (s.code() == hndp::StatusCode::kUnsafeTrajectory) {
+      PrintViolations(policy->safety_report(), names.data());
+      throw hndp::cli::ExitWith{hndp::cli::kExitFailure};
+    }
+    if (!s.ok())
+      throw UserError(std::string("infer: ") + s.message() + " [" + hndp::StatusCodeName(s.code()) +
+                      "]");
+    report = policy->safety_report();
+    std::printf("trajectory: %d points x %d joints at %.0f Hz from %s (infer on %s)\n", traj.points,
+                traj.dof, 1.0 / traj.period, o.model.c_str(), o.image.c_str());
+  } else {
+    traj.points = csv.points;
+    traj.dof = csv.dof;
+    traj.period = csv.period;
+    traj.position = csv.q.data();
+    if (!hndp::CheckTrajectory(robot, traj, q0.data(), nullptr, {}, &report)) {
+      PrintViolations(report, names.data());
+      throw hndp::cli::ExitWith{hndp::cli::kExitFailure};
+    }
+    std::printf("trajectory: %d points x %d joints at %.0f Hz from %s\n", traj.points, traj.dof,
+                1.0 / traj.period, o.trajectory.c_str());
+  }
+  std::printf(
+      "safety:     ok (position, velocity, acceleration, jerk; starts at the measured state)\n");
+
+  // ---- enable, stream
+  const hb::RealtimeResult rt = hb::EnterRealtime(o.priority, o.lock_memory);
+  if (!rt.warnings.empty()) std::fprintf(stderr, "hndp: %s", rt.warnings.c_str());
+  if (!master.Enable()) fail("enable");
+  hb::TrajectoryFeed feed(traj);
+  hb::StreamOptions so;
+  so.hold_s = o.hold;
+  hb::Streamer streamer(master, *clock, so);
+  g_streamer.store(&streamer);
+  auto previous = std::signal(SIGINT, OnSigint);
+  streamer.Start(feed);
+  const hb::StreamState end = streamer.Run();
+  std::signal(SIGINT, previous);
+  g_streamer.store(nullptr);
+  // Let the final controlword reach the drives before the summary.
+  clock->SleepUntil(clock->Now() + static_cast<int64_t>(2e9 / o.rate));
+
+  // ---- summary
+  const hb::JitterSummary js = streamer.jitter();
+  std::printf(
+      "streamed:   %llu cycles (%.2f s at %.0f Hz, cubic Hermite between %.0f Hz points), %llu "
+      "clamped targets\n",
+      static_cast<unsigned long long>(streamer.cycle()), streamer.cycle() / o.rate, o.rate,
+      1.0 / traj.period, static_cast<unsigned long long>(master.clamped_targets()));
+  std::printf(
+      "jitter:     wake-up lateness min %.1f us, median %.1f us, p99 %.1f us, max %.1f us, %lld "
+      "overruns (%s%s)\n",
+      js.min_us, js.median_us, js.p99_us, js.max_us, static_cast<long long>(js.overruns),
+      o.virtual_time ? "virtual time" : (rt.fifo ? "SCHED_FIFO" : "SCHED_OTHER"),
+      rt.locked ? ", memory locked" : "");
+  double worst = 0;
+  int worst_joint = 0;
+  for (int j = 0; j < cfg.joints; ++j) {
+    const double e = std::fabs(master.actual_rad(j) - traj.q(traj.points - 1, j));
+    if (e > worst) worst = e, worst_joint = j;
+  }
+  if (end == hb::StreamState::kDone) {
+    std::printf(
+        "final:      all %d drives at the last point (largest error %.2e rad on %s = %.1f counts); "
+        "drives switched off (0x06)\n",
+        cfg.joints, worst, cfg.joint[worst_joint].name,
+        worst * cfg.joint[worst_joint].counts_per_rad);
+  }
+  if (!o.log.empty()) {
+    const uint64_t lines = log.lines();
+    if (!log.Close(&err)) throw UserError(err);
+    std::printf("log:        %s (%llu frames, candump -l format)\n", o.log.c_str(),
+                static_cast<unsigned long long>(lines));
+  }
+  if (end != hb::StreamState::kDone) {
+    const hb::FaultReport& f = master.fault();
+    std::fprintf(stderr,
+                 "hndp: stream stopped at cycle %llu: %s [%s]; quick stop sent to all nodes, then "
+                 "disable voltage\n",
+                 static_cast<unsigned long long>(f.cycle), f.message, hb::FaultCauseName(f.cause));
+    throw hndp::cli::ExitWith{hndp::cli::kExitFailure};
+  }
+}
+
+hndp::cli::Registrar reg("stream", [](CLI::App& app) {
+  auto o = std::make_shared<StreamCliOptions>();
+  auto* s = app.add_subcommand(
+      "stream", "bring CiA 402 drives up and stream a trajectory (CSP, mode 8) over CAN");
+  s->add_option(
+      "--model", o->model,
+      "model file (.hndp): infer the trajectory from --image and the measured joint state");
+  s->add_option("--image", o->image, "camera image (PNG/JPEG) for --model");
+  s->add_option("--trajectory", o->trajectory,
+                "trajectory CSV instead of a model: header 't,j1..' or 'k,q_0..'");
+  s->add_option("--period", o->period, "time between points of a 'k' CSV [s]")
+      ->capture_default_str();
+  s->add_option("--bus", o->bus, "'sim' (7 simulated drives, in-process) or socketcan:<iface>")
+      ->capture_default_str();
+  s->add_option("--config", o->config,
+                "bus config JSON (default: the shipped Panda layout, nodes 1-7)");
+  s->add_option("--rate", o->rate, "cycle rate [Hz], 1..1000")->capture_default_str();
+  s->add_option("--hold", o->hold, "hold the final pose this long before switching off [s]")
+      ->capture_default_str();
+  s->add_option("--log", o->log, "record every frame in candump -l format");
+  s->add_option("--max-bus-load", o->max_bus_load,
+                "override the config's bus-load limit (fraction, e.g. 0.8)");
+  s->add_option("--rt-priority", o->priority, "SCHED_FIFO priority 1..99 (0 = normal scheduling)")
+      ->capture_default_str();
+  s->add_flag("--lock-memory", o->lock_memory, "mlockall() before streaming");
+  s->add_flag("--virtual-time", o->virtual_time,
+              "--bus sim only: run on a virtual clock (as fast as possible)");
+  s->add_option("--sim-start", o->sim_start,
+                "--bus sim: start position of the simulated drives, comma separated [rad]");
+  s->callback([o] { RunStream(*o); });
+});
+
+}  // namespace
