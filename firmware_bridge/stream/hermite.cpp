@@ -23,7 +23,7 @@ double HermiteSampler::Tangent(int k, int j) const {
 }
 
 int HermiteSampler::KnotsNeeded(double t) const {
-  const int i = static_cast<int>(std::floor(t / view_.period));
+  const int i = static_cast<int>(std::floor(t / view_.period + 1e-9));  // t on a knot: that knot
   // Interval [i, i+1] and the tangent at i+1 (needs knot i+2 without velocities).
   return std::min(view_.points, i + (view_.velocity ? 1 : 2));
 }
@@ -32,7 +32,7 @@ void HermiteSampler::Sample(double t, double* q) const {
   const double h = view_.period;
   const double T = duration();
   t = std::clamp(t, 0.0, T);
-  int i = static_cast<int>(std::floor(t / h));
+  int i = static_cast<int>(std::floor(t / h + 1e-9));
   if (i >= view_.points) i = view_.points - 1;
   const double s = (t - i * h) / h;
   const double s2 = s * s, s3 = s2 * s;

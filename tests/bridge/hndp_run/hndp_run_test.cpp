@@ -25,7 +25,7 @@ struct Result {
   std::string out;  // stdout + stderr
 };
 
-Result Run(const std::string& args) {
+Result RunTool(const std::string& args) {
   Result r;
   const std::string cmd = std::string(HNDP_RUN_EXE) + " " + args + " 2>&1";
   FILE* p = ::popen(cmd.c_str(), "r");
@@ -81,7 +81,7 @@ hndp::deploy::Image HndpRun::image_;
 
 TEST_F(HndpRun, InfersStreamsAndRecords) {
   const std::string rec = Path("rec_basic");
-  Result r = Run("--model " + Path("m.hndp") + " --image " + Path("scene.png") +
+  Result r = RunTool("--model " + Path("m.hndp") + " --image " + Path("scene.png") +
                  " --bus sim --record " + rec);
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_TRUE(Contains(r.out, "safety ok")) << r.out;
@@ -143,11 +143,11 @@ TEST_F(HndpRun, InfersStreamsAndRecords) {
 TEST_F(HndpRun, AppendsRunsAndUsesTheGivenSimStart) {
   const std::string rec = Path("rec_append");
   const std::string q = "0.1,-0.7,0.05,-2.2,0.02,1.6,0.8";
-  ASSERT_EQ(Run("--quiet --model " + Path("m.hndp") + " --image " + Path("scene.png") +
+  ASSERT_EQ(RunTool("--quiet --model " + Path("m.hndp") + " --image " + Path("scene.png") +
                 " --record " + rec)
                 .code,
             0);
-  Result r = Run("--model " + Path("m.hndp") + " --image " + Path("scene.png") + " --sim-start " +
+  Result r = RunTool("--model " + Path("m.hndp") + " --image " + Path("scene.png") + " --sim-start " +
                  q + " --record " + rec);
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_TRUE(Contains(r.out, "joint state 0.1000 -0.7000 0.0500 -2.2000 0.0200 1.6000 0.8000 rad"))
@@ -162,7 +162,7 @@ TEST_F(HndpRun, AppendsRunsAndUsesTheGivenSimStart) {
 TEST_F(HndpRun, RefusesAnUnsafeTrajectoryAndRecordsWhy) {
   const std::string rec = Path("rec_unsafe");
   // Limits scaled down to 0.1 %: the same trajectory now exceeds the velocity limits.
-  Result r = Run("--model " + Path("m.hndp") + " --image " + Path("scene.png") +
+  Result r = RunTool("--model " + Path("m.hndp") + " --image " + Path("scene.png") +
                  " --limit-scale 0.001 --record " + rec);
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_TRUE(Contains(r.out, "safety REFUSED")) << r.out;
@@ -179,47 +179,47 @@ TEST_F(HndpRun, RefusesAnUnsafeTrajectoryAndRecordsWhy) {
 }
 
 TEST_F(HndpRun, NoStreamOnlyChecks) {
-  Result r = Run("--model " + Path("m.hndp") + " --image " + Path("scene.png") + " --no-stream");
+  Result r = RunTool("--model " + Path("m.hndp") + " --image " + Path("scene.png") + " --no-stream");
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_TRUE(Contains(r.out, "safety ok")) << r.out;
   EXPECT_FALSE(Contains(r.out, "stream  ")) << r.out;
 }
 
 TEST_F(HndpRun, BadInputIsOneLineAndExitTwo) {
-  Result r = Run("--model " + Path("nope.hndp") + " --image " + Path("scene.png"));
+  Result r = RunTool("--model " + Path("nope.hndp") + " --image " + Path("scene.png"));
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(Contains(r.out, "hndp-run: error: " + Path("nope.hndp") + ": io_error")) << r.out;
 
-  r = Run("--model " + Path("m.hndp") + " --image " + Path("missing.png"));
+  r = RunTool("--model " + Path("m.hndp") + " --image " + Path("missing.png"));
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(
       Contains(r.out, "hndp-run: error: " + Path("missing.png") + ": cannot read or decode"))
       << r.out;
 
-  r = Run("--model " + Path("m.hndp") + " --image " + Path("m.hndp"));  // not an image
+  r = RunTool("--model " + Path("m.hndp") + " --image " + Path("m.hndp"));  // not an image
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(Contains(r.out, "cannot read or decode")) << r.out;
 
-  r = Run("--model " + Path("m.hndp") + " --image " + Path("scene.png") + " --sim-start 1,2,x");
+  r = RunTool("--model " + Path("m.hndp") + " --image " + Path("scene.png") + " --sim-start 1,2,x");
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(Contains(r.out, "--sim-start: 'x' is not a number")) << r.out;
 
-  r = Run("--model " + Path("m.hndp") + " --image " + Path("scene.png") + " --sim-start 1,2");
+  r = RunTool("--model " + Path("m.hndp") + " --image " + Path("scene.png") + " --sim-start 1,2");
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(Contains(r.out, "--sim-start needs 7 values, got 2")) << r.out;
 
-  r = Run("--model " + Path("m.hndp") + " --frobnicate");
+  r = RunTool("--model " + Path("m.hndp") + " --frobnicate");
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(Contains(r.out, "unknown option '--frobnicate'")) << r.out;
 
-  r = Run("--model " + Path("m.hndp"));
+  r = RunTool("--model " + Path("m.hndp"));
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(Contains(r.out, "give exactly one of --image FILE or --camera DEV")) << r.out;
 }
 
 TEST_F(HndpRun, ARealBusNamesTheInterface) {
   // This machine's kernel may have no CAN at all; either way the error names the interface.
-  Result r = Run("--model " + Path("m.hndp") + " --image " + Path("scene.png") + " --bus hndpcan9");
+  Result r = RunTool("--model " + Path("m.hndp") + " --image " + Path("scene.png") + " --bus hndpcan9");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_TRUE(Contains(r.out, "hndp-run: error: --bus hndpcan9: ")) << r.out;
 }

@@ -98,11 +98,12 @@ TEST(SimDrive, BootsUpAndServesSdo) {
 TEST(SimDrive, AbortsWhatItDoesNotSupportWithTheRightCodes) {
   Drive d;
   const uint8_t seg[8] = {0x21, 0x00, 0x10, 0x00, 0x20, 0, 0, 0};  // segmented download initiate
-  EXPECT_EQ(d.Sdo(CanFrame::Classic(0x609, seg, 8)), "589#8000100001000405");  // 0x05040001
-  EXPECT_EQ(d.Sdo(SdoUploadRequest(9, 0x2000, 0)), "589#8000200000000206");   // no object
-  EXPECT_EQ(d.Sdo(SdoUploadRequest(9, 0x60C2, 5)), "589#80C2600511000906");   // no sub-index
+  EXPECT_EQ(d.Sdo(CanFrame::Classic(0x609, seg, 8)), "589#8000100001000405");        // 0x05040001
+  EXPECT_EQ(d.Sdo(SdoUploadRequest(9, 0x2000, 0)), "589#8000200000000206");          // no object
+  EXPECT_EQ(d.Sdo(SdoUploadRequest(9, 0x60C2, 5)), "589#80C2600511000906");          // no sub-index
   EXPECT_EQ(d.Sdo(SdoDownloadRequest(9, 0x6064, 0, 1, 4)), "589#8064600002000106");  // read only
-  EXPECT_EQ(d.Sdo(SdoDownloadRequest(9, 0x6060, 0, 1, 1)), "589#8060600030000906");  // PP mode: value
+  EXPECT_EQ(d.Sdo(SdoDownloadRequest(9, 0x6060, 0, 1, 1)),
+            "589#8060600030000906");  // PP mode: value
   EXPECT_EQ(d.Sdo(SdoDownloadRequest(9, 0x6060, 0, 8, 2)), "589#8060600010000706");  // wrong length
   // Remapping an enabled PDO, mapping an unmappable object.
   EXPECT_EQ(d.Sdo(SdoDownloadRequest(9, 0x1600, 0, 0, 1)), "589#8000160022000008");
@@ -165,11 +166,12 @@ TEST(SimDrive, HeartbeatEmcyAndOwnFollowingErrorWindow) {
   d.Sdo(SdoDownloadRequest(9, 0x1017, 0, 100, 2));
   const int before = d.out.n;
   for (int64_t t = d.now; t <= d.now + 1000 * kNsPerMs; t += kNsPerMs) d.drive.OnTime(t);
-  EXPECT_EQ(d.out.n - before, 10);  // 10 heartbeats per second
+  EXPECT_EQ(d.out.n - before, 10);    // 10 heartbeats per second
   EXPECT_EQ(d.out.Last(), "709#7F");  // pre-operational
   d.drive.InjectStopHeartbeat(true);
   const int n = d.out.n;
-  for (int64_t t = d.now + 1000 * kNsPerMs; t <= d.now + 2000 * kNsPerMs; t += kNsPerMs) d.drive.OnTime(t);
+  for (int64_t t = d.now + 1000 * kNsPerMs; t <= d.now + 2000 * kNsPerMs; t += kNsPerMs)
+    d.drive.OnTime(t);
   EXPECT_EQ(d.out.n, n);
 
   Drive e;
@@ -184,7 +186,8 @@ TEST(SimDrive, HeartbeatEmcyAndOwnFollowingErrorWindow) {
   EXPECT_EQ(e.drive.state(), State::kFault);
   EXPECT_EQ(e.drive.error_code(), kEmcyFollowingError);
   bool emcy = false;
-  for (int i = 0; i < e.out.n; ++i) emcy |= Text(e.out.frames[static_cast<size_t>(i)]) == "089#1186210000000000";
+  for (int i = 0; i < e.out.n; ++i)
+    emcy |= Text(e.out.frames[static_cast<size_t>(i)]) == "089#1186210000000000";
   EXPECT_TRUE(emcy);
 }
 
@@ -220,7 +223,8 @@ TEST(SimDrive, RunsWithoutAllocating) {
 }
 
 TEST(SimDrive, ObjectFileReferencesNoOsOrHeapFunctions) {
-  FILE* p = popen(("nm -u --format=just-symbols " + std::string(HNDP_SIM_DRIVE_OBJECT) + " 2>&1").c_str(), "r");
+  FILE* p = popen(
+      ("nm -u --format=just-symbols " + std::string(HNDP_SIM_DRIVE_OBJECT) + " 2>&1").c_str(), "r");
   ASSERT_NE(p, nullptr);
   char line[512];
   std::set<std::string> syms;
@@ -231,10 +235,17 @@ TEST(SimDrive, ObjectFileReferencesNoOsOrHeapFunctions) {
   }
   ASSERT_EQ(pclose(p), 0) << "nm failed";
   // Allowed: libm, memory copies, stack protector, sanitizer hooks in sanitizer builds.
-  const std::set<std::string> allowed = {"lround", "pow", "sqrt", "memcpy", "memset", "memmove",
-                                         "__stack_chk_fail", "_GLOBAL_OFFSET_TABLE_"};
+  const std::set<std::string> allowed = {"lround",
+                                         "pow",
+                                         "sqrt",
+                                         "memcpy",
+                                         "memset",
+                                         "memmove",
+                                         "__stack_chk_fail",
+                                         "_GLOBAL_OFFSET_TABLE_"};
   for (const auto& s : syms) {
-    if (s.rfind("__asan", 0) == 0 || s.rfind("__ubsan", 0) == 0 || s.rfind("__sanitizer", 0) == 0) continue;
+    if (s.rfind("__asan", 0) == 0 || s.rfind("__ubsan", 0) == 0 || s.rfind("__sanitizer", 0) == 0)
+      continue;
     if (s.find("hndp") != std::string::npos) continue;  // our own code (cia402, canopen helpers)
     EXPECT_TRUE(allowed.count(s)) << "sim drive references '" << s << "'";
   }
