@@ -73,16 +73,18 @@ def main():
 
     for _ in range(2):
         step()
-    n, start = 0, time.perf_counter()
+    n, start, cpu0 = 0, time.perf_counter(), time.process_time()
     while True:
         step()
         n += 1
         elapsed = time.perf_counter() - start
         if elapsed >= a.seconds and n >= 3:
             break
+    cpu = time.process_time() - cpu0  # all threads of this process
     print(json.dumps({"peer": f"pytorch {torch.__version__}", "size": a.size,
                       "threads": torch.get_num_threads(), "batch": a.batch,
-                      "images_per_s": a.batch * n / elapsed}))
+                      "images_per_s": a.batch * n / elapsed,
+                      "images_per_cpu_s": a.batch * n / cpu}))
 
 
 if __name__ == "__main__":

@@ -45,9 +45,8 @@ double MinibatchTrainer<S>::ComputeGradient(int batch_size, const InputFn& input
 }
 
 template <typename S>
-void MinibatchTrainer<S>::ForwardEach(
-    int count, const InputFn& input,
-    const std::function<void(int index, const Workspace& ws)>& visit) {
+void MinibatchTrainer<S>::ForwardEach(int count, const InputFn& input,
+                                      const std::function<void(int index, Workspace& ws)>& visit) {
   ParallelFor(count, threads_, [&](int i, int t) {
     Workspace& ws = workspaces_[t];
     network_->Forward(input(i), ws);

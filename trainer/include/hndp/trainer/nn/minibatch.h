@@ -33,7 +33,7 @@ class MinibatchTrainer {
 
   // Forward only (e.g. evaluation): calls `visit(index, ws)` after each sample's forward.
   void ForwardEach(int count, const InputFn& input,
-                   const std::function<void(int index, const Workspace& ws)>& visit);
+                   const std::function<void(int index, Workspace& ws)>& visit);
 
  private:
   const Network<S>* network_;

@@ -1,0 +1,76 @@
+// Training throughput of the default H-NDP network (DESIGN.md §4, §10):
+// forward + backward (+ the deterministic gradient reduction) of one
+// minibatch of 32 through conv7x7/2 64, conv5x5 32, conv5x5 32 (ReLU each),
+// spatial softmax, + q + tool position, FC 40, FC 40, NDP head and DMP
+// rollout (T = 350, N = 10, Panda), trajectory MSE loss. 100x100x1 (writing)
+// and 224x224x3 (scooping/pouring), on all cores (HNDP_THREADS to override).
+// Counter "images_per_s" = batch / wall time per batch.
+#include <benchmark/benchmark.h>
+
+#include <time.h>
+
+#include <random>
+#include <vector>
+
+#include "hndp/kinematics.h"
+#include "hndp/trainer/nn/losses.h"
+#include "hndp/trainer/nn/minibatch.h"
+#include "hndp/trainer/nn/network.h"
+#include "hndp/trainer/nn/parallel.h"
+
+namespace nn = hndp::trainer::nn;
+
+namespace {
+
+constexpr int kBatch = 32;
+
+double ProcessCpuSeconds() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+void BM_TrainStep(benchmark::State& state) {
+  const int side = int(state.range(0)), channels = int(state.range(1));
+  const nn::NetworkSpec spec =
+      nn::DefaultNetworkSpec(hndp::PandaRobot(), side, side, channels, 350, 10);
+  nn::Network<float> net(spec);
+  net.Initialize(1);
+  std::mt19937_64 rng(2);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  std::vector<std::vector<float>> images(kBatch,
+                                         std::vector<float>(size_t(side) * side * channels));
+  for (auto& im : images)
+    for (float& p : im) p = u(rng);
+  std::vector<float> q(hndp::kPandaHome, hndp::kPandaHome + 7);
+  std::vector<float> target(350 * 7);
+  for (size_t i = 0; i < target.size(); ++i) target[i] = q[i % 7] + 0.1f * u(rng);
+  const int threads = nn::DefaultThreadCount();
+  nn::MinibatchTrainer<float> trainer(&net, threads);
+  auto input = [&](int i) { return nn::SampleInput<float>{images[i].data(), q.data(), nullptr}; };
+  auto loss = [&](int, nn::Network<float>::Workspace& ws) {
+    return double(
+        nn::TrajectoryMse(ws.position.data(), target.data(), 350, 7, 1.0f, ws.d_position.data()));
+  };
+  trainer.ComputeGradient(kBatch, input, loss);  // warm-up: workspaces, scratch
+  const double cpu0 = ProcessCpuSeconds();
+  for (auto _ : state) benchmark::DoNotOptimize(trainer.ComputeGradient(kBatch, input, loss));
+  const double cpu = ProcessCpuSeconds() - cpu0;
+  const double done = double(kBatch) * state.iterations();
+  state.counters["images_per_s"] = benchmark::Counter(done, benchmark::Counter::kIsRate);
+  // All threads' CPU time: the steadier number when other work shares the cores.
+  state.counters["images_per_cpu_s"] = done / cpu;
+  state.counters["threads"] = threads;
+  state.SetLabel(std::to_string(side) + "x" + std::to_string(side) + "x" +
+                 std::to_string(channels));
+}
+
+BENCHMARK(BM_TrainStep)
+    ->Args({100, 1})
+    ->Args({224, 3})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
