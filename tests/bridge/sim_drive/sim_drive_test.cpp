@@ -235,18 +235,14 @@ TEST(SimDrive, ObjectFileReferencesNoOsOrHeapFunctions) {
   }
   ASSERT_EQ(pclose(p), 0) << "nm failed";
   // Allowed: libm, memory copies, stack protector, sanitizer hooks in sanitizer builds.
-  const std::set<std::string> allowed = {"lround",
-                                         "pow",
-                                         "sqrt",
-                                         "memcpy",
-                                         "memset",
-                                         "memmove",
-                                         "__stack_chk_fail",
-                                         "_GLOBAL_OFFSET_TABLE_"};
+  const std::set<std::string> allowed = {
+      "lround",   "pow",  "sqrt",  "memcpy", "memset",           "memmove",
+      "copysign", "fabs", "floor", "ceil",   "__stack_chk_fail", "_GLOBAL_OFFSET_TABLE_"};
   for (const auto& s : syms) {
     if (s.rfind("__asan", 0) == 0 || s.rfind("__ubsan", 0) == 0 || s.rfind("__sanitizer", 0) == 0)
       continue;
     if (s.find("hndp") != std::string::npos) continue;  // our own code (cia402, canopen helpers)
+    if (s.find("__cxxabiv1") != std::string::npos) continue;  // RTTI of the FrameSink interface
     EXPECT_TRUE(allowed.count(s)) << "sim drive references '" << s << "'";
   }
   EXPECT_FALSE(syms.count("malloc"));
