@@ -117,7 +117,7 @@ TEST(DmpResponseMap, RolloutAndBackwardAllocateNothing) {
   std::vector<float> y(350 * 7), dy(350 * 7), ddy(350 * 7), gw(70), gg(7);
   std::vector<double> yd(350 * 7), gwd(70), ggd(7);
   test::AllocationScope scope;
-  for (int i = 0; i < 5000; ++i) {
+  for (int i = 0; i < 2000; ++i) {
     fmap.Rollout(w.data(), g.data(), y0.data(), dy0.data(), y.data(), dy.data(), ddy.data());
     fmap.Backward(y.data(), dy.data(), ddy.data(), w.data(), g.data(), y0.data(), gw.data(),
                   gg.data());

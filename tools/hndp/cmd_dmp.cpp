@@ -1,0 +1,277 @@
+// hndp dmp rollout | fit | example-demo — the DMP layer from the command line.
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "cli.h"
+#include "hndp/dmp.h"
+#include "hndp/trainer/atomic_file.h"
+#include "hndp/trainer/demo_csv.h"
+#include "hndp/trainer/dmp_fit.h"
+#include "hndp/trainer/dmp_params_json.h"
+#include "hndp/trainer/plot.h"
+
+namespace hndp::cli {
+namespace {
+
+using namespace hndp::trainer;
+
+// Runs `fn`, turning file-format and argument errors into one-line user errors.
+template <typename Fn>
+auto Guard(Fn&& fn) -> decltype(fn()) {
+  try {
+    return fn();
+  } catch (const FileFormatError& e) {
+    throw UserError(e.what());
+  } catch (const std::invalid_argument& e) {
+    throw UserError(e.what());
+  }
+}
+
+std::string RolloutCsv(const DmpSettings& s, const std::vector<double>& y,
+                       const std::vector<double>& dy, const std::vector<double>& ddy) {
+  const int D = s.dof;
+  std::string out = "k";
+  for (const char* p : {"y_", "dy_", "ddy_"})
+    for (int d = 0; d < D; ++d) out += "," + std::string(p) + std::to_string(d);
+  out += "\n";
+  char buf[40];
+  for (int j = 0; j < s.points; ++j) {
+    out += std::to_string(j + 1);
+    for (const std::vector<double>* v : {&y, &dy, &ddy})
+      for (int d = 0; d < D; ++d) {
+        std::snprintf(buf, sizeof buf, ",%.10g", (*v)[static_cast<size_t>(j) * D + d]);
+        out += buf;
+      }
+    out += "\n";
+  }
+  return out;
+}
+
+struct RolloutArgs {
+  std::string params, out;
+};
+
+void RunRollout(const RolloutArgs& a) {
+  const DmpParams p = Guard([&] { return ReadDmpParamsJson(a.params); });
+  const DmpSettings& s = p.settings;
+  const size_t n = static_cast<size_t>(s.points) * s.dof;
+  std::vector<double> y(n), dy(n), ddy(n);
+  DmpResponseMap<double> map(s);
+  map.Rollout(p.w.data(), p.goal.data(), p.y0.data(), p.dy0.data(), y.data(), dy.data(),
+              ddy.data());
+  try {
+    WriteFileAtomically(a.out, RolloutCsv(s, y, dy, ddy));
+  } catch (const std::runtime_error& e) {
+    throw UserError(e.what());
+  }
+  std::printf("rollout: %d points x %d DoF (%d sub-steps, %s forcing) -> %s\n", s.points, s.dof,
+              DmpSubsteps(s), ForcingModeName(s.forcing), a.out.c_str());
+}
+
+struct FitArgs {
+  std::string demo, forcing = "scaled", robust = "none", couple, limits, out, plot;
+  int basis = 10, points = 350, substeps_per_point = 1, threads = 1, max_iterations = 500;
+  double couple_weight = 0.1, a_z = 25, a_x = 1, weight_penalty = 1e-14;
+  bool report = false, dy0_from_demo = false;
+};
+
+Figure FitFigure(const Demo& demo, const DmpFitResult& r, const std::vector<double>& couple) {
+  const DmpSettings& s = r.params.settings;
+  const int D = s.dof, T = s.points;
+  Figure fig;
+  fig.title = "DMP fit: " + demo.source + "  (N=" + std::to_string(s.n_basis) +
+              ", T=" + std::to_string(T) + ", " + ForcingModeName(s.forcing) + ")";
+  fig.columns = D <= 4 ? 2 : 3;
+  fig.panel_width = 440;
+  fig.panel_height = 290;
+  std::vector<double> tf(T + 1);
+  for (int j = 0; j <= T; ++j) tf[j] = demo.t.front() + demo.duration() * j / T;
+  for (int d = 0; d < D; ++d) {
+    Panel& p = fig.panels.emplace_back();
+    char title[96];
+    std::snprintf(title, sizeof title, "%s  (rmse %.2g rad)", demo.joints[d].c_str(), r.rmse[d]);
+    p.title = title;
+    p.x_label = "t [s]";
+    p.y_label = "q [rad]";
+    Series demo_s{"demo", demo.t, {}, kPlotGray, 4};
+    for (int i = 0; i < demo.rows(); ++i) demo_s.y.push_back(demo.at(i, d));
+    Series fit_s{"DMP fit", tf, {r.params.y0[d]}, kPlotBlue, 2};
+    for (int j = 0; j < T; ++j) fit_s.y.push_back(r.fitted[static_cast<size_t>(j) * D + d]);
+    p.series.push_back(std::move(demo_s));
+    if (!couple.empty()) {
+      Series c{"global (coupling)", tf, {r.params.y0[d]}, kPlotOrange, 2, true};
+      for (int j = 0; j < T; ++j) c.y.push_back(couple[static_cast<size_t>(j) * D + d]);
+      p.series.push_back(std::move(c));
+    }
+    p.series.push_back(std::move(fit_s));
+    Series goal{"goal", {tf.back()}, {r.params.goal[d]}, kPlotRed, 2, false, true};
+    p.series.push_back(std::move(goal));
+  }
+  return fig;
+}
+
+void RunFit(const FitArgs& a) {
+  // Read and validate every input before computing or writing anything.
+  const Demo demo = Guard([&] { return ReadDemoCsv(a.demo); });
+  DmpFitOptions o;
+  o.settings.dof = demo.dof();
+  o.settings.n_basis = a.basis;
+  o.settings.points = a.points;
+  o.settings.substeps_per_point = a.substeps_per_point;
+  o.settings.a_z = a.a_z;
+  o.settings.a_x = a.a_x;
+  o.settings.forcing = a.forcing == "unscaled" ? ForcingMode::kUnscaled : ForcingMode::kScaled;
+  if (const char* e = DmpSettingsError(o.settings)) throw UserError(e);
+  o.loss = Guard([&] { return ParseRobustLoss(a.robust); });
+  o.weight_penalty = a.weight_penalty;
+  o.dy0_from_demo = a.dy0_from_demo;
+  o.threads = a.threads;
+  o.max_iterations = a.max_iterations;
+  if (!a.couple.empty()) {
+    const Demo g = Guard([&] { return ReadDemoCsv(a.couple); });
+    if (g.dof() != demo.dof()) {
+      throw UserError(a.couple + ": " + std::to_string(g.dof()) + " joint columns, but the demo " +
+                      a.demo + " has " + std::to_string(demo.dof()));
+    }
+    o.couple = ResampleDemo(g, a.points);
+    o.couple_weight = a.couple_weight;
+  }
+  if (!a.limits.empty()) o.bounds = Guard([&] { return ReadGoalBoundsJson(a.limits, demo.dof()); });
+
+  const DmpFitResult r = Guard([&] { return FitDmpToDemo(demo, o); });
+
+  try {
+    if (!a.plot.empty()) SaveFigurePng(FitFigure(demo, r, o.couple), a.plot);
+    WriteDmpParamsJson(a.out, r.params);
+  } catch (const std::runtime_error& e) {
+    throw UserError(e.what());
+  }
+
+  const DmpSettings& s = r.params.settings;
+  std::printf("fit: %s: %d rows over %.3f s -> T=%d points, N=%d, %s forcing, loss %s%s\n",
+              a.demo.c_str(), demo.rows(), demo.duration(), s.points, s.n_basis,
+              ForcingModeName(s.forcing), a.robust.c_str(),
+              o.couple.empty() ? "" : (", coupled to " + a.couple).c_str());
+  std::printf("%-10s %12s %12s %12s\n", "joint", "rmse [rad]", "y0 [rad]", "goal [rad]");
+  double worst = 0;
+  for (int d = 0; d < s.dof; ++d) {
+    std::printf("%-10s %12.3e %12.6f %12.6f\n", demo.joints[d].c_str(), r.rmse[d], r.params.y0[d],
+                r.params.goal[d]);
+    worst = std::max(worst, r.rmse[d]);
+  }
+  std::printf("worst rmse %.3e rad; ceres: %s\n", worst, r.brief_report.c_str());
+  if (a.report) std::printf("%s\n", r.full_report.c_str());
+  if (!r.converged) {
+    std::fprintf(stderr, "hndp: warning: Ceres did not report convergence (see --report)\n");
+  }
+  std::printf("wrote %s%s%s\n", a.out.c_str(), a.plot.empty() ? "" : " and ", a.plot.c_str());
+}
+
+struct ExampleArgs {
+  std::string out;
+  double rate = 100, duration = 7;
+  int spikes = 0;
+  unsigned seed = 1;
+};
+
+// A smooth 7-DoF Panda reach-and-return motion from the home pose, as a
+// kinesthetic demo would look: j3 and j5 go out and come back to their start
+// angle (what `scaled` forcing cannot represent), the others move to a new goal
+// through a via shape. Optional spikes mimic encoder glitches.
+void RunExample(const ExampleArgs& a) {
+  if (!(a.rate > 0) || !(a.duration > 0) || a.rate * a.duration < 3) {
+    throw UserError("example-demo: --rate and --duration must give at least 3 samples");
+  }
+  const double home[7] = {0, -M_PI / 4, 0, -3 * M_PI / 4, 0, M_PI / 2, M_PI / 4};
+  const double move[7] = {0.6, 0.35, 0.0, 0.5, 0.0, -0.3, 0.4};  // net change
+  const double bump[7] = {0.15, -0.2, 0.45, 0.25, -0.35, 0.2, 0.0};
+  const int rows = static_cast<int>(std::lround(a.rate * a.duration)) + 1;
+  std::vector<double> t(rows), q(static_cast<size_t>(rows) * 7);
+  for (int i = 0; i < rows; ++i) {
+    t[i] = i / a.rate;
+    const double u = t[i] / a.duration;
+    const double mj = u * u * u * (10 - 15 * u + 6 * u * u);  // minimum jerk 0 -> 1
+    const double b = std::pow(std::sin(M_PI * u), 2) * std::sin(M_PI * u * 1.5 + 0.3);
+    for (int d = 0; d < 7; ++d) q[i * 7 + d] = home[d] + move[d] * mj + bump[d] * b;
+  }
+  std::mt19937 rng(a.seed);
+  std::uniform_int_distribution<int> row(1, rows - 2), joint(0, 6);
+  for (int k = 0; k < a.spikes; ++k) {
+    q[static_cast<size_t>(row(rng)) * 7 + joint(rng)] += (k % 2 ? -0.3 : 0.3);
+  }
+  try {
+    WriteDemoCsv(a.out, {"j1", "j2", "j3", "j4", "j5", "j6", "j7"}, t, q);
+  } catch (const std::runtime_error& e) {
+    throw UserError(e.what());
+  }
+  std::printf("example demo: %d rows, 7 joints, %.0f Hz, %.2f s, %d spikes -> %s\n", rows, a.rate,
+              a.duration, a.spikes, a.out.c_str());
+}
+
+const Registrar reg("dmp", [](CLI::App& app) {
+  CLI::App* dmp = app.add_subcommand(
+      "dmp", "Dynamic movement primitives: roll out parameters, fit demos (docs/DMP.md)");
+  dmp->require_subcommand(1);
+
+  auto ra = std::make_shared<RolloutArgs>();
+  CLI::App* roll = dmp->add_subcommand(
+      "rollout", "Roll out a DMP parameter file to positions, velocities and accelerations");
+  roll->add_option("--params", ra->params, "DMP parameter JSON (docs/DMP.md)")->required();
+  roll->add_option("--out", ra->out, "output CSV: k,y_0..,dy_0..,ddy_0.. for k = 1..T")->required();
+  roll->callback([ra] { RunRollout(*ra); });
+
+  auto fa = std::make_shared<FitArgs>();
+  CLI::App* fit = dmp->add_subcommand("fit", "Fit DMP weights and goals to a demo with Ceres");
+  fit->add_option("--demo", fa->demo, "demo CSV with header t,j1..jD")->required();
+  fit->add_option("--basis", fa->basis, "basis functions per joint (N >= 2)")
+      ->capture_default_str();
+  fit->add_option("--forcing", fa->forcing, "scaled (x (g - y0), paper Eq. 2) or unscaled")
+      ->check(CLI::IsMember({"scaled", "unscaled"}))
+      ->capture_default_str();
+  fit->add_option("--robust", fa->robust, "none | huber:<rad> | cauchy:<rad> on demo residuals")
+      ->capture_default_str();
+  fit->add_option("--couple", fa->couple,
+                  "global trajectory CSV to couple to (demo format or `dmp rollout` output)");
+  fit->add_option("--couple-weight", fa->couple_weight, "coupling weight a_i * beta (Eq. 5)")
+      ->capture_default_str();
+  fit->add_option("--limits", fa->limits, "joint limits JSON {\"q_min\": [...], \"q_max\": [...]}");
+  fit->add_option("--points", fa->points, "T: output points the demo is resampled to")
+      ->capture_default_str();
+  fit->add_option("--substeps-per-point", fa->substeps_per_point, "l: Euler sub-steps per point")
+      ->capture_default_str();
+  fit->add_option("--a-z", fa->a_z, "spring constant a_z (b_z = a_z / 4)")->capture_default_str();
+  fit->add_option("--a-x", fa->a_x, "phase decay a_x")->capture_default_str();
+  fit->add_option("--weight-penalty", fa->weight_penalty, "lambda on sum w^2")
+      ->capture_default_str();
+  fit->add_flag("--dy0-from-demo", fa->dy0_from_demo,
+                "initial velocity from the demo's first two samples (default 0: start at rest)");
+  fit->add_option("--max-iterations", fa->max_iterations, "Ceres iterations")
+      ->capture_default_str();
+  fit->add_option("--threads", fa->threads, "Ceres threads")->capture_default_str();
+  fit->add_option("--out", fa->out, "output DMP parameter JSON")->required();
+  fit->add_option("--plot", fa->plot, "PNG: demo vs fit, one panel per joint");
+  fit->add_flag("--report", fa->report, "print Ceres' full report");
+  fit->callback([fa, fit] {
+    if (fit->count("--couple-weight") && fa->couple.empty()) {
+      throw UserError("--couple-weight needs --couple G.csv");
+    }
+    RunFit(*fa);
+  });
+
+  auto ea = std::make_shared<ExampleArgs>();
+  CLI::App* ex = dmp->add_subcommand(
+      "example-demo", "Write a synthetic 7-DoF Panda demo CSV (for trying `dmp fit`)");
+  ex->add_option("--out", ea->out, "output demo CSV")->required();
+  ex->add_option("--rate", ea->rate, "samples per second")->capture_default_str();
+  ex->add_option("--duration", ea->duration, "seconds")->capture_default_str();
+  ex->add_option("--spikes", ea->spikes, "isolated 0.3 rad glitches to add")->capture_default_str();
+  ex->add_option("--seed", ea->seed, "spike positions")->capture_default_str();
+  ex->callback([ea] { RunExample(*ea); });
+});
+
+}  // namespace
+}  // namespace hndp::cli
