@@ -101,7 +101,7 @@ void RunInspect(const std::string& path) {
   for (int c = 0; c < im.channels; ++c) std::printf("%s%g", c ? " " : "", im.std[c]);
   std::printf("]\n            camera images up to %dx%d, bilinear (half-pixel) resize\n",
               im.max_input_width, im.max_input_height);
-  std::printf("layers:\n  %-3s %-16s %-22s %-12s %-12s %10s %9s\n", "#", "name", "kind", "input",
+  std::printf("layers:\n  %-3s %-16s %-24s %-12s %-12s %10s %9s\n", "#", "name", "kind", "input",
               "output", "params", "MFLOP");
   for (int i = 0; i < m->layer_count(); ++i) {
     const hndp::LayerInfo& L = m->layer(i);
@@ -118,7 +118,7 @@ void RunInspect(const std::string& path) {
     } else if (L.kind == hndp::LayerKind::kRobotStateConcat) {
       kind += Format(" +%s%s", L.joint_positions ? "q" : "", L.tool_position ? "+tool xyz" : "");
     }
-    std::printf("  %-3d %-16s %-22s %-12s %-12s %10zu %9.1f\n", i, L.name, kind.c_str(),
+    std::printf("  %-3d %-16s %-24s %-12s %-12s %10zu %9.3f\n", i, L.name, kind.c_str(),
                 ShapeText(L.input).c_str(), ShapeText(L.output).c_str(), params, 2 * L.macs / 1e6);
   }
   const hndp::HeadInfo& h = m->head();

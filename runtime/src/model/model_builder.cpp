@@ -99,7 +99,7 @@ RobotSpec PandaRobotSpec() {
 
 namespace {
 
-void SetHeadDefaults(ModelSpec* spec, int n_basis, int points) {
+void SetHeadDefaults(ModelSpec* spec, int n_basis, int points, float goal_scale) {
   const int dof = spec->robot.model.dof;
   HeadSpec& h = spec->head;
   h.kind = HeadKind::kNdp;
@@ -107,8 +107,8 @@ void SetHeadDefaults(ModelSpec* spec, int n_basis, int points) {
   h.points = points;
   h.control_period = 0.02;
   // Bring-up scales (FillRandomWeights keeps raw outputs ~0.1): goals within a
-  // few centiradians of the start, gentle shapes.
-  h.goal_scale.assign(size_t(dof), 0.2f);
+  // few centiradians of the start, gentle shapes, far inside the Panda's limits.
+  h.goal_scale.assign(size_t(dof), goal_scale);
   h.weight_scale.assign(size_t(dof), 10.f);
 }
 
@@ -144,7 +144,7 @@ ModelSpec DefaultModelSpec(Task task, const RobotSpec& robot) {
   s.layers.push_back(LayerSpec::Dense("fc2", 40, 40));
   s.layers.push_back(LayerSpec::Relu("fc2_relu"));
   s.layers.push_back(LayerSpec::Dense("head", 40, dof * (n_basis + 1)));
-  SetHeadDefaults(&s, n_basis, 350);
+  SetHeadDefaults(&s, n_basis, 350, 1.f);
   s.trainer_version = "hndp model init";
   s.dataset_id = "random-init";
   return s;
@@ -175,7 +175,8 @@ ModelSpec SmallModelSpec(const RobotSpec& robot, int channels) {
   s.layers.push_back(LayerSpec::Dense("fc1", 16 + dof + 3, 16));
   s.layers.push_back(LayerSpec::Relu("fc1_relu"));
   s.layers.push_back(LayerSpec::Dense("head", 16, dof * (n_basis + 1)));
-  SetHeadDefaults(&s, n_basis, 100);
+  // 2 s instead of 7 s: the same goal needs 12x the acceleration, so smaller goals.
+  SetHeadDefaults(&s, n_basis, 100, 0.2f);
   s.trainer_version = "test";
   s.dataset_id = "random-init";
   return s;

@@ -71,8 +71,8 @@ class ModelCli : public ::testing::Test {
     for (int y = 0; y < img.rows; ++y)
       for (int x = 0; x < img.cols; ++x) {
         const bool disc = (x - 200) * (x - 200) + (y - 90) * (y - 90) < 400;
-        img.at<cv::Vec3b>(y, x) = disc ? cv::Vec3b(255, 255, 255)
-                                       : cv::Vec3b(uint8_t(x / 2), uint8_t(y), uint8_t(60));
+        img.at<cv::Vec3b>(y, x) =
+            disc ? cv::Vec3b(255, 255, 255) : cv::Vec3b(uint8_t(x / 2), uint8_t(y), uint8_t(60));
       }
     ASSERT_TRUE(cv::imwrite(P("scene.png"), img));
   }
@@ -151,7 +151,9 @@ TEST_F(ModelCli, InferWritesASafeTrajectoryCsvAndPlot) {
       ASSERT_TRUE(std::isfinite(v[size_t(d + 1)]));
       // A bring-up model: stays within a few centiradians of the start.
       EXPECT_NEAR(v[size_t(d + 1)], hndp::kPandaHome[d], 0.1) << line;
-      if (rows == 1) EXPECT_NEAR(v[size_t(d + 1)], hndp::kPandaHome[d], 1e-6);  // starts at q
+      if (rows == 1) {
+        EXPECT_NEAR(v[size_t(d + 1)], hndp::kPandaHome[d], 1e-6);  // starts at q
+      }
     }
   }
   EXPECT_EQ(rows, 350);
