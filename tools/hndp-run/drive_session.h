@@ -1,0 +1,84 @@
+// The drives as hndp-run and `hndp replay` use them: open a bus (simulated
+// CiA 402 drives on the in-process bus and a virtual clock, or SocketCAN),
+// bring the drives up, read the joint state, stream one trajectory and log
+// every cycle (target sent, position fed back).
+//
+//   DriveSession drives;
+//   if (!drives.Open(model.robot(), names, options, &error)) die(error);
+//   q0 = drives.measured();
+//   ... infer from q0, check ...
+//   StreamLog log;
+//   drives.Stream(trajectory, &log);   // log.state "done" | "faulted"
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hndp/bridge/bus_config.h"
+#include "hndp/robot.h"
+#include "hndp/trajectory.h"
+
+namespace hndp::deploy {
+
+struct DriveOptions {
+  std::string bus = "sim";  // "sim" or a SocketCAN interface ("can0")
+  std::string bus_config;   // JSON file (bus_config.h); empty: sim builds one from the model
+  std::vector<double>
+      sim_start;        // sim: initial joint positions; empty: middle of each joint's range
+  double hold_s = 0.5;  // hold the last point this long after the trajectory
+};
+
+struct StreamLog {
+  std::vector<double> time;       // [s] since the first cycle
+  std::vector<double> target;     // cycles x dof [rad], sent
+  std::vector<double> actual;     // cycles x dof [rad], position actual fed back in that cycle
+  std::string state;              // "done" or "faulted"
+  std::string fault;              // one line, empty when done
+  double max_tracking_error = 0;  // max |target - actual| over the log [rad]
+  int max_tracking_joint = 0;
+  double wall_ms = 0;
+  int cycles() const;
+};
+
+class DriveSession {
+ public:
+  DriveSession();
+  ~DriveSession();
+  DriveSession(const DriveSession&) = delete;
+  DriveSession& operator=(const DriveSession&) = delete;
+
+  // Opens the bus and brings every drive up (NMT, SDO configuration, CiA 402
+  // Operation enabled). `rate_hz`: bus cycle rate (the trajectory's 1/period).
+  bool Open(const RobotModel& robot, const std::vector<std::string>& joint_names, double rate_hz,
+            const DriveOptions& options, std::string* error);
+  // Joint positions the drives reported at bring-up [rad].
+  const std::vector<double>& measured() const { return measured_; }
+  // Streams `trajectory` (starting at the measured position) to the end plus
+  // the hold, or until a fault. Returns true when it ran to the end.
+  bool Stream(const TrajectoryView& trajectory, StreamLog* log);
+  // Switches the drives off (used when nothing is streamed).
+  void Close();
+
+  const bridge::BusConfig& config() const { return config_; }
+  bool simulated() const { return simulated_; }
+
+ private:
+  struct World;
+  std::unique_ptr<World> world_;
+  bridge::BusConfig config_{};
+  std::vector<double> measured_;
+  bool simulated_ = true;
+  double hold_s_ = 0.5;
+};
+
+// The shipped Panda bus layout: <exe dir>/../share/hndp/panda_bus.json when
+// installed, else the source tree's copy; empty if neither exists.
+std::string DefaultBusConfigPath();
+
+// The sim bus layout for a robot: nodes 1..dof, joint names from the model,
+// 2^20 counts per revolution, no offset.
+bridge::BusConfig SimBusConfig(const RobotModel& robot,
+                               const std::vector<std::string>& joint_names);
+
+}  // namespace hndp::deploy

@@ -1,0 +1,282 @@
+// hndp-run — the controller binary: one image in, one checked trajectory
+// streamed to the drives, one run appended to a recording.
+//
+//   hndp-run --model scoop.hndp --image scene.png --bus sim --record recordings/scoop
+//
+// Steps: load + verify the model; open the bus and bring the drives up (the
+// joint state is what they report); read the image; Policy::Infer; the
+// safety check (inside Infer); stream (only a safe trajectory); append the
+// run to the recording (atomic). Exit 0: streamed to the end; 1: refused
+// (unsafe) or a drive fault; 2: bad input; 3: internal error.
+//
+// Runtime + firmware bridge only: builds with HNDP_RUNTIME_ONLY (no OpenCV,
+// Ceres, CLI11 or nlohmann CMake packages), hence the small argv parser.
+#include <unistd.h>
+
+#include <chrono>
+#include <cinttypes>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "drive_session.h"
+#include "hndp/model.h"
+#include "hndp/policy.h"
+#include "hndp/recording.h"
+#include "hndp/safety.h"
+#include "hndp/version.h"
+#include "image_io.h"
+
+namespace {
+
+constexpr int kExitOk = 0, kExitRefused = 1, kExitUsage = 2;
+
+const char kUsage[] =
+    "usage: hndp-run --model FILE (--image FILE | --camera DEV) [options]\n"
+    "\n"
+    "Runs one inference on the controller: reads the joint state from the drives,\n"
+    "infers a trajectory from the image, checks it against the robot's limits,\n"
+    "streams it (CiA 402 cyclic synchronous position) and records the run.\n"
+    "\n"
+    "  --model FILE        .hndp model\n"
+    "  --image FILE        PNG or JPEG image\n"
+    "  --camera DEV        grab one frame from a V4L2 camera (/dev/video0 or 0; OpenCV builds)\n"
+    "  --bus NAME          sim (simulated drives, default) or a SocketCAN interface (can0)\n"
+    "  --bus-config FILE   bus layout JSON (nodes, counts/rad); sim default: built from the model\n"
+    "  --sim-start Q,...   sim: initial joint positions [rad] (default: middle of each range)\n"
+    "  --record DIR        append the run to this recording (created if absent)\n"
+    "  --no-stream         infer and check only; nothing is sent to the drives\n"
+    "  --limit-scale S     scale velocity/acceleration/jerk limits by S (0 < S <= 1)\n"
+    "  --quiet             only errors\n"
+    "  --version, --help\n";
+
+struct Args {
+  std::string model, image, camera, bus = "sim", bus_config, record;
+  std::vector<double> sim_start;
+  bool stream = true, quiet = false;
+  double limit_scale = 1.0;
+};
+
+[[noreturn]] void Usage(const std::string& message) {
+  std::fprintf(stderr, "hndp-run: error: %s\n(see hndp-run --help)\n", message.c_str());
+  std::exit(kExitUsage);
+}
+
+[[noreturn]] void Fail(const std::string& message) {
+  std::fprintf(stderr, "hndp-run: error: %s\n", message.c_str());
+  std::exit(kExitUsage);
+}
+
+std::vector<double> ParseList(const std::string& text, const char* flag) {
+  std::vector<double> out;
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t comma = text.find(',', start);
+    const std::string cell =
+        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    char* end = nullptr;
+    const double v = std::strtod(cell.c_str(), &end);
+    if (cell.empty() || *end != '\0' || !std::isfinite(v))
+      Usage(std::string(flag) + ": '" + cell +
+            "' is not a number (expected e.g. 0,-0.78,0,-2.36,0,1.57,0.78)");
+    out.push_back(v);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+Args Parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) Usage(flag + " needs a value");
+      return argv[++i];
+    };
+    if (flag == "--help" || flag == "-h") {
+      std::fputs(kUsage, stdout);
+      std::exit(kExitOk);
+    } else if (flag == "--version") {
+      std::printf("hndp-run %s\n", hndp::Version());
+      std::exit(kExitOk);
+    } else if (flag == "--model") {
+      a.model = value();
+    } else if (flag == "--image") {
+      a.image = value();
+    } else if (flag == "--camera") {
+      a.camera = value();
+    } else if (flag == "--bus") {
+      a.bus = value();
+    } else if (flag == "--bus-config") {
+      a.bus_config = value();
+    } else if (flag == "--sim-start") {
+      a.sim_start = ParseList(value(), "--sim-start");
+    } else if (flag == "--record") {
+      a.record = value();
+    } else if (flag == "--no-stream") {
+      a.stream = false;
+    } else if (flag == "--quiet") {
+      a.quiet = true;
+    } else if (flag == "--limit-scale") {
+      const std::string v = value();
+      char* end = nullptr;
+      a.limit_scale = std::strtod(v.c_str(), &end);
+      if (*end != '\0' || !(a.limit_scale > 0 && a.limit_scale <= 1))
+        Usage("--limit-scale: '" + v + "' is not in (0, 1]");
+    } else {
+      Usage("unknown option '" + flag + "'");
+    }
+  }
+  if (a.model.empty()) Usage("--model is required");
+  if (a.image.empty() == a.camera.empty())
+    Usage("give exactly one of --image FILE or --camera DEV");
+  if (a.bus.empty()) Usage("--bus: empty name");
+  return a;
+}
+
+bool g_quiet = false;
+
+// Progress lines on stdout (suppressed by --quiet); errors always go to stderr.
+__attribute__((format(printf, 1, 2))) void Say(const char* fmt, ...) {
+  if (g_quiet) return;
+  va_list ap;
+  va_start(ap, fmt);
+  std::vfprintf(stdout, fmt, ap);
+  va_end(ap);
+}
+
+std::string Hostname() {
+  char buf[256] = {};
+  if (::gethostname(buf, sizeof buf - 1) != 0) return "";
+  return buf;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace hndp;
+  const Args args = Parse(argc, argv);
+  g_quiet = args.quiet;
+
+  // 1. Model.
+  auto model = std::make_shared<Model>();
+  Status s = Model::Load(args.model.c_str(), model.get());
+  if (!s.ok()) Fail(args.model + ": " + StatusCodeName(s.code()) + ": " + s.message());
+  PolicyOptions popt;
+  popt.safety.limit_scale = args.limit_scale;
+  std::unique_ptr<Policy> policy;
+  s = Policy::Create(model, &policy, popt);
+  if (!s.ok()) Fail(args.model + ": " + s.message());
+  const int dof = model->dof();
+  std::vector<std::string> names;
+  for (int j = 0; j < dof; ++j) names.push_back(model->joint_name(j));
+  Say("model   %s (%s, hash %016" PRIx64 ", %d joints, %d points at %.0f Hz, kernels %s)\n",
+      args.model.c_str(), model->name(), model->content_hash(), dof, model->head().points,
+      1.0 / model->head().control_period, policy->kernel_name());
+
+  // 2. Drives: bring-up, then the measured joint state.
+  deploy::DriveSession drives;
+  deploy::DriveOptions dopt;
+  dopt.bus = args.bus;
+  dopt.bus_config = args.bus_config;
+  dopt.sim_start = args.sim_start;
+  std::string error;
+  if (!drives.Open(model->robot(), names, 1.0 / model->head().control_period, dopt, &error))
+    Fail("--bus " + args.bus + ": " + error);
+  const std::vector<double> q0 = drives.measured();
+  Say("drives  %d on %s, joint state", drives.config().joints, args.bus.c_str());
+  for (double q : q0) Say(" %.4f", q);
+  Say(" rad\n");
+
+  // 3. Image.
+  deploy::Image image;
+  const int channels = model->image().channels;
+  const bool ok = args.image.empty()
+                      ? deploy::GrabCameraFrame(args.camera, channels, &image, &error)
+                      : deploy::LoadImageFile(args.image, channels, &image, &error);
+  if (!ok) Fail(error);
+  Say("image   %s %dx%dx%d (%s)\n", args.image.empty() ? args.camera.c_str() : args.image.c_str(),
+      image.width, image.height, image.channels, deploy::ImageBackendName());
+
+  // 4. Infer (+ safety check inside).
+  RecordedRun run;
+  run.started_utc = UtcNowIso8601();
+  run.source = args.image.empty() ? "camera:" + args.camera : args.image;
+  JointState state;
+  state.position = q0.data();
+  state.dof = dof;
+  TrajectoryView traj;
+  const auto t0 = std::chrono::steady_clock::now();
+  s = policy->Infer(image.view(), state, &traj);
+  run.infer_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  if (!s.ok() && s.code() != StatusCode::kUnsafeTrajectory)
+    Fail(std::string("infer: ") + StatusCodeName(s.code()) + ": " + s.message());
+  run.safety_ok = s.ok();
+  const SafetyReport& report = policy->safety_report();
+  for (int i = 0; i < report.reported; ++i) {
+    char line[200];
+    const Violation& v = report.violations[i];
+    FormatViolation(v, model->joint_name(v.joint), line, sizeof line);
+    run.violations.push_back(line);
+  }
+  Say("infer   %.2f ms, %d points, safety %s\n", run.infer_ms, traj.points,
+      run.safety_ok ? "ok" : "REFUSED");
+  for (const std::string& v : run.violations) std::fprintf(stderr, "  %s\n", v.c_str());
+  if (report.violation_count > report.reported)
+    std::fprintf(stderr, "  ... %d more violations\n", report.violation_count - report.reported);
+
+  // 5. Stream (only what passed the check).
+  deploy::StreamLog log;
+  if (run.safety_ok && args.stream) {
+    drives.Stream(traj, &log);
+    run.stream_state = log.state;
+    run.fault = log.fault;
+    run.stream_ms = log.wall_ms;
+    run.stream_time = log.time;
+    run.stream_target = log.target;
+    run.stream_actual = log.actual;
+    Say("stream  %s after %d cycles (%.1f ms), max tracking error %.2e rad (%s)\n",
+        log.state.c_str(), log.cycles(), log.wall_ms, log.max_tracking_error,
+        names[size_t(log.max_tracking_joint)].c_str());
+    if (!log.fault.empty()) std::fprintf(stderr, "hndp-run: drive fault: %s\n", log.fault.c_str());
+  } else {
+    drives.Close();
+    run.stream_state = "not_streamed";
+  }
+  run.approved = run.safety_ok && run.stream_state == "done";
+
+  // 6. Record.
+  if (!args.record.empty()) {
+    run.image_width = image.width;
+    run.image_height = image.height;
+    run.image_channels = image.channels;
+    run.q = q0;
+    run.model_name = model->name();
+    run.model_hash = model->content_hash();
+    run.model_path = args.model;
+    run.points = traj.points;
+    run.dof = traj.dof;
+    run.period = traj.period;
+    run.trajectory.assign(traj.position, traj.position + size_t(traj.points) * size_t(traj.dof));
+    run.bus = args.bus;
+    std::vector<uint8_t> png;
+    if (!deploy::EncodePng(image, &png, &error)) Fail(error);
+    RecordingHeader header;
+    header.robot_name = model->robot_name();
+    header.joint_names = names;
+    header.host = Hostname();
+    std::string id;
+    const RecordingError e = AppendRun(args.record, header, run, png, &id);
+    if (!e.ok()) Fail(std::string("--record: ") + RecordingErrorName(e.code) + ": " + e.message);
+    Say("record  %s/%s (%s)\n", args.record.c_str(), id.c_str(),
+        run.approved ? "approved" : "not approved");
+  }
+  return run.approved || (!args.stream && run.safety_ok) ? kExitOk : kExitRefused;
+}
