@@ -3,7 +3,8 @@
 # (tests/bench/infer) beside PyTorch and OpenCV DNN on the same weights/input.
 # Rows: latency p50/p99 (wall clock and thread CPU time; the CPU time is the
 # steadier number on a shared machine), p99/p50, GFLOP/s. ratio = peer / ours
-# (> 1: we are faster). Env: HNDP_BUILD, HNDP_ROOT, HNDP_INFER_RUNS (500).
+# (> 1: we are faster). GFLOP/s = the net's direct-convolution FLOPs / time (our Winograd
+# layers do fewer). Env: HNDP_BUILD, HNDP_ROOT, HNDP_INFER_RUNS (500).
 set -euo pipefail
 root="${HNDP_ROOT:-$(cd "$(dirname "$0")/../.." && pwd)}"
 build="${HNDP_BUILD:-$root/build/release}"
@@ -52,10 +53,11 @@ for net in ("224x224x3", "100x100x1"):
                           ("cpu_p50", "p50 CPU ms"), ("cpu_p99", "p99 CPU ms")):
             mine, theirs = o[key], p[key + "_ms"]
             print(f"| {net} {what} vs {name} | {mine:.2f} | {theirs:.2f} | {theirs / mine:.2f} |")
-        print(f"| {net} p99/p50 (wall) vs {name} | {o['p99'] / o['p50']:.2f} | "
-              f"{p['p99_ms'] / p['p50_ms']:.2f} | |")
+        print(f"| {net} p99/p50 wall (CPU) vs {name} | {o['p99'] / o['p50']:.2f} "
+              f"({o['cpu_p99'] / o['cpu_p50']:.2f}) | {p['p99_ms'] / p['p50_ms']:.2f} "
+              f"({p['cpu_p99_ms'] / p['cpu_p50_ms']:.2f}) | |")
         if gflop:
-            print(f"| {net} GFLOP/s at p50 CPU vs {name} | {gflop / o['cpu_p50'] * 1e3:.0f} | "
+            print(f"| {net} GFLOP/s ({gflop:.3f} GFLOP / p50 CPU) vs {name} | {gflop / o['cpu_p50'] * 1e3:.0f} | "
                   f"{gflop / p['cpu_p50_ms'] * 1e3:.0f} | |")
         print(f"| {net} output max rel. diff, {name} vs ours | | {err:.1e} | |")
     print(f"| {net} kernels | {o['isa']} | | |")

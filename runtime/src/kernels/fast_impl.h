@@ -8,7 +8,8 @@
 //                             blocks of 16 output channels
 // Everything here has internal linkage (anonymous namespace) so that no code
 // compiled with wider instructions leaks into other translation units; only
-// the accessor is exported. Include nothing but freestanding headers.
+// the accessor is exported. Use no inline function of the standard library
+// (its out-of-line copy has external linkage): builtins only.
 //
 // The vector type is 16 floats: one zmm on AVX-512, split by the compiler
 // into 2 ymm (AVX2), 4 xmm (SSE2) or 4 NEON q registers. Multiply-adds are

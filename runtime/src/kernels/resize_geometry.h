@@ -3,8 +3,6 @@
 // clamped at both borders), so that our geometry equals OpenCV's.
 #pragma once
 
-#include <cmath>
-
 namespace hndp::kernels::detail {
 // Internal linkage on purpose: this header is also compiled into the
 // ISA-specific translation units (-mavx512f ...), and an inline function with
@@ -19,7 +17,9 @@ struct Tap {
 inline Tap ResizeTap(int d, int src_n, int dst_n) {
   const double scale = double(src_n) / double(dst_n);
   float pos = float((d + 0.5) * scale - 0.5);
-  int i = int(std::floor(pos));
+  // __builtin_floorf, not std::floor: an inline std function compiled into
+  // the -mavx512f unit could be the copy the linker keeps for everyone.
+  int i = int(__builtin_floorf(pos));
   float f = pos - float(i);
   if (i < 0) i = 0, f = 0.0f;
   if (i >= src_n - 1) i = src_n - 1, f = 0.0f;
