@@ -10,6 +10,7 @@
 #include "hndp/trainer/task.h"
 #include "hndp/trainer/trajectory_check.h"
 #include "hndp/trainer/writing/digit_strokes.h"
+#include "hndp/trainer/writing/handwriting.h"
 #include "hndp/trainer/writing/pen_writing.h"
 
 namespace hndp::trainer {
@@ -89,6 +90,35 @@ TEST_F(WriteTaskTest, PenStrokesMatchTheTemplate) {
                 0.01)
         << d;
   }
+}
+
+TEST_F(WriteTaskTest, JudgeReadsOtherHandwritingNotOnlyTheTemplates) {
+  // The expert tracing generator strokes (someone else's 0..9) still writes
+  // the right digit: the judge has not memorised the templates.
+  for (int d = 0; d < 10; ++d)
+    for (std::uint64_t seed : {1000u, 1001u}) {
+      const Scene s = task_->NominalScene(Split::kTrain, d);
+      const JointTrajectory demo =
+          writing::WritingDemo(task_->Robot(), WritingBoard::FromPose(s.object),
+                               writing::HandwrittenStrokes(d, seed), s.start_q.data());
+      const Verdict v = task_->Judge(s, demo);
+      EXPECT_TRUE(v.success) << d << " seed " << seed << ": " << Reasons(v);
+    }
+}
+
+TEST_F(WriteTaskTest, AScribbleOnTheBoardFails) {
+  // A pen-down zig-zag across the board (a policy that lost the digit).
+  writing::DigitStrokes zigzag(1);
+  for (int k = 0; k <= 200; ++k)
+    zigzag[0].points.emplace_back(0.2 + 0.6 * k / 200.0,
+                                  (k / 25) % 2 ? 0.3 + 0.004 * (k % 25) : 0.7 - 0.004 * (k % 25));
+  const Scene s = task_->NominalScene(Split::kTrain, 5);
+  const JointTrajectory demo = writing::WritingDemo(
+      task_->Robot(), WritingBoard::FromPose(s.object), zigzag, s.start_q.data());
+  bool any_success = false;
+  for (int d = 0; d < 10; ++d)
+    any_success |= task_->Judge(task_->NominalScene(Split::kTrain, d), demo).success;
+  EXPECT_FALSE(any_success);
 }
 
 TEST_F(WriteTaskTest, HoldingStillFails) {

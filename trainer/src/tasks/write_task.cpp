@@ -28,9 +28,15 @@ namespace {
 using namespace writing;  // NOLINT: this file is the writing task
 
 // Judge thresholds.
-constexpr double kMinInk = 0.03;           // [m] drawn line length
-constexpr double kMinDrawnSize = 0.04;     // [m] taller or wider than this
-constexpr double kMinScore = 0.35;         // recogniser output for a clear digit
+constexpr double kMinInk = 0.03;        // [m] drawn line length
+constexpr double kMinDrawnSize = 0.04;  // [m] taller or wider than this
+// A clear digit: linear score, lead over the runner-up, and not unlike the
+// generator's images of that digit (novelty; see digit_recogniser.h). On
+// 3000 held-out generator images these reject 0.3 % of correctly classified
+// digits, and 39 of 50 random scribbles (docs/WRITING.md).
+constexpr double kMinScore = 0.35;
+constexpr double kMinMargin = 0.20;
+constexpr double kMaxNovelty = 3.0;
 constexpr double kMinArmClearance = 0.04;  // [m] arm above the table
 constexpr double kPi = 3.14159265358979323846;
 
@@ -235,13 +241,18 @@ class WriteTask final : public Task {
     v.metrics.emplace_back("recognised_digit", r.digit);
     v.metrics.emplace_back("recognition_score", r.score);
     v.metrics.emplace_back("recognition_margin", r.margin);
+    v.metrics.emplace_back("recognition_novelty", r.novelty);
     if (r.digit != scene.label) {
       v.reasons.push_back(Format("drawn digit reads as %.0f (score %.2f), expected %.0f", r.digit,
                                  r.score, scene.label));
-    } else if (r.score < kMinScore) {
-      v.reasons.push_back(
-          Format("drawn shape is not a clear %.0f (recogniser score %.2f, need %.2f)", scene.label,
-                 r.score, kMinScore));
+    } else if (r.score < kMinScore || r.margin < kMinMargin) {
+      v.reasons.push_back(Format(
+          "drawn shape is not a clear %.0f (recogniser score %.2f, lead %.2f over the next digit)",
+          scene.label, r.score, r.margin));
+    } else if (r.novelty > kMaxNovelty) {
+      v.reasons.push_back(Format(
+          "drawn shape reads as %.0f but is unlike any handwritten one (novelty %.1f > %.1f)",
+          scene.label, r.novelty, kMaxNovelty));
     }
     return Finish(v);
   }
@@ -301,6 +312,8 @@ class WriteTask final : public Task {
               {"min_ink_m", kMinInk},
               {"min_drawn_size_m", kMinDrawnSize},
               {"min_recognition_score", kMinScore},
+              {"min_recognition_margin", kMinMargin},
+              {"max_recognition_novelty", kMaxNovelty},
               {"recogniser",
                "HOG + 14x14 pixels, ridge-regression linear classifier trained on handwriting-"
                "generator images only"}}},

@@ -143,6 +143,28 @@ DigitRecogniser DigitRecogniser::Train(const RecogniserTraining& options) {
   Eigen::MatrixXd gram = z.transpose() * z;
   gram.diagonal().head(dim).array() += options.ridge;  // the bias is not penalised
   r.weights_ = gram.ldlt().solve(z.transpose() * y);
+
+  // Novelty scale per class: leave-one-out nearest-neighbour distances
+  // within the class, 99th percentile.
+  r.class_features_.assign(kDigitCount, Eigen::MatrixXd());
+  for (int d = 0; d < kDigitCount; ++d) {
+    std::vector<int> rows_d;
+    for (int i = 0; i < n; ++i)
+      if (labels[i] == d) rows_d.push_back(i);
+    Eigen::MatrixXd f(static_cast<Eigen::Index>(rows_d.size()), dim);
+    for (size_t i = 0; i < rows_d.size(); ++i) f.row(i) = z.row(rows_d[i]).head(dim);
+    const Eigen::VectorXd sq = f.rowwise().squaredNorm();
+    Eigen::MatrixXd dist2 = -2.0 * f * f.transpose();
+    dist2.colwise() += sq;
+    dist2.rowwise() += sq.transpose();
+    dist2.diagonal().setConstant(1e300);
+    std::vector<double> nn(rows_d.size());
+    for (size_t i = 0; i < rows_d.size(); ++i)
+      nn[i] = std::sqrt(std::max(0.0, dist2.row(i).minCoeff()));
+    std::sort(nn.begin(), nn.end());
+    if (!nn.empty()) r.novelty_scale_[d] = std::max(1e-9, nn[(nn.size() - 1) * 99 / 100]);
+    r.class_features_[d] = std::move(f);
+  }
   return r;
 }
 
@@ -162,6 +184,11 @@ Recognition DigitRecogniser::Recognise(const cv::Mat& image) const {
   for (int d = 0; d < kDigitCount; ++d)
     if (d != out.digit) second = std::max(second, out.scores[d]);
   out.margin = out.score - second;
+  const Eigen::MatrixXd& f_d = class_features_[static_cast<size_t>(out.digit)];
+  if (f_d.rows() > 0) {
+    const Eigen::VectorXd diff2 = (f_d.rowwise() - z.head(dim).transpose()).rowwise().squaredNorm();
+    out.novelty = std::sqrt(diff2.minCoeff()) / novelty_scale_[out.digit];
+  }
   return out;
 }
 

@@ -17,6 +17,12 @@ struct Recognition {
   int digit = -1;     // -1: nothing to recognise (blank image)
   double score = 0;   // classifier output of `digit` (~1 for a clear digit)
   double margin = 0;  // score minus the runner-up's score
+  // Novelty: distance (standardised feature space) to the nearest training
+  // image of `digit`, divided by that class's typical nearest-neighbour
+  // distance (99th percentile, leave-one-out on the training set). Well
+  // above 1 the image is unlike anything the recogniser saw for that digit
+  // (a scribble, a line, half a digit) even if the linear score says `digit`.
+  double novelty = 0;
   Eigen::Matrix<double, 10, 1> scores = Eigen::Matrix<double, 10, 1>::Zero();
 };
 
@@ -39,6 +45,9 @@ class DigitRecogniser {
  private:
   Eigen::VectorXd mean_, inv_std_;
   Eigen::MatrixXd weights_;  // (features + 1) x 10, last row is the bias
+  // Standardised training features per class (rows) and the novelty scale.
+  std::vector<Eigen::MatrixXd> class_features_;
+  Eigen::Matrix<double, 10, 1> novelty_scale_ = Eigen::Matrix<double, 10, 1>::Ones();
 };
 
 // The recogniser the writing task's judge uses (trained on first use with the
