@@ -40,6 +40,10 @@ inline constexpr size_t kWeightAlignment = 64;
 struct LoadOptions {
   size_t max_file_bytes = size_t(1) << 30;   // refuse files over 1 GiB
   size_t max_arena_bytes = size_t(1) << 28;  // refuse models needing > 256 MiB of arena
+  // Float arrays not 64-byte aligned in the file (writers without force_align
+  // support, e.g. FlatBuffers' Python API) are refused with kMisalignedWeights;
+  // with this set they are copied into aligned memory at load instead.
+  bool allow_misaligned_weights = false;
 };
 
 enum class PixelFormat : uint8_t { kGray8 = 0, kRgb8 = 1 };

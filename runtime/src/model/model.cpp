@@ -1,4 +1,6 @@
 // Model::Load: verify, check, plan. Every refusal names the field or layer.
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -85,12 +87,25 @@ Status CheckFloats(const Vector<float>* v, size_t expected, bool need_alignment,
   if (need_alignment && reinterpret_cast<uintptr_t>(data) % kWeightAlignment != 0)
     return Status::Error(StatusCode::kMisalignedWeights,
                          "%s: not %zu-byte aligned in the file (write float arrays with "
-                         "force_align, e.g. hndp::BuildModel)",
+                         "force_align, e.g. hndp::BuildModel, or load with "
+                         "LoadOptions::allow_misaligned_weights)",
                          what, kWeightAlignment);
   return Status::Ok();
 }
 
 const char* Str(const flatbuffers::String* s) { return s ? s->c_str() : ""; }
+
+// The array itself if 64-byte aligned, else an aligned copy owned by the model
+// (only reached with LoadOptions::allow_misaligned_weights).
+const float* Place(Model::Impl* m, const Vector<float>* v) {
+  const float* data = v->data();
+  if (reinterpret_cast<uintptr_t>(data) % kWeightAlignment == 0) return data;
+  AlignedBytes copy = AllocateAligned(v->size() * sizeof(float));
+  if (!copy) throw std::bad_alloc();
+  std::memcpy(copy.get(), data, v->size() * sizeof(float));
+  m->realigned.push_back(std::move(copy));
+  return reinterpret_cast<const float*>(m->realigned.back().get());
+}
 
 Status CheckImage(const fb::ImageSpec& in, ImageSpec* out) {
   struct Side {
@@ -200,7 +215,8 @@ Status CheckRobot(const fb::Robot& in, Model::Impl* m) {
   return Status::Ok();
 }
 
-Status CheckHead(const fb::Model& root, Model::Impl* m) {
+Status CheckHead(const fb::Model& root, const LoadOptions& options, Model::Impl* m) {
+  const bool align = !options.allow_misaligned_weights;
   HeadInfo& h = m->head;
   h = HeadInfo{};
   h.dof = m->robot.dof;
@@ -256,12 +272,12 @@ Status CheckHead(const fb::Model& root, Model::Impl* m) {
     h.control_period = van->control_period();
     h.outputs = dof * h.basis_size;
     std::snprintf(what, sizeof what, "head.basis");
-    Status s = CheckFloats(van->basis(), size_t(h.points) * size_t(h.basis_size), true, what,
+    Status s = CheckFloats(van->basis(), size_t(h.points) * size_t(h.basis_size), align, what,
                            " (points x basis_size)");
     if (!s.ok()) return s;
     s = CheckFloats(van->traj_scale(), dof, false, "head.traj_scale", " (one per joint)");
     if (!s.ok()) return s;
-    h.basis = van->basis()->data();
+    h.basis = Place(m, van->basis());
     h.traj_scale = van->traj_scale()->data();
   } else {
     return Status::Error(StatusCode::kMissingField, "head: missing or of unknown type %d",
@@ -273,7 +289,8 @@ Status CheckHead(const fb::Model& root, Model::Impl* m) {
   return Status::Ok();
 }
 
-Status CheckLayers(const fb::Model& root, Model::Impl* m) {
+Status CheckLayers(const fb::Model& root, const LoadOptions& options, Model::Impl* m) {
+  const bool align = !options.allow_misaligned_weights;
   const auto* layers = root.layers();
   const uint32_t n = layers->size();
   if (n == 0) return Status::Error(StatusCode::kBadLayer, "layers: empty");
@@ -327,13 +344,13 @@ Status CheckLayers(const fb::Model& root, Model::Impl* m) {
         char note[96];
         std::snprintf(note, sizeof note, " (OHWI %u x %d x %d x %d)", c.out_channels(), kh, kw,
                       cur.c);
-        Status st = CheckFloats(c.weights(), count, true, where("weights"), note);
+        Status st = CheckFloats(c.weights(), count, align, where("weights"), note);
         if (!st.ok()) return st;
-        st = CheckFloats(c.bias(), c.out_channels(), true, where("bias"), " (out_channels)");
+        st = CheckFloats(c.bias(), c.out_channels(), align, where("bias"), " (out_channels)");
         if (!st.ok()) return st;
-        L.weights = c.weights()->data();
+        L.weights = Place(m, c.weights());
         L.weight_count = count;
-        L.bias = c.bias()->data();
+        L.bias = Place(m, c.bias());
         cur = Shape{(cur.h + 2 * p - kh) / s + 1, (cur.w + 2 * p - kw) / s + 1,
                     int(c.out_channels()), true};
         L.macs = double(cur.size()) * kh * kw * L.input.c;
@@ -393,13 +410,13 @@ Status CheckLayers(const fb::Model& root, Model::Impl* m) {
         const size_t count = size_t(d.out_features()) * d.in_features();
         char note[64];
         std::snprintf(note, sizeof note, " (out %u x in %u)", d.out_features(), d.in_features());
-        Status st = CheckFloats(d.weights(), count, true, where("weights"), note);
+        Status st = CheckFloats(d.weights(), count, align, where("weights"), note);
         if (!st.ok()) return st;
-        st = CheckFloats(d.bias(), d.out_features(), true, where("bias"), " (out_features)");
+        st = CheckFloats(d.bias(), d.out_features(), align, where("bias"), " (out_features)");
         if (!st.ok()) return st;
-        L.weights = d.weights()->data();
+        L.weights = Place(m, d.weights());
         L.weight_count = count;
-        L.bias = d.bias()->data();
+        L.bias = Place(m, d.bias());
         cur = Shape{1, 1, int(d.out_features()), false};
         L.macs = double(count);
         m->parameter_count += count + d.out_features();
@@ -552,9 +569,9 @@ Status LoadOwned(AlignedBytes buffer, size_t size, const LoadOptions& options,
   if (!s.ok()) return s;
   s = CheckRobot(*root.robot(), m.get());
   if (!s.ok()) return s;
-  s = CheckHead(root, m.get());
+  s = CheckHead(root, options, m.get());
   if (!s.ok()) return s;
-  s = CheckLayers(root, m.get());
+  s = CheckLayers(root, options, m.get());
   if (!s.ok()) return s;
   if (const fb::Provenance* pv = root.provenance()) {
     m->provenance.trainer_version = Str(pv->trainer_version());
@@ -599,6 +616,9 @@ Status Model::Load(const char* path, Model* out, const LoadOptions& options) {
   if (out == nullptr || path == nullptr)
     return Status::Error(StatusCode::kInvalidArgument, "Model::Load: null argument");
   out->impl_.reset();
+  struct stat st {};
+  if (::stat(path, &st) == 0 && !S_ISREG(st.st_mode))
+    return Status::Error(StatusCode::kIoError, "%s: not a regular file", path);
   std::FILE* f = std::fopen(path, "rb");
   if (!f)
     return Status::Error(StatusCode::kIoError, "%s: cannot open: %s", path, std::strerror(errno));

@@ -62,7 +62,8 @@ struct Model::Impl {
   std::vector<const char*> joint_names;
   Provenance provenance;
   std::vector<Step> steps;
-  AlignedBytes packed_conv;  // all packed conv weights
+  AlignedBytes packed_conv;             // all packed conv weights
+  std::vector<AlignedBytes> realigned;  // copies of misaligned arrays (if allowed)
   ArenaPlan plan;
   int feature_count = 0;               // size of the robot-state concat output (0 if none)
   DmpSettings dmp;                     // NDP head only

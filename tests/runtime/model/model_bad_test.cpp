@@ -213,6 +213,15 @@ TEST(ModelBad, MisalignedWeights) {
   ModelSpec spec = SmallSpec();
   spec.misalign_weights_for_tests = true;
   EXPECT_ERROR(LoadSpecStatus(spec), StatusCode::kMisalignedWeights, "'conv1' (conv2d) weights");
+  // Opt-in: copied into aligned memory at load, same values.
+  LoadOptions o;
+  o.allow_misaligned_weights = true;
+  Model m;
+  const auto bytes = BuildModel(spec);
+  ASSERT_TRUE(Model::LoadBytes(bytes.data(), bytes.size(), &m, o).ok());
+  EXPECT_EQ(reinterpret_cast<uintptr_t>(m.layer(0).weights) % 64, 0u);
+  for (size_t i = 0; i < m.layer(0).weight_count; ++i)
+    ASSERT_EQ(m.layer(0).weights[i], spec.layers[0].weights[i]);
 }
 
 TEST(ModelBad, BadRobot) {

@@ -148,6 +148,9 @@ TEST(ModelLoad, FromFileAndMissingFile) {
   EXPECT_EQ(s.code(), StatusCode::kIoError);
   EXPECT_NE(std::string(s.message()).find("nope.hndp"), std::string::npos) << s.message();
   EXPECT_FALSE(m.loaded());
+  s = Model::Load(dir.string().c_str(), &m);
+  EXPECT_EQ(s.code(), StatusCode::kIoError);
+  EXPECT_NE(std::string(s.message()).find("not a regular file"), std::string::npos) << s.message();
   std::filesystem::remove_all(dir);
 }
 
