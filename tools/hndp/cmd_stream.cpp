@@ -19,6 +19,7 @@
 #include "cli.h"
 #include "hndp/bridge/bus_load.h"
 #include "hndp/bridge/candump_log.h"
+#include "hndp/bridge/canopen.h"
 #include "hndp/bridge/inproc_bus.h"
 #include "hndp/bridge/master.h"
 #include "hndp/bridge/realtime.h"
@@ -41,7 +42,57 @@ struct StreamCliOptions {
   int priority = 0;
   bool lock_memory = false, virtual_time = false;
   std::string sim_start;
+  std::vector<std::string> sim_faults;
 };
+
+// --sim-fault KIND:NODE:T — inject into the simulated drive NODE at T seconds
+// after streaming starts. KIND: emcy (EMCY 0x2310, drive goes to Fault),
+// heartbeat (stops its heartbeat), freeze (position stalls), drop (deaf and
+// mute); busoff:T takes the master's controller off the bus for 50 ms.
+struct SimFault {
+  std::string kind;
+  int joint = -1;
+  double at = 0;
+  bool done = false;
+};
+
+std::vector<SimFault> ParseSimFaults(const std::vector<std::string>& specs,
+                                     const hb::BusConfig& cfg) {
+  std::vector<SimFault> out;
+  for (const std::string& spec : specs) {
+    SimFault f;
+    std::vector<std::string> parts;
+    std::stringstream ss(spec);
+    std::string p;
+    while (std::getline(ss, p, ':')) parts.push_back(p);
+    const std::string bad = "--sim-fault '" + spec + "': ";
+    if (parts.empty()) throw UserError(bad + "expected KIND:NODE:T or busoff:T");
+    f.kind = parts[0];
+    std::string t;
+    if (f.kind == "busoff") {
+      if (parts.size() != 2) throw UserError(bad + "expected busoff:T");
+      t = parts[1];
+    } else if (f.kind == "emcy" || f.kind == "heartbeat" || f.kind == "freeze" ||
+               f.kind == "drop") {
+      if (parts.size() != 3) throw UserError(bad + "expected " + f.kind + ":NODE:T");
+      char* end = nullptr;
+      const long node = std::strtol(parts[1].c_str(), &end, 10);
+      for (int j = 0; j < cfg.joints; ++j)
+        if (end && *end == '\0' && cfg.joint[j].node_id == node) f.joint = j;
+      if (f.joint < 0) throw UserError(bad + "node '" + parts[1] + "' is not in the bus config");
+      t = parts[2];
+    } else {
+      throw UserError(bad + "unknown kind '" + f.kind +
+                      "' (emcy, heartbeat, freeze, drop, busoff)");
+    }
+    char* end = nullptr;
+    f.at = std::strtod(t.c_str(), &end);
+    if (t.empty() || *end != '\0' || !(f.at >= 0))
+      throw UserError(bad + "time '" + t + "' is not a number of seconds >= 0");
+    out.push_back(f);
+  }
+  return out;
+}
 
 std::atomic<hb::Streamer*> g_streamer{nullptr};
 std::atomic<bool> g_interrupted{false};
@@ -166,6 +217,8 @@ void RunStream(const StreamCliOptions& o) {
   std::vector<const char*> names(static_cast<size_t>(cfg.joints));
   for (int j = 0; j < cfg.joints; ++j) names[static_cast<size_t>(j)] = cfg.joint[j].name;
 
+  std::vector<SimFault> faults = ParseSimFaults(o.sim_faults, cfg);
+  if (!faults.empty() && o.bus != "sim") throw UserError("--sim-fault: only with --bus sim");
   CsvTrajectory csv;
   if (!o.trajectory.empty()) csv = ReadTrajectoryCsv(o.trajectory, cfg.joints, o.period);
   cv::Mat image;
@@ -184,6 +237,7 @@ void RunStream(const StreamCliOptions& o) {
   std::unique_ptr<hb::InProcBusClock> bus_clock;
   hb::SocketCanEndpoint socket;
   hb::CanEndpoint* port = nullptr;
+  hb::InProcPort* master_port = nullptr;  // --bus sim: the master's port on the in-process bus
   hb::Clock* clock = &mono;
   std::string iface = cfg.interface;
   if (o.bus == "sim") {
@@ -210,7 +264,8 @@ void RunStream(const StreamCliOptions& o) {
       clock = bus_clock.get();
     }
     drives->PowerOn(clock->Now());
-    port = bus->AddEndpoint();
+    master_port = bus->AddEndpoint();
+    port = master_port;
   } else if (o.bus.rfind("socketcan:", 0) == 0) {
     iface = o.bus.substr(10);
     if (o.virtual_time) throw UserError("--virtual-time: only with --bus sim");
@@ -299,7 +354,26 @@ void RunStream(const StreamCliOptions& o) {
   g_streamer.store(&streamer);
   auto previous = std::signal(SIGINT, OnSigint);
   streamer.Start(feed);
-  const hb::StreamState end = streamer.Run();
+  const int64_t t_start = clock->Now();
+  hb::StreamState end;
+  while ((end = streamer.Step()) == hb::StreamState::kRunning ||
+         end == hb::StreamState::kStopping) {
+    const double t = static_cast<double>(clock->Now() - t_start) * 1e-9;
+    for (SimFault& f : faults) {
+      if (f.done || t < f.at) continue;
+      f.done = true;
+      if (f.kind == "busoff") {
+        bus->InjectBusOff(master_port, 50 * hb::kNsPerMs);
+      } else {
+        hb::SimDrive& d = drives->drive(f.joint);
+        if (f.kind == "emcy") d.InjectEmcy(hb::canopen::kEmcyOverCurrent, clock->Now());
+        if (f.kind == "heartbeat") d.InjectStopHeartbeat(true);
+        if (f.kind == "freeze") d.InjectFreezePosition(true);
+        if (f.kind == "drop") d.InjectDropFrames(true);
+      }
+      std::printf("injected:   %s at t = %.3f s\n", f.kind.c_str(), t);
+    }
+  }
   std::signal(SIGINT, previous);
   g_streamer.store(nullptr);
   // Let the final controlword reach the drives before the summary.
@@ -374,6 +448,9 @@ hndp::cli::Registrar reg("stream", [](CLI::App& app) {
   s->add_flag("--lock-memory", o->lock_memory, "mlockall() before streaming");
   s->add_flag("--virtual-time", o->virtual_time,
               "--bus sim only: run on a virtual clock (as fast as possible)");
+  s->add_option("--sim-fault", o->sim_faults,
+                "--bus sim: inject a fault, KIND:NODE:T (emcy, heartbeat, freeze, drop) or "
+                "busoff:T [s]; repeatable");
   s->add_option("--sim-start", o->sim_start,
                 "--bus sim: start position of the simulated drives, comma separated [rad]");
   s->callback([o] { RunStream(*o); });

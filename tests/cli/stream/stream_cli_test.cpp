@@ -143,6 +143,50 @@ TEST(StreamCli, StreamsAModelsTrajectoryInferredFromAnImage) {
   EXPECT_TRUE(Has(r.out, "final:      all 7 drives at the last point")) << r.out;
 }
 
+// A fault injected from the command line: the log shows the EMCY and, within
+// two SYNCs, quick stop (controlword 0x0002) to every node.
+TEST(StreamCli, InjectedEmcyEndsInQuickStopInTheLog) {
+  WriteCsv(P("f.csv"), 350, nullptr);
+  const Result r = Hndp("stream --trajectory " + P("f.csv") +
+                        " --bus sim --virtual-time --sim-fault emcy:3:2.0 --log " + P("fault.log"));
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_TRUE(Has(r.out, "injected:   emcy at t = 2.0")) << r.out;
+  EXPECT_TRUE(
+      Has(r.out,
+          "hndp: stream stopped at cycle 100: node 3 (j3): EMCY 0x2310 continuous over current "
+          "(error register 0x03) [EMCY]; quick stop sent to all nodes, then disable voltage"))
+      << r.out;
+  std::vector<CandumpRecord> log;
+  std::string err;
+  ASSERT_TRUE(ReadCandumpLog(P("fault.log"), &log, &err)) << err;
+  size_t emcy = 0;
+  for (size_t i = 0; i < log.size() && !emcy; ++i)
+    if (log[i].frame.id == 0x083 && GetU16(log[i].frame.data) == 0x2310) emcy = i;
+  ASSERT_GT(emcy, 0u);
+  int syncs = 0;
+  std::map<uint32_t, bool> stopped;
+  for (size_t i = emcy; i < log.size() && syncs <= 2; ++i) {
+    const CanFrame& f = log[i].frame;
+    if (f.id == 0x080) ++syncs;
+    if (f.id > 0x200 && f.id <= 0x207 && GetU16(f.data + 4) == 0x0002) stopped[f.id] = true;
+  }
+  EXPECT_EQ(stopped.size(), 7u);
+  // No RPDO with "enable operation" after the quick stop started.
+  bool after = false;
+  for (size_t i = emcy; i < log.size(); ++i) {
+    const CanFrame& f = log[i].frame;
+    if (f.id > 0x200 && f.id <= 0x207) {
+      if (GetU16(f.data + 4) == 0x0002) after = true;
+      if (after) EXPECT_NE(GetU16(f.data + 4), 0x000F) << "line " << i + 1;
+    }
+  }
+  const Result bad = Hndp("stream --trajectory " + P("f.csv") + " --bus sim --sim-fault emcy:9:1");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_TRUE(
+      Has(bad.out, "hndp: error: --sim-fault 'emcy:9:1': node '9' is not in the bus config"))
+      << bad.out;
+}
+
 TEST(StreamCli, BadInputIsANamedOneLineError) {
   {
     std::ofstream f(P("bad.csv"));
