@@ -10,6 +10,7 @@
 #include "gradient_check.h"
 #include "hndp/trainer/nn/conv2d.h"
 #include "hndp/trainer/nn/dense.h"
+#include "hndp/trainer/nn/gemm.h"
 #include "hndp/trainer/nn/losses.h"
 #include "hndp/trainer/nn/relu.h"
 #include "hndp/trainer/nn/spatial_softmax.h"
@@ -41,6 +42,40 @@ std::vector<double> DirectConv(const Conv2dShape& s, const std::vector<double>& 
         out[(oy * s.out_w() + ox) * s.out_c + o] = acc;
       }
   return out;
+}
+
+// The float GEMM (packed SIMD kernel on this machine) against a double loop:
+// all transposes, edges of the register and cache blocks, strided operands, beta.
+TEST(Gemm, FloatKernelMatchesReference) {
+  std::mt19937_64 rng(10);
+  const int shapes[][3] = {{1, 1, 1},      {7, 5, 3},     {13, 33, 17},
+                           {100, 40, 300}, {97, 1030, 9}, {200, 64, 257}};
+  for (const auto& sh : shapes)
+    for (int t = 0; t < 4; ++t)
+      for (float beta : {0.0f, 1.0f, 0.5f}) {
+        const int m = sh[0], n = sh[1], k = sh[2];
+        const bool ta = t & 1, tb = t & 2;
+        const int lda = (ta ? m : k) + 3, ldb = (tb ? k : n) + 1, ldc = n + 2;
+        const auto a = RandomVector(size_t(ta ? k : m) * lda, rng);
+        const auto b = RandomVector(size_t(tb ? n : k) * ldb, rng);
+        const auto c0 = RandomVector(size_t(m) * ldc, rng);
+        std::vector<float> af(a.begin(), a.end()), bf(b.begin(), b.end()), cf(c0.begin(), c0.end());
+        Gemm<float>(ta ? Op::kTranspose : Op::kNone, tb ? Op::kTranspose : Op::kNone, m, n, k, 1.5f,
+                    af.data(), lda, bf.data(), ldb, beta, cf.data(), ldc);
+        for (int i = 0; i < m; ++i)
+          for (int j = 0; j < n; ++j) {
+            double ref = beta * double(float(c0[size_t(i) * ldc + j]));
+            for (int p = 0; p < k; ++p)
+              ref += 1.5 * double(af[ta ? size_t(p) * lda + i : size_t(i) * lda + p]) *
+                     double(bf[tb ? size_t(j) * ldb + p : size_t(p) * ldb + j]);
+            ASSERT_NEAR(cf[size_t(i) * ldc + j], ref, 1e-5 * (k + 1) + 1e-5 * std::abs(ref))
+                << GemmKernelName() << " m " << m << " n " << n << " k " << k << " t " << t;
+          }
+        // Padding columns between rows are left alone.
+        if (ldc > n) {
+          ASSERT_EQ(cf[n], float(c0[n]));
+        }
+      }
 }
 
 class Conv2dShapes : public ::testing::TestWithParam<Conv2dShape> {};

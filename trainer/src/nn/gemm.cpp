@@ -1,10 +1,43 @@
 #include "hndp/trainer/nn/gemm.h"
 
 #include <Eigen/Core>
+#include <cstdlib>
+#include <memory>
+#include <type_traits>
 
 namespace hndp::trainer::nn {
 
+#if defined(HNDP_TRAINER_SGEMM_X86)
+// sgemm_avx2.cpp / sgemm_avx512.cpp (sgemm_kernel.inc): C += alpha op(A) op(B).
+namespace avx2 {
+int PackASize();
+int PackBSize();
+void Sgemm(bool, bool, int, int, int, float, const float*, int, const float*, int, float*, int,
+           float*, float*);
+}  // namespace avx2
+namespace avx512 {
+int PackASize();
+int PackBSize();
+void Sgemm(bool, bool, int, int, int, float, const float*, int, const float*, int, float*, int,
+           float*, float*);
+}  // namespace avx512
+#endif
+
 namespace {
+
+enum class Kernel { kEigen, kAvx2, kAvx512 };
+
+Kernel Detect() {
+#if defined(HNDP_TRAINER_SGEMM_X86)
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx512f")) return Kernel::kAvx512;
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) return Kernel::kAvx2;
+#endif
+  return Kernel::kEigen;
+}
+
+const Kernel kBest = Detect();
+Kernel g_kernel = kBest;
 
 template <typename S>
 using RowMap = Eigen::Map<const Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>,
@@ -23,20 +56,10 @@ void Accumulate(const A& a, const B& b, S alpha, S beta, RowMapMut<S>& c) {
   }
 }
 
-}  // namespace
-
 template <typename S>
-void Gemm(Op op_a, Op op_b, int m, int n, int k, S alpha, const S* a, int lda, const S* b, int ldb,
-          S beta, S* c, int ldc) {
-  if (m <= 0 || n <= 0) return;
+void EigenGemm(Op op_a, Op op_b, int m, int n, int k, S alpha, const S* a, int lda, const S* b,
+               int ldb, S beta, S* c, int ldc) {
   RowMapMut<S> cm(c, m, n, Eigen::OuterStride<>(ldc));
-  if (k <= 0) {
-    if (beta == S(0))
-      cm.setZero();
-    else
-      cm *= beta;
-    return;
-  }
   // Stored shapes: a is m x k (or k x m when transposed), b is k x n (or n x k).
   const bool ta = op_a == Op::kTranspose, tb = op_b == Op::kTranspose;
   RowMap<S> am(a, ta ? k : m, ta ? m : k, Eigen::OuterStride<>(lda));
@@ -45,6 +68,70 @@ void Gemm(Op op_a, Op op_b, int m, int n, int k, S alpha, const S* a, int lda, c
   if (!ta && tb) Accumulate(am, bm.transpose(), alpha, beta, cm);
   if (ta && !tb) Accumulate(am.transpose(), bm, alpha, beta, cm);
   if (ta && tb) Accumulate(am.transpose(), bm.transpose(), alpha, beta, cm);
+}
+
+#if defined(HNDP_TRAINER_SGEMM_X86)
+// Per-thread packing buffers, 64-byte aligned (the kernels load packed panels aligned).
+struct PackBuffers {
+  struct Free {
+    void operator()(float* p) const { std::free(p); }
+  };
+  std::unique_ptr<float, Free> a, b;
+  PackBuffers(int a_size, int b_size)
+      : a(static_cast<float*>(std::aligned_alloc(64, (size_t(a_size) * 4 + 63) / 64 * 64))),
+        b(static_cast<float*>(std::aligned_alloc(64, (size_t(b_size) * 4 + 63) / 64 * 64))) {}
+};
+#endif
+
+}  // namespace
+
+const char* GemmKernelName() {
+  switch (g_kernel) {
+    case Kernel::kAvx512:
+      return "avx512";
+    case Kernel::kAvx2:
+      return "avx2";
+    case Kernel::kEigen:
+      return "eigen";
+  }
+  return "?";
+}
+
+void UseEigenGemmForTests(bool eigen) { g_kernel = eigen ? Kernel::kEigen : kBest; }
+
+template <typename S>
+void Gemm(Op op_a, Op op_b, int m, int n, int k, S alpha, const S* a, int lda, const S* b, int ldb,
+          S beta, S* c, int ldc) {
+  if (m <= 0 || n <= 0) return;
+  if (k <= 0 || alpha == S(0) || std::is_same_v<S, double> || g_kernel == Kernel::kEigen) {
+    if (k <= 0) {
+      RowMapMut<S> cm(c, m, n, Eigen::OuterStride<>(ldc));
+      if (beta == S(0))
+        cm.setZero();
+      else
+        cm *= beta;
+      return;
+    }
+    EigenGemm(op_a, op_b, m, n, k, alpha, a, lda, b, ldb, beta, c, ldc);
+    return;
+  }
+#if defined(HNDP_TRAINER_SGEMM_X86)
+  if constexpr (std::is_same_v<S, float>) {
+    RowMapMut<S> cm(c, m, n, Eigen::OuterStride<>(ldc));
+    if (beta == S(0))
+      cm.setZero();
+    else if (beta != S(1))
+      cm *= beta;
+    const bool ta = op_a == Op::kTranspose, tb = op_b == Op::kTranspose;
+    if (g_kernel == Kernel::kAvx512) {
+      thread_local PackBuffers buf(avx512::PackASize(), avx512::PackBSize());
+      avx512::Sgemm(ta, tb, m, n, k, alpha, a, lda, b, ldb, c, ldc, buf.a.get(), buf.b.get());
+    } else {
+      thread_local PackBuffers buf(avx2::PackASize(), avx2::PackBSize());
+      avx2::Sgemm(ta, tb, m, n, k, alpha, a, lda, b, ldb, c, ldc, buf.a.get(), buf.b.get());
+    }
+  }
+#endif
 }
 
 template void Gemm<float>(Op, Op, int, int, int, float, const float*, int, const float*, int, float,

@@ -12,9 +12,17 @@ enum class Op { kNone, kTranspose };
 // old contents of c (NaNs included). Single-threaded: the trainer
 // parallelises over the samples of a minibatch instead, so that results do
 // not depend on the number of threads.
+// float runs on a packed AVX-512 or AVX2+FMA kernel when the CPU has one
+// (chosen once at start-up), else on Eigen; double always on Eigen.
 template <typename S>
 void Gemm(Op op_a, Op op_b, int m, int n, int k, S alpha, const S* a, int lda, const S* b, int ldb,
           S beta, S* c, int ldc);
+
+// "avx512", "avx2" or "eigen": what Gemm<float> uses.
+const char* GemmKernelName();
+// Tests and benches: make Gemm<float> use Eigen (true) or the best kernel
+// (false). Not thread-safe; call before training starts.
+void UseEigenGemmForTests(bool eigen);
 
 }  // namespace hndp::trainer::nn
 
