@@ -4,7 +4,8 @@
 #
 # installs
 #   include/hndp/*.h, include/hndp/version.h (generated), include/hndp/bridge/*.h
-#   lib/libhndp_runtime.a, lib/libhndp_bridge.a
+#   lib/libhndp_runtime.a, lib/libhndp_recording.a, lib/libhndp_bridge.a
+#   lib/hndp/libhndp_camera_opencv.so           (hndp-run --camera plugin, OpenCV builds)
 #   bin/hndp, bin/hndp-run                       (installed by tools/hndp, tools/hndp-run)
 #   lib/cmake/hndp/hndp{Config,ConfigVersion,Targets}.cmake
 #   lib/pkgconfig/hndp.pc
@@ -112,9 +113,13 @@ else()
   string(REGEX REPLACE "/$" "" _hndp_pc_up "${_hndp_pc_up}")
   set(HNDP_PC_PREFIX "\${pcfiledir}/${_hndp_pc_up}")
 endif()
+# Static libraries in link order (users first); unused ones cost nothing.
 set(HNDP_PC_LIBS "-lhndp_runtime")
+if(TARGET hndp_recording)
+  set(HNDP_PC_LIBS "-lhndp_recording ${HNDP_PC_LIBS}")
+endif()
 if(HNDP_HAS_BRIDGE)
-  set(HNDP_PC_LIBS "-lhndp_bridge -lhndp_runtime")
+  set(HNDP_PC_LIBS "-lhndp_bridge ${HNDP_PC_LIBS}")
 endif()
 configure_file(${PROJECT_SOURCE_DIR}/cmake/hndp.pc.in ${PROJECT_BINARY_DIR}/cmake/hndp.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/cmake/hndp.pc
