@@ -8,6 +8,11 @@ function(hndp_target_defaults target)
       target_compile_options(${target} PRIVATE -Werror)
     endif()
   endif()
+  # GCC 12 at -O2/-O3 reports -Wrestrict inside libstdc++ for ordinary
+  # std::string concatenation (GCC bug 105329, fixed in 13): a false positive.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(${target} PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Wno-restrict>)
+  endif()
   if(HNDP_SANITIZE)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
                                              -fno-sanitize-recover=undefined)
