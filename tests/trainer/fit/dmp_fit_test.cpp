@@ -61,7 +61,7 @@ TEST(DmpFit, RecoversAKnownDmpFromADemoSampledAtThePoints) {
   const Truth t = KnownDmp(7, 10, 350, ForcingMode::kScaled, 7, false);
   Demo demo;
   demo.source = "known.csv";
-  for (int d = 0; d < 7; ++d) demo.joints.push_back("j" + std::to_string(d + 1));
+  for (int d = 0; d < 7; ++d) demo.joints.push_back(std::to_string(d + 1).insert(0, "j"));
   demo.t.push_back(0);
   demo.q = t.y0;
   for (int j = 0; j < 350; ++j) {
@@ -82,7 +82,7 @@ Demo OutAndBackDemo() {
   const double home[7] = {0, -0.785, 0, -2.356, 0, 1.571, 0.785};
   const double move[7] = {0.6, 0.35, 0.0, 0.5, -0.2, -0.3, 0.4};
   const double bump[7] = {0.15, -0.2, 0.45, 0.25, -0.35, 0.2, 0.0};
-  for (int d = 0; d < 7; ++d) demo.joints.push_back("j" + std::to_string(d + 1));
+  for (int d = 0; d < 7; ++d) demo.joints.push_back(std::to_string(d + 1).insert(0, "j"));
   for (int i = 0; i <= 400; ++i) {
     const double u = i / 400.0, mj = u * u * u * (10 - 15 * u + 6 * u * u);
     const double b = std::pow(std::sin(M_PI * u), 2) * std::sin(1.5 * M_PI * u + 0.3);

@@ -1,0 +1,64 @@
+// The plotting module: ticks, that series land where they should, PNG output.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+
+#include "hndp/trainer/plot.h"
+
+namespace hndp::trainer {
+namespace {
+
+TEST(Plot, NiceTicks) {
+  EXPECT_EQ(NiceTicks(0, 1, 5), (std::vector<double>{0, 0.2, 0.4, 0.6000000000000001, 0.8, 1}));
+  const std::vector<double> t = NiceTicks(-2.37, 0.41, 5);
+  ASSERT_GE(t.size(), 3u);
+  EXPECT_GE(t.front(), -2.37);
+  EXPECT_LE(t.back(), 0.41);
+  EXPECT_DOUBLE_EQ(t[1] - t[0], 1.0);  // 2.78 / 5 = 0.56 -> next nice step
+}
+
+int CountColour(const cv::Mat& img, PlotColor c) {
+  int n = 0;
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) {
+      const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+      if (p[0] == c.b && p[1] == c.g && p[2] == c.r) ++n;
+    }
+  return n;
+}
+
+TEST(Plot, DrawsEachSeriesInItsColourInsideItsPanel) {
+  Figure fig;
+  fig.title = "two panels";
+  fig.columns = 2;
+  for (int k = 0; k < 2; ++k) {
+    Panel& p = fig.panels.emplace_back();
+    p.title = "panel " + std::to_string(k);
+    p.x_label = "t [s]";
+    Series s{k == 0 ? "red" : "", {0, 1, 2}, {0, 1, 0}, k == 0 ? kPlotRed : kPlotGreen, 3};
+    p.series.push_back(s);
+  }
+  const cv::Mat img = RenderFigure(fig);
+  EXPECT_EQ(img.cols, 2 * fig.panel_width);
+  EXPECT_EQ(img.rows, 34 + fig.panel_height);
+  const cv::Mat left = img(cv::Rect(0, 0, fig.panel_width, img.rows));
+  const cv::Mat right = img(cv::Rect(fig.panel_width, 0, fig.panel_width, img.rows));
+  EXPECT_GT(CountColour(left, kPlotRed), 200);
+  EXPECT_EQ(CountColour(right, kPlotRed), 0);
+  EXPECT_GT(CountColour(right, kPlotGreen), 200);
+}
+
+TEST(Plot, SavesAReadablePng) {
+  const auto path = std::filesystem::temp_directory_path() / "hndp_plot_test.png";
+  Figure fig;
+  fig.panels.push_back({"empty", "", "", {}});
+  SaveFigurePng(fig, path.string());
+  const cv::Mat back = cv::imread(path.string());
+  EXPECT_EQ(back.cols, fig.panel_width);
+  std::filesystem::remove(path);
+  EXPECT_THROW(SaveFigurePng(fig, "/nonexistent/dir/x.png"), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace hndp::trainer
