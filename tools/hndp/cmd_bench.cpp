@@ -1,0 +1,78 @@
+// `hndp bench table1`: the paper's Table I on the built-in simulated tasks
+// (docs/HNDP.md). Trains every method at the chosen budget, evaluates on
+// held-out scenes, prints the table, writes PNGs (Fig. 4, Fig. 6) and JSON.
+//   hndp bench table1 [--tasks write,scoop,pour] [--trials N] [--budget tiny|small|paper]
+//                     [--out DIR] [--seed S] [--progress]
+#include <unistd.h>
+
+#include <cstdio>
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include "cli.h"
+#include "hndp/trainer/driver/table1.h"
+#include "hndp/trainer/task.h"
+
+namespace {
+
+using namespace hndp::trainer;
+using namespace hndp::trainer::driver;
+
+struct BenchOptions {
+  std::string tasks = "write,scoop,pour";
+  int trials = 10;
+  std::string budget = "small";
+  std::string out = "build/table1";
+  uint64_t seed = 1;
+  bool progress = false;
+};
+
+void RunTable1Cmd(const BenchOptions& o) {
+  Table1Options t;
+  t.tasks.clear();
+  std::stringstream ss(o.tasks);
+  std::string name;
+  const std::vector<std::string> known = TaskNames();
+  while (std::getline(ss, name, ',')) {
+    bool ok = false;
+    for (const auto& k : known) ok |= k == name;
+    if (!ok) throw hndp::cli::UserError("--tasks: unknown task '" + name + "' (known: write, scoop, pour)");
+    t.tasks.push_back(name);
+  }
+  if (t.tasks.empty()) throw hndp::cli::UserError("--tasks: empty");
+  if (o.trials < 1) throw hndp::cli::UserError("--trials must be >= 1");
+  try {
+    (void)BudgetPreset(o.budget);
+  } catch (const ConfigError& e) {
+    throw hndp::cli::UserError(std::string("--budget: ") + e.what());
+  }
+  t.trials = o.trials;
+  t.budget = o.budget;
+  t.seed = o.seed;
+  t.out_dir = o.out;
+  t.progress = o.progress || isatty(STDERR_FILENO);
+  t.log = [](const std::string& l) { std::fprintf(stderr, "%s\n", l.c_str()); };
+  const Table1Result r = RunTable1(t);
+  std::printf("%s", FormatTable1(r, o.trials).c_str());
+  if (!o.out.empty())
+    std::printf("wrote %s/table1.md, table1.json, fig6_success_vs_round.png, fig4_<task>_joints.png\n",
+                o.out.c_str());
+}
+
+hndp::cli::Registrar reg("bench", [](CLI::App& app) {
+  auto* b = app.add_subcommand("bench", "training benchmarks (the paper's Table I)");
+  b->require_subcommand(1);
+  auto o = std::make_shared<BenchOptions>();
+  auto* t = b->add_subcommand("table1", "train every Table I method, evaluate on held-out scenes");
+  t->add_option("--tasks", o->tasks, "comma-separated: write,scoop,pour")->capture_default_str();
+  t->add_option("--trials", o->trials, "held-out trials per method and task")->capture_default_str();
+  t->add_option("--budget", o->budget, "tiny | small | paper")->capture_default_str();
+  t->add_option("--out", o->out, "folder for table1.md/json and the PNGs (\"\" = none)")
+      ->capture_default_str();
+  t->add_option("--seed", o->seed, "seed")->capture_default_str();
+  t->add_flag("--progress", o->progress, "progress bars on stderr");
+  t->callback([o] { RunTable1Cmd(*o); });
+});
+
+}  // namespace

@@ -1,0 +1,169 @@
+// `hndp train`: H-NDP (Algorithm 1) end to end, docs/HNDP.md.
+//   hndp train (--task scoop | --data DIR) [--config cfg.json] --out model.hndp
+//              [--checkpoint-dir D [--resume]] [--seed S] [--progress] [--max-epochs N]
+//              [--models-dir D]
+//   hndp train --round k --recordings DIR --labels L.csv --checkpoint-dir D
+//              (--task T | --data DIR) [--config cfg.json] --out model-k+1.hndp
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "cli.h"
+#include "hndp/model_builder.h"
+#include "hndp/trainer/dataset.h"
+#include "hndp/trainer/driver/hndp_driver.h"
+#include "hndp/trainer/task.h"
+
+namespace {
+
+using namespace hndp::trainer;
+using namespace hndp::trainer::driver;
+namespace fs = std::filesystem;
+
+struct TrainOptions {
+  std::string task, data, config, out, checkpoint_dir, models_dir;
+  std::string recordings, labels;
+  int round = -1;
+  bool resume = false, progress = false;
+  int max_epochs = 0;
+  uint64_t seed = 1;
+};
+
+void WriteBytes(const std::string& path, const std::vector<uint8_t>& bytes) {
+  const hndp::Status s = hndp::WriteFileAtomic(path, bytes.data(), bytes.size());
+  if (!s.ok()) throw hndp::cli::UserError(path + ": " + s.message());
+}
+
+void RunTrain(const TrainOptions& o) {
+  if (o.task.empty() == o.data.empty())
+    throw hndp::cli::UserError("give exactly one of --task NAME or --data DIR");
+  const bool robot_round = o.round >= 0;
+  if (robot_round && (o.recordings.empty() || o.labels.empty() || o.checkpoint_dir.empty()))
+    throw hndp::cli::UserError("--round needs --recordings DIR, --labels L.csv and --checkpoint-dir D");
+  if (!robot_round && (!o.recordings.empty() || !o.labels.empty()))
+    throw hndp::cli::UserError("--recordings/--labels go with --round k");
+  TrainConfig cfg;
+  std::unique_ptr<Task> task;
+  std::unique_ptr<Dataset> dataset;
+  TrainingInputs inputs;
+  try {
+    cfg = o.config.empty() ? BudgetPreset("small") : ReadTrainConfig(o.config);
+    if (!o.task.empty()) {
+      try {
+        task = MakeTask(o.task);
+      } catch (const std::invalid_argument& e) {
+        throw hndp::cli::UserError(std::string("--task: ") + e.what());
+      }
+      inputs = InputsFromTask(*task, cfg, o.seed);
+    } else {
+      dataset = std::make_unique<Dataset>(LoadDataset(o.data));
+      inputs = InputsFromDataset(*dataset, cfg, o.seed);
+      try {
+        task = MakeTask(dataset->task_name);  // a simulated dataset: the simulator judges
+      } catch (const std::invalid_argument&) {
+      }
+    }
+  } catch (const ConfigError& e) {
+    throw hndp::cli::UserError(e.what());
+  } catch (const DatasetError& e) {
+    throw hndp::cli::UserError(e.what());
+  }
+  std::unique_ptr<ImageSource> sim_images;
+  if (task) sim_images = std::make_unique<SimImageSource>(*task);
+  FileImageSource images(sim_images.get());
+
+  std::string ckpt;
+  if (!o.checkpoint_dir.empty()) {
+    std::error_code ec;
+    fs::create_directories(o.checkpoint_dir, ec);
+    if (ec) throw hndp::cli::UserError(o.checkpoint_dir + ": " + ec.message());
+    ckpt = (fs::path(o.checkpoint_dir) / "train.ckpt").string();
+  }
+  std::unique_ptr<HndpTrainer> trainer;
+  try {
+    if ((o.resume || robot_round) && !ckpt.empty() && fs::exists(ckpt)) {
+      trainer = HndpTrainer::Resume(ckpt, std::move(inputs), &images);
+    } else {
+      if (robot_round) throw hndp::cli::UserError(ckpt + ": no checkpoint (train round 0 first)");
+      trainer = std::make_unique<HndpTrainer>(std::move(inputs), &images);
+    }
+  } catch (const hndp::cli::UserError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    throw hndp::cli::UserError(e.what());
+  }
+  const TrainingState& st = trainer->state();
+  if (robot_round && (st.phase != "judge" || st.round != o.round))
+    throw hndp::cli::UserError(ckpt + ": the run is at round " + std::to_string(st.round) +
+                               " (phase " + st.phase + "); --round must be " +
+                               std::to_string(st.round) + " after model " +
+                               std::to_string(st.round) + " ran on the robot");
+
+  std::unique_ptr<RoundExecutor> sim, rec;
+  if (task) sim = std::make_unique<SimExecutor>(*task);
+  if (robot_round) rec = std::make_unique<RecordingExecutor>(o.recordings, o.labels);
+  RunOptions ro;
+  ro.checkpoint_path = ckpt;
+  ro.progress = o.progress || isatty(STDERR_FILENO);
+  ro.max_epochs = o.max_epochs;
+  ro.log = [](const std::string& line) { std::printf("%s\n", line.c_str()), std::fflush(stdout); };
+  if (!o.models_dir.empty()) {
+    fs::create_directories(o.models_dir);
+    ro.on_model = [&o](int round, const std::vector<uint8_t>& bytes) {
+      WriteBytes((fs::path(o.models_dir) / ("model-" + std::to_string(round) + ".hndp")).string(),
+                 bytes);
+    };
+  }
+  const int start_round = st.round;
+  bool finished = false;
+  try {
+    finished = trainer->Run(
+        [&](int round) -> RoundExecutor* {
+          if (robot_round) return round == start_round ? rec.get() : nullptr;
+          return sim.get();
+        },
+        ro);
+  } catch (const LabelsError& e) {
+    throw hndp::cli::UserError(e.what());
+  } catch (const std::runtime_error& e) {
+    throw hndp::cli::UserError(e.what());
+  }
+  if (!finished && trainer->state().phase != "judge") {
+    std::printf("stopped after %d epochs at round %d (%s epoch %d); continue with --resume\n",
+                o.max_epochs, trainer->state().round, trainer->state().phase.c_str(),
+                trainer->state().epoch);
+    return;
+  }
+  const std::vector<uint8_t> bytes = trainer->ModelBytes();
+  WriteBytes(o.out, bytes);
+  std::printf("%s: model %d of %s (%zu bytes)\n", o.out.c_str(), trainer->state().round,
+              trainer->state().task.c_str(), bytes.size());
+  if (!finished)
+    std::printf("next: run %s on the robot in every training region, label the runs, then\n"
+                "  hndp train --round %d --recordings DIR --labels L.csv --checkpoint-dir %s ...\n",
+                o.out.c_str(), trainer->state().round, o.checkpoint_dir.c_str());
+}
+
+hndp::cli::Registrar reg("train", [](CLI::App& app) {
+  auto o = std::make_shared<TrainOptions>();
+  auto* t = app.add_subcommand("train", "H-NDP: local DMP fits + distilled global NDP (docs/HNDP.md)");
+  t->add_option("--task", o->task, "built-in simulated task: scoop | pour | write");
+  t->add_option("--data", o->data, "dataset folder (docs/FORMATS.md)");
+  t->add_option("--config", o->config, "training config JSON (default: the small budget)");
+  t->add_option("--out", o->out, "output model (.hndp)")->required();
+  t->add_option("--checkpoint-dir", o->checkpoint_dir, "checkpoint every epoch into D/train.ckpt");
+  t->add_flag("--resume", o->resume, "continue from D/train.ckpt");
+  t->add_option("--seed", o->seed, "run seed")->capture_default_str();
+  t->add_flag("--progress", o->progress, "progress bar on stderr even when not a terminal");
+  t->add_option("--max-epochs", o->max_epochs, "stop after N epochs (continue with --resume)");
+  t->add_option("--models-dir", o->models_dir, "also write every round's model-<k>.hndp here");
+  t->add_option("--round", o->round, "robot: refine with round k's recordings -> model k+1");
+  t->add_option("--recordings", o->recordings, "robot: recording folder of round k (docs/RECORDING.md)");
+  t->add_option("--labels", o->labels, "robot: labels CSV region,round,success[,run]");
+  t->callback([o] { RunTrain(*o); });
+});
+
+}  // namespace

@@ -1,0 +1,59 @@
+// Running an exported model the way the robot does (runtime Model + Policy)
+// on simulated scenes, and the numbers Table I reports: success rate with a
+// 95% Wilson interval and the RMS jerk of the executed trajectories.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "hndp/model.h"
+#include "hndp/policy.h"
+#include "hndp/trainer/task.h"
+
+namespace hndp::trainer::driver {
+
+// A loaded model + one Policy (runtime inference, safety check off: the task's
+// judge rules on limit violations like the robot's safety layer would).
+class RuntimePolicy {
+ public:
+  // Throws std::runtime_error with the runtime's message.
+  explicit RuntimePolicy(const std::vector<uint8_t>& model_bytes);
+  // image: CV_8UC3 RGB or CV_8UC1; q: the model's dof.
+  JointTrajectory Run(const cv::Mat& image, const double* q);
+  const Model& model() const { return *model_; }
+
+ private:
+  std::shared_ptr<Model> model_;
+  std::unique_ptr<Policy> policy_;
+};
+
+// RMS over points and joints of the third finite difference of positions
+// (start state prepended) divided by period^3 [rad/s^3].
+double RmsJerk(const JointTrajectory& trajectory, const double* start_q);
+
+// 95% Wilson score interval of k successes in n trials.
+void WilsonInterval(int k, int n, double* lo, double* hi);
+
+struct EvalTrial {
+  Scene scene;
+  JointTrajectory executed;
+  Verdict verdict;
+  double rms_jerk = 0;
+};
+
+struct EvalResult {
+  int trials = 0, successes = 0;
+  double rms_jerk = 0;  // mean over trials
+  std::vector<EvalTrial> details;
+  double rate() const { return trials ? double(successes) / trials : 0.0; }
+};
+
+// `trials` scenes of `split`, cycling over its regions (trial t: region t %
+// count, scene seed from `seed` and t, round `round`). Deterministic.
+EvalResult EvaluateModel(const Task& task, const std::vector<uint8_t>& model_bytes, Split split,
+                         int trials, uint64_t seed, int round = 0, int regions = 0);
+
+}  // namespace hndp::trainer::driver

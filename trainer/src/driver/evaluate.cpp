@@ -1,0 +1,89 @@
+#include "hndp/trainer/driver/evaluate.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace hndp::trainer::driver {
+
+RuntimePolicy::RuntimePolicy(const std::vector<uint8_t>& bytes) : model_(std::make_shared<Model>()) {
+  Status s = Model::LoadBytes(bytes.data(), bytes.size(), model_.get());
+  if (!s.ok()) throw std::runtime_error(std::string("model: ") + s.message());
+  PolicyOptions o;
+  o.check_safety = false;
+  s = Policy::Create(model_, &policy_, o);
+  if (!s.ok()) throw std::runtime_error(std::string("policy: ") + s.message());
+}
+
+JointTrajectory RuntimePolicy::Run(const cv::Mat& image, const double* q) {
+  ImageView v;
+  v.data = image.data;
+  v.width = image.cols;
+  v.height = image.rows;
+  v.channels = image.channels();
+  v.row_bytes = image.step[0];
+  JointState st;
+  st.position = q;
+  st.dof = model_->dof();
+  TrajectoryView t;
+  Status s = policy_->Infer(v, st, &t);
+  if (!s.ok() && s.code() != StatusCode::kUnsafeTrajectory)
+    throw std::runtime_error(std::string("infer: ") + s.message());
+  JointTrajectory out;
+  out.dof = t.dof;
+  out.period = t.period;
+  out.q.assign(t.position, t.position + size_t(t.points) * t.dof);
+  return out;
+}
+
+double RmsJerk(const JointTrajectory& tr, const double* q0) {
+  const int T = tr.points(), d = tr.dof;
+  if (T < 3 || d == 0) return 0;
+  auto at = [&](int k, int j) { return k < 0 ? q0[j] : tr.q[size_t(k) * d + j]; };
+  double sum = 0;
+  long n = 0;
+  const double p3 = tr.period * tr.period * tr.period;
+  for (int k = 2; k < T; ++k)
+    for (int j = 0; j < d; ++j) {
+      const double jerk = (at(k, j) - 3 * at(k - 1, j) + 3 * at(k - 2, j) - at(k - 3, j)) / p3;
+      sum += jerk * jerk;
+      ++n;
+    }
+  return std::sqrt(sum / double(n));
+}
+
+void WilsonInterval(int k, int n, double* lo, double* hi) {
+  if (n <= 0) {
+    *lo = 0, *hi = 1;
+    return;
+  }
+  const double z = 1.959963984540054, p = double(k) / n, z2 = z * z / n;
+  const double c = (p + z2 / 2) / (1 + z2);
+  const double h = z * std::sqrt(p * (1 - p) / n + z * z / (4.0 * n * n)) / (1 + z2);
+  *lo = std::max(0.0, c - h);
+  *hi = std::min(1.0, c + h);
+}
+
+EvalResult EvaluateModel(const Task& task, const std::vector<uint8_t>& bytes, Split split,
+                         int trials, uint64_t seed, int round, int regions) {
+  RuntimePolicy policy(bytes);
+  EvalResult r;
+  int count = task.RegionCount(split);
+  if (regions > 0 && regions < count) count = regions;
+  double jerk = 0;
+  for (int t = 0; t < trials; ++t) {
+    EvalTrial trial;
+    trial.scene = task.SampleScene(split, t % count, round, seed * 7919u + uint64_t(t));
+    const cv::Mat img = task.RenderObservation(trial.scene);
+    trial.executed = policy.Run(img, trial.scene.start_q.data());
+    trial.verdict = task.Judge(trial.scene, trial.executed);
+    trial.rms_jerk = RmsJerk(trial.executed, trial.scene.start_q.data());
+    jerk += trial.rms_jerk;
+    r.successes += trial.verdict.success ? 1 : 0;
+    ++r.trials;
+    r.details.push_back(std::move(trial));
+  }
+  r.rms_jerk = r.trials ? jerk / r.trials : 0;
+  return r;
+}
+
+}  // namespace hndp::trainer::driver

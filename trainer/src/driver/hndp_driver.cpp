@@ -1,0 +1,836 @@
+#include "hndp/trainer/driver/hndp_driver.h"
+
+#include <algorithm>
+#include <array>
+#include <random>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+#include "hndp/model_builder.h"
+#include "hndp/recording.h"
+#include "hndp/trainer/dmp_fit.h"
+#include "hndp/trainer/driver/evaluate.h"
+#include "hndp/trainer/export/model_export.h"
+#include "hndp/trainer/hndp/distill.h"
+#include "hndp/trainer/nn/checkpoint.h"
+#include "hndp/trainer/nn/image_input.h"
+#include "hndp/trainer/nn/losses.h"
+#include "hndp/trainer/nn/minibatch.h"
+#include "hndp/trainer/nn/parallel.h"
+
+namespace hndp::trainer::driver {
+
+using nlohmann::json;
+
+namespace {
+
+// splitmix64 over a few values: independent streams per (purpose, round, region, k).
+uint64_t Mix(uint64_t a, uint64_t b, uint64_t c = 0, uint64_t d = 0) {
+  uint64_t x = a;
+  for (uint64_t v : {b, c, d}) {
+    x += 0x9E3779B97F4A7C15ull + v;
+    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+    x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+    x ^= x >> 31;
+  }
+  return x;
+}
+
+constexpr int kPretrainRound = 1000;  // scene stream of the pretraining images
+
+std::vector<float> ToFloat(const std::vector<double>& v) { return {v.begin(), v.end()}; }
+
+double Rms(const std::vector<double>& a, const std::vector<double>& b) {
+  double s = 0;
+  for (size_t i = 0; i < a.size(); ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
+  return a.empty() ? 0 : std::sqrt(s / double(a.size()));
+}
+
+DmpSettings Settings(const TrainConfig& c, int dof, int points) {
+  DmpSettings s;
+  s.dof = dof;
+  s.n_basis = c.n_basis;
+  s.points = points;
+  s.forcing = c.forcing == "scaled" ? ForcingMode::kScaled : ForcingMode::kUnscaled;
+  return s;
+}
+
+std::string FormatDuration(double s) {
+  char b[32];
+  if (s < 0 || !std::isfinite(s)) return "?";
+  if (s >= 3600) std::snprintf(b, sizeof b, "%dh%02dm", int(s / 3600), int(s / 60) % 60);
+  else if (s >= 60) std::snprintf(b, sizeof b, "%dm%02ds", int(s / 60), int(s) % 60);
+  else std::snprintf(b, sizeof b, "%ds", int(s));
+  return b;
+}
+
+// "\r[round 2/5 distill] [#####     ] 12/40 epochs  loss 0.00123  ETA 1m20s" on stderr.
+class Progress {
+ public:
+  Progress(bool on, int total) : on_(on), total_(std::max(total, 1)), start_(Clock::now()) {}
+  void Update(int done_total, int done_here, const std::string& what, double loss) {
+    if (!on_) return;
+    const double el = std::chrono::duration<double>(Clock::now() - start_).count();
+    const double eta = done_here > 0 ? el / done_here * (total_ - done_total) : -1;
+    const int w = 24, fill = std::min(w, w * done_total / total_);
+    std::fprintf(stderr, "\r[%s] [%s%s] %d/%d epochs  loss %.5f  ETA %s   ", what.c_str(),
+                 std::string(fill, '#').c_str(), std::string(w - fill, ' ').c_str(), done_total,
+                 total_, loss, FormatDuration(eta).c_str());
+    std::fflush(stderr);
+  }
+  void Newline() {
+    if (on_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  bool on_;
+  int total_;
+  Clock::time_point start_;
+};
+
+json ExpertToJson(const Expert& e) {
+  return {{"region", e.region}, {"y0", e.y0},     {"demo", e.demo},       {"w", e.w},
+          {"goal", e.goal},     {"rmse", e.rmse}, {"rollout", e.rollout}, {"a", e.a}};
+}
+Expert ExpertFromJson(const json& j) {
+  Expert e;
+  e.region = j.at("region");
+  e.y0 = j.at("y0").get<std::vector<double>>();
+  e.demo = j.at("demo").get<std::vector<double>>();
+  e.w = j.at("w").get<std::vector<double>>();
+  e.goal = j.at("goal").get<std::vector<double>>();
+  e.rollout = j.at("rollout").get<std::vector<double>>();
+  e.rmse = j.at("rmse");
+  e.a = j.at("a");
+  return e;
+}
+
+}  // namespace
+
+// --------------------------------------------------------------------------- state JSON
+
+json StateToJson(const TrainingState& s) {
+  json experts = json::array(), obs = json::array(), hist = json::array();
+  for (const auto& e : s.experts) experts.push_back(ExpertToJson(e));
+  for (const auto& o : s.observations)
+    obs.push_back({{"expert", o.expert},
+                   {"round", o.round},
+                   {"image", o.image},
+                   {"region", o.region},
+                   {"seed", o.seed},
+                   {"q", o.q},
+                   {"has_object", o.has_object},
+                   {"object", {o.object[0], o.object[1], o.object[2]}},
+                   {"label", o.label}});
+  for (const auto& h : s.history)
+    hist.push_back({{"round", h.round},
+                    {"local_rmse", h.local_rmse},
+                    {"loss", h.loss},
+                    {"l_bc", h.l_bc},
+                    {"l_g", h.l_g},
+                    {"judged", h.judged},
+                    {"successes", h.successes},
+                    {"local_global_rms", h.local_global_rms},
+                    {"observations", h.observations},
+                    {"seconds", h.seconds}});
+  return {{"config", TrainConfigToJson(s.config)},
+          {"seed", s.seed},
+          {"task", s.task},
+          {"region_names", s.region_names},
+          {"joint_names", s.joint_names},
+          {"points", s.points},
+          {"experts", experts},
+          {"observations", obs},
+          {"history", hist},
+          {"phase", s.phase},
+          {"round", s.round},
+          {"epoch", s.epoch},
+          {"alpha", s.alpha}};
+}
+
+TrainingState StateFromJson(const json& j) {
+  TrainingState s;
+  s.config = ParseTrainConfig(j.at("config"), "checkpoint config");
+  s.seed = j.at("seed");
+  s.task = j.at("task");
+  s.region_names = j.at("region_names").get<std::vector<std::string>>();
+  s.joint_names = j.at("joint_names").get<std::vector<std::string>>();
+  s.points = j.at("points");
+  for (const auto& e : j.at("experts")) s.experts.push_back(ExpertFromJson(e));
+  for (const auto& o : j.at("observations")) {
+    Observation x;
+    x.expert = o.at("expert");
+    x.round = o.at("round");
+    x.image = o.at("image");
+    x.region = o.at("region");
+    x.seed = o.at("seed");
+    x.q = o.at("q").get<std::vector<double>>();
+    x.has_object = o.at("has_object");
+    for (int i = 0; i < 3; ++i) x.object[i] = o.at("object")[i];
+    x.label = o.at("label");
+    s.observations.push_back(std::move(x));
+  }
+  for (const auto& h : j.at("history")) {
+    RoundSummary r;
+    r.round = h.at("round");
+    r.local_rmse = h.at("local_rmse");
+    r.loss = h.at("loss");
+    r.l_bc = h.at("l_bc");
+    r.l_g = h.at("l_g");
+    r.judged = h.at("judged");
+    r.successes = h.at("successes");
+    r.local_global_rms = h.at("local_global_rms");
+    r.observations = h.at("observations");
+    r.seconds = h.at("seconds");
+    s.history.push_back(r);
+  }
+  s.phase = j.at("phase");
+  s.round = j.at("round");
+  s.epoch = j.at("epoch");
+  s.alpha = j.at("alpha");
+  return s;
+}
+
+// --------------------------------------------------------------------------- images
+
+cv::Mat SimImageSource::Load(const Observation& o) const {
+  Scene scene = task_.SampleScene(Split::kTrain, o.region, o.round, o.seed);
+  if (o.round >= kPretrainRound && task_.Name() != "write") {
+    scene.object.x = o.object[0];  // pretraining: objects anywhere on the table area
+    scene.object.y = o.object[1];
+  }
+  return task_.RenderObservation(scene);
+}
+
+cv::Mat FileImageSource::Load(const Observation& o) const {
+  if (o.image.empty()) {
+    if (!sim_) throw std::runtime_error("observation of a simulated scene but no simulated task");
+    return sim_->Load(o);
+  }
+  cv::Mat img = cv::imread(o.image, cv::IMREAD_UNCHANGED);
+  if (img.empty()) throw std::runtime_error(o.image + ": cannot read image");
+  if (img.depth() != CV_8U) throw std::runtime_error(o.image + ": not an 8-bit image");
+  cv::Mat rgb;
+  if (img.channels() == 3) cv::cvtColor(img, rgb, cv::COLOR_BGR2RGB);
+  else if (img.channels() == 4) cv::cvtColor(img, rgb, cv::COLOR_BGRA2RGB);
+  else rgb = img;
+  return rgb;
+}
+
+// --------------------------------------------------------------------------- inputs
+
+TrainingInputs InputsFromTask(const Task& task, const TrainConfig& config, uint64_t seed) {
+  TrainingInputs in;
+  TrainingState& s = in.state;
+  s.config = config;
+  s.seed = seed;
+  s.task = task.Name();
+  s.points = kDemoPoints;
+  s.alpha = EffectiveAlpha(config, s.task);
+  in.robot = task.Robot();
+  const ImageSpec im = task.Image();
+  in.native_width = im.width, in.native_height = im.height, in.channels = im.channels;
+  const int dof = in.robot.dof;
+  for (int j = 0; j < dof; ++j) s.joint_names.push_back("j" + std::to_string(j + 1));
+  int m = task.RegionCount(Split::kTrain);
+  if (config.regions > 0) m = std::min(m, config.regions);
+  const int d = config.demos_per_region;
+  double lo[2] = {1e9, 1e9}, hi[2] = {-1e9, -1e9};
+  for (int i = 0; i < m; ++i) {
+    const Region r = task.GetRegion(Split::kTrain, i);
+    s.region_names.push_back(r.name);
+    lo[0] = std::min(lo[0], r.object.x), hi[0] = std::max(hi[0], r.object.x);
+    lo[1] = std::min(lo[1], r.object.y), hi[1] = std::max(hi[1], r.object.y);
+    for (int k = 0; k < d; ++k) {
+      const Scene scene = k == 0 ? task.NominalScene(Split::kTrain, i)
+                                 : task.SampleScene(Split::kTrain, i, 0, Mix(seed, 0xDE30, i, k));
+      const JointTrajectory demo = task.ExpertDemo(scene);
+      Expert e;
+      e.region = i;
+      e.y0.assign(scene.start_q.begin(), scene.start_q.begin() + dof);
+      e.demo = demo.q;
+      s.experts.push_back(std::move(e));
+    }
+    for (int k = 0; k < config.obs_per_region; ++k) {
+      Observation o;
+      o.region = i;
+      o.round = 0;
+      o.seed = Mix(seed, 0, i, k);
+      const Scene scene = task.SampleScene(Split::kTrain, i, 0, o.seed);
+      o.expert = i * d + k % d;
+      o.q.assign(scene.start_q.begin(), scene.start_q.begin() + dof);
+      o.has_object = true;
+      o.object[0] = scene.object.x, o.object[1] = scene.object.y, o.object[2] = scene.object.z;
+      o.label = scene.label;
+      s.observations.push_back(std::move(o));
+    }
+  }
+  // Pretraining scenes: the object anywhere over the training area (+3 cm),
+  // like the paper's 150-250 extra locations; writing: handwritten digits.
+  std::mt19937_64 rng(Mix(seed, 0x9E7));
+  auto uniform = [&](double a, double b) { return a + (b - a) * double(rng() >> 11) * 0x1.0p-53; };
+  for (int k = 0; k < config.pretrain_scenes; ++k) {
+    Observation o;
+    o.region = k % m;
+    o.round = kPretrainRound;
+    o.seed = Mix(seed, 0x9E7, k);
+    Scene scene = task.SampleScene(Split::kTrain, o.region, o.round, o.seed);
+    o.has_object = true;
+    o.object[0] = s.task == "write" ? scene.object.x : uniform(lo[0] - 0.03, hi[0] + 0.03);
+    o.object[1] = s.task == "write" ? scene.object.y : uniform(lo[1] - 0.03, hi[1] + 0.03);
+    o.object[2] = scene.object.z;
+    o.label = scene.label;
+    o.q.assign(scene.start_q.begin(), scene.start_q.begin() + dof);
+    in.pretrain.push_back(std::move(o));
+  }
+  return in;
+}
+
+TrainingInputs InputsFromDataset(const Dataset& ds, const TrainConfig& config, uint64_t seed) {
+  TrainingInputs in;
+  TrainingState& s = in.state;
+  s.config = config;
+  s.config.demos_per_region = 1;
+  s.seed = seed;
+  s.task = ds.task_name;
+  s.points = ds.trajectory_points;
+  s.alpha = EffectiveAlpha(config, s.task);
+  s.joint_names = ds.joint_names;
+  in.robot = ds.robot;
+  in.native_width = ds.image.width, in.native_height = ds.image.height;
+  in.channels = ds.image.channels;
+  const int dof = ds.robot.dof;
+  int m = int(ds.regions.size());
+  if (config.regions > 0) m = std::min(m, config.regions);
+  for (int i = 0; i < m; ++i) {
+    const DatasetRegion& r = ds.regions[i];
+    s.region_names.push_back(r.name);
+    const JointTrajectory demo = TrajectoryFromDemo(r.demo);
+    if (demo.points() != s.points)
+      throw DatasetError(ds.Path(r.demo_file) + ": " + std::to_string(demo.points()) +
+                         " points after the start row, dataset.json says " +
+                         std::to_string(s.points));
+    Expert e;
+    e.region = i;
+    e.y0.assign(r.demo.q.begin(), r.demo.q.begin() + dof);
+    e.demo = demo.q;
+    s.experts.push_back(std::move(e));
+    for (const DatasetObservation& d : r.observations) {
+      Observation o;
+      o.expert = i;
+      o.region = i;
+      o.round = d.round;
+      o.image = ds.Path(d.image);
+      o.seed = d.seed;
+      o.q = d.joint_state;
+      o.has_object = d.has_object;
+      o.object[0] = d.object.x, o.object[1] = d.object.y, o.object[2] = d.object.z;
+      o.label = d.label;
+      s.observations.push_back(o);
+      if (d.has_object || d.label >= 0) in.pretrain.push_back(o);
+    }
+  }
+  return in;
+}
+
+// --------------------------------------------------------------------------- executors
+
+std::vector<RegionRun> SimExecutor::Execute(const TrainingState& state,
+                                            const std::vector<uint8_t>& bytes, int round) {
+  RuntimePolicy policy(bytes);
+  std::vector<RegionRun> runs;
+  const int dof = policy.model().dof();
+  for (int i = 0; i < int(state.region_names.size()); ++i) {
+    for (int k = 0; k < state.config.obs_per_region; ++k) {
+      RegionRun run;
+      run.region = i;
+      Observation& o = run.observation;
+      o.region = i;
+      o.round = round + 1;
+      o.seed = Mix(state.seed, uint64_t(round + 1), i, k);
+      const Scene scene = task_.SampleScene(Split::kTrain, i, o.round, o.seed);
+      o.q.assign(scene.start_q.begin(), scene.start_q.begin() + dof);
+      o.has_object = true;
+      o.object[0] = scene.object.x, o.object[1] = scene.object.y, o.object[2] = scene.object.z;
+      o.label = scene.label;
+      if (k == 0) {  // the execution that is judged
+        const JointTrajectory t = policy.Run(task_.RenderObservation(scene), o.q.data());
+        const Verdict v = task_.Judge(scene, t);
+        run.success = v.success;
+        run.executed = t.q;
+        for (const auto& r : v.reasons) run.why += (run.why.empty() ? "" : "; ") + r;
+      }
+      runs.push_back(std::move(run));
+    }
+  }
+  return runs;
+}
+
+std::vector<RegionRun> RecordingExecutor::Execute(const TrainingState& state,
+                                                  const std::vector<uint8_t>& bytes, int round) {
+  Recording rec;
+  const RecordingError e = ReadRecording(dir_, &rec);
+  if (!e.ok()) throw std::runtime_error(e.message);
+  const std::vector<Label> all = ReadLabelsCsv(labels_, state.region_names);
+  Model model;
+  uint64_t hash = 0;
+  if (Model::LoadBytes(bytes.data(), bytes.size(), &model).ok()) hash = model.content_hash();
+  std::vector<RegionRun> runs;
+  int n = 0;
+  for (const Label& l : all) {
+    if (l.round != round) continue;
+    const std::string where = labels_ + ":" + std::to_string(l.line);
+    const RecordedRun* r = nullptr;
+    if (!l.run.empty()) {
+      for (const auto& x : rec.runs)
+        if (x.id == l.run) r = &x;
+      if (!r) throw LabelsError(where + ": run '" + l.run + "' is not in " + dir_);
+    } else {
+      if (n >= int(rec.runs.size()))
+        throw LabelsError(where + ": more labels for round " + std::to_string(round) +
+                          " than runs in " + dir_ + " (" + std::to_string(rec.runs.size()) + ")");
+      r = &rec.runs[n];
+    }
+    ++n;
+    if (r->points != state.points || r->dof != int(state.joint_names.size()))
+      throw std::runtime_error(dir_ + "/" + r->id + ": trajectory is " + std::to_string(r->points) +
+                               "x" + std::to_string(r->dof) + ", the model's is " +
+                               std::to_string(state.points) + "x" +
+                               std::to_string(state.joint_names.size()));
+    if (hash != 0 && r->model_hash != 0 && r->model_hash != hash)
+      throw std::runtime_error(dir_ + "/" + r->id + ": recorded with model hash " +
+                               std::to_string(r->model_hash) + ", but round " +
+                               std::to_string(round) + "'s model has " + std::to_string(hash));
+    RegionRun run;
+    run.region = l.region;
+    run.success = l.success;
+    run.executed.assign(r->trajectory.begin(), r->trajectory.end());
+    run.observation.region = l.region;
+    run.observation.round = round + 1;
+    run.observation.image = rec.ImagePath(*r);
+    run.observation.q = r->q;
+    run.why = "label " + where;
+    runs.push_back(std::move(run));
+  }
+  if (runs.empty())
+    throw LabelsError(labels_ + ": no labels for round " + std::to_string(round));
+  return runs;
+}
+
+// --------------------------------------------------------------------------- trainer
+
+HndpTrainer::HndpTrainer(TrainingInputs inputs, const ImageSource* images)
+    : inputs_(std::move(inputs)), images_(images) {
+  TrainingState& s = inputs_.state;
+  if (s.experts.empty()) throw std::invalid_argument("no training regions");
+  if (s.observations.empty()) throw std::invalid_argument("no observations to train on");
+  FitExperts(nullptr);
+  s.phase = "pretrain";
+  s.round = 0;
+  s.epoch = 0;
+}
+
+std::unique_ptr<HndpTrainer> HndpTrainer::Resume(const std::string& path, TrainingInputs inputs,
+                                                 const ImageSource* images) {
+  const nn::Checkpoint ck = nn::LoadCheckpoint(path);
+  std::unique_ptr<HndpTrainer> t(new HndpTrainer(std::move(inputs), images));
+  TrainingState saved = StateFromJson(ck.meta.at("state"));
+  const TrainingState& fresh = t->inputs_.state;
+  if (saved.seed != fresh.seed || saved.task != fresh.task ||
+      TrainConfigToJson(saved.config) != TrainConfigToJson(fresh.config) ||
+      saved.region_names != fresh.region_names)
+    throw std::runtime_error(path + ": checkpoint was made with another task, seed or config");
+  t->inputs_.state = std::move(saved);
+  t->net_ = std::make_unique<nn::Network<float>>(nn::NetworkFromCheckpoint(ck));
+  t->adam_steps_ = ck.has_adam ? ck.adam_steps : 0;
+  t->adam_m_ = ck.adam_m;
+  t->adam_v_ = ck.adam_v;
+  return t;
+}
+
+void HndpTrainer::FitExperts(const std::vector<std::vector<double>>* couple) {
+  TrainingState& s = inputs_.state;
+  const TrainConfig& c = s.config;
+  const int dof = inputs_.robot.dof;
+  DmpFitOptions fo;
+  fo.settings = Settings(c, dof, s.points);
+  fo.loss = ParseRobustLoss(c.robust_loss);
+  for (int j = 0; j < dof; ++j) {
+    fo.bounds.q_min.push_back(inputs_.robot.limits[j].q_min);
+    fo.bounds.q_max.push_back(inputs_.robot.limits[j].q_max);
+  }
+  const bool vanilla = c.head == "vanilla";
+  nn::ParallelFor(int(s.experts.size()), c.threads > 0 ? c.threads : nn::DefaultThreadCount(),
+                  [&](int i, int) {
+                    Expert& e = s.experts[i];
+                    const bool coupled = couple && !(*couple)[i].empty() && e.a > 0;
+                    const double wgt = coupled ? e.a * c.beta : 0;
+                    if (vanilla) {
+                      // GPS-style local expert: a free trajectory, argmin |x - demo|^2 +
+                      // a*beta |x - global|^2 in closed form.
+                      e.rollout = e.demo;
+                      if (coupled)
+                        for (size_t k = 0; k < e.rollout.size(); ++k)
+                          e.rollout[k] = (e.demo[k] + wgt * (*couple)[i][k]) / (1 + wgt);
+                    } else {
+                      DmpFitOptions o = fo;
+                      if (coupled) o.couple = (*couple)[i], o.couple_weight = wgt;
+                      const DmpFitResult r =
+                          FitDmp(e.demo, e.y0, std::vector<double>(dof, 0.0), o);
+                      e.w = r.params.w;
+                      e.goal = r.params.goal;
+                      e.rollout = r.fitted;
+                    }
+                    e.rmse = Rms(e.rollout, e.demo);
+                  });
+}
+
+nn::NetworkSpec HndpTrainer::PolicySpec() const {
+  const TrainingState& s = inputs_.state;
+  const TrainConfig& c = s.config;
+  const int side_w = c.image > 0 ? c.image : inputs_.native_width;
+  const int side_h = c.image > 0 ? c.image : inputs_.native_height;
+  nn::NetworkSpec spec = nn::DefaultNetworkSpec(inputs_.robot, side_h, side_w, inputs_.channels,
+                                                s.points, c.n_basis);
+  spec.convs = c.convs;
+  spec.hidden = c.hidden;
+  spec.dmp = Settings(c, inputs_.robot.dof, s.points);
+  for (int ch = 0; ch < 3; ++ch) spec.mean[ch] = 0.5f, spec.std[ch] = 0.25f;
+  const int dof = inputs_.robot.dof;
+  // Output scales from the round-0 local fits, so raw head outputs are O(1).
+  for (int d = 0; d < dof; ++d) {
+    double g = 0.05, w = 1.0, t = 0.05;
+    for (const Expert& e : s.experts) {
+      if (!e.goal.empty()) g = std::max(g, std::abs(e.goal[d] - e.y0[d]));
+      for (int i = 0; i < c.n_basis && !e.w.empty(); ++i)
+        w = std::max(w, std::abs(e.w[size_t(d) * c.n_basis + i]));
+      for (int k = 0; k < s.points; ++k)
+        t = std::max(t, std::abs(e.demo[size_t(k) * dof + d] - e.y0[d]));
+    }
+    spec.goal_scale[d] = float(g);
+    spec.weight_scale[d] = float(w);
+    spec.traj_scale[d] = float(t);
+  }
+  if (c.head == "vanilla") {
+    spec.head = nn::HeadType::kVanilla;
+    spec.vanilla_knots = c.vanilla_knots;
+  }
+  return spec;
+}
+
+namespace {
+
+std::vector<float> PrepareFor(const cv::Mat& img, const nn::NetworkSpec& spec) {
+  cv::Mat m = img;
+  if (spec.image_channels == 1 && img.channels() == 3) cv::cvtColor(img, m, cv::COLOR_RGB2GRAY);
+  if (spec.image_channels == 3 && img.channels() == 1) cv::cvtColor(img, m, cv::COLOR_GRAY2RGB);
+  return nn::PrepareImage(m.data, m.cols, m.rows, m.channels(), m.step[0], spec);
+}
+
+}  // namespace
+
+void HndpTrainer::Save(const RunOptions& o) const {
+  if (o.checkpoint_path.empty() || !net_) return;
+  nn::Adam adam(net_->parameter_count(), {});
+  if (adam_steps_ > 0) adam.Restore(adam_steps_, adam_m_, adam_v_);
+  json meta = {{"state", StateToJson(inputs_.state)}};
+  nn::SaveCheckpoint(o.checkpoint_path, nn::MakeCheckpoint(*net_, adam_steps_ > 0 ? &adam : nullptr, meta));
+}
+
+void HndpTrainer::Pretrain(const RunOptions& o, int* budget) {
+  TrainingState& s = inputs_.state;
+  const TrainConfig& c = s.config;
+  const nn::NetworkSpec policy = PolicySpec();
+  const bool digits = s.task == "write";
+  std::vector<const Observation*> data;
+  for (const Observation& x : inputs_.pretrain)
+    if (digits ? x.label >= 0 : x.has_object) data.push_back(&x);
+  if (data.empty() || c.pretrain_epochs == 0) {
+    net_ = std::make_unique<nn::Network<float>>(policy);
+    net_->Initialize(Mix(s.seed, 0x1417));
+    s.phase = "distill";
+    s.epoch = 0;
+    return;
+  }
+  nn::NetworkSpec ps = policy;
+  ps.head = digits ? nn::HeadType::kDigitClass : nn::HeadType::kObjectPosition;
+  if (!net_) {
+    net_ = std::make_unique<nn::Network<float>>(ps);
+    net_->Initialize(Mix(s.seed, 0x1417));
+  }
+  if (pretrain_prepared_.size() != data.size()) {
+    pretrain_prepared_.clear();
+    for (const Observation* x : data) pretrain_prepared_.push_back(PrepareFor(images_->Load(*x), ps));
+  }
+  // Object position targets normalised over the set (the head is discarded).
+  double mean[3] = {0, 0, 0}, sd[3] = {0, 0, 0};
+  for (const Observation* x : data)
+    for (int i = 0; i < 3; ++i) mean[i] += x->object[i] / double(data.size());
+  for (const Observation* x : data)
+    for (int i = 0; i < 3; ++i) sd[i] += std::pow(x->object[i] - mean[i], 2) / double(data.size());
+  std::vector<std::array<float, 3>> targets;
+  std::vector<std::vector<float>> qs;
+  for (const Observation* x : data) {
+    std::array<float, 3> t{};
+    for (int i = 0; i < 3; ++i) t[i] = float((x->object[i] - mean[i]) / std::max(0.01, std::sqrt(sd[i])));
+    targets.push_back(t);
+    qs.push_back(ToFloat(x->q));
+  }
+  nn::AdamOptions ao;
+  ao.learning_rate = c.pretrain_lr;
+  ao.max_grad_norm = c.max_grad_norm;
+  nn::MinibatchTrainer<float> mt(net_.get(), c.threads);
+  Progress bar(o.progress, c.pretrain_epochs);
+  while (s.epoch < c.pretrain_epochs) {
+    if (o.max_epochs > 0 && *budget <= 0) return;
+    nn::Adam adam(net_->parameter_count(), ao);
+    if (adam_steps_ > 0) adam.Restore(adam_steps_, adam_m_, adam_v_);
+    std::mt19937_64 rng(Mix(s.seed, 0x5EED, 0, uint64_t(s.epoch)));
+    std::vector<int> order(data.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = int(i);
+    for (size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[rng() % i]);
+    double loss = 0;
+    for (size_t start = 0; start < order.size(); start += c.batch) {
+      const int n = int(std::min<size_t>(c.batch, order.size() - start));
+      auto input = [&](int i) {
+        const int k = order[start + i];
+        return nn::SampleInput<float>{pretrain_prepared_[k].data(), qs[k].data(), nullptr};
+      };
+      auto lossf = [&](int i, nn::Network<float>::Workspace& ws) -> double {
+        const int k = order[start + i];
+        if (digits)
+          return nn::CrossEntropy(ws.head_output().data(), ps.classes, data[k]->label,
+                                  ws.d_head.data());
+        return nn::Mse(ws.head_output().data(), targets[k].data(), 3, ws.d_head.data());
+      };
+      loss += mt.ComputeGradient(n, input, lossf) * n;
+      adam.Step(net_->parameters().data(), mt.gradient().data());
+    }
+    adam_steps_ = adam.steps();
+    adam_m_ = adam.first_moment();
+    adam_v_ = adam.second_moment();
+    ++s.epoch;
+    --*budget;
+    bar.Update(s.epoch, s.epoch, "pretrain", loss / double(data.size()));
+    if (o.log && s.epoch == c.pretrain_epochs) {
+      char b[160];
+      std::snprintf(b, sizeof b, "pretrain: %zu images, %d epochs, %s loss %.4f", data.size(),
+                    c.pretrain_epochs, digits ? "cross-entropy" : "position MSE (normalised)",
+                    loss / double(data.size()));
+      bar.Newline();
+      o.log(b);
+    }
+    if (s.epoch < c.pretrain_epochs) Save(o);
+  }
+  net_ = std::make_unique<nn::Network<float>>(net_->WithHead(policy, Mix(s.seed, 0x4EAD)));
+  adam_steps_ = 0;
+  adam_m_.clear();
+  adam_v_.clear();
+  s.phase = "distill";
+  s.epoch = 0;
+  Save(o);
+}
+
+void HndpTrainer::Distill(const RunOptions& o, int* budget) {
+  TrainingState& s = inputs_.state;
+  const TrainConfig& c = s.config;
+  const nn::NetworkSpec& spec = net_->spec();
+  if (int(s.history.size()) <= s.round) {
+    RoundSummary r;
+    r.round = s.round;
+    double rm = 0;
+    for (const Expert& e : s.experts) rm += e.rmse / double(s.experts.size());
+    r.local_rmse = c.local_to_global ? rm : 0;
+    r.observations = int(s.observations.size());
+    s.history.push_back(r);
+  }
+  RoundSummary& sum = s.history[s.round];
+  const auto t0 = std::chrono::steady_clock::now();
+  // Samples: every observation learns its expert's rollout (L_BC) and demo (L_g);
+  // without local-to-global the demo is the only target.
+  while (prepared_.size() < s.observations.size())
+    prepared_.push_back(PrepareFor(images_->Load(s.observations[prepared_.size()]), spec));
+  std::vector<std::vector<float>> local(s.experts.size()), demo(s.experts.size());
+  for (size_t i = 0; i < s.experts.size(); ++i) {
+    local[i] = ToFloat(c.local_to_global ? s.experts[i].rollout : s.experts[i].demo);
+    demo[i] = ToFloat(s.experts[i].demo);
+  }
+  std::vector<std::vector<float>> qs;
+  for (const Observation& x : s.observations) qs.push_back(ToFloat(x.q));
+  std::vector<DistillSample> samples;
+  for (size_t k = 0; k < s.observations.size(); ++k) {
+    DistillSample d;
+    d.image = prepared_[k].data();
+    d.q = qs[k].data();
+    d.local = local[s.observations[k].expert].data();
+    d.demo = c.local_to_global ? demo[s.observations[k].expert].data() : nullptr;
+    samples.push_back(d);
+  }
+  DistillOptions opt;
+  opt.alpha = s.alpha;
+  opt.velocity_weight = c.velocity_weight;
+  opt.batch_size = c.batch;
+  opt.threads = c.threads;
+  opt.adam.learning_rate = c.lr;
+  opt.adam.max_grad_norm = c.max_grad_norm;
+  const int total = c.rounds * c.epochs;
+  Progress bar(o.progress, total);
+  char what[48];
+  std::snprintf(what, sizeof what, "round %d/%d distill", s.round + 1, c.rounds);
+  int here = 0;
+  while (s.epoch < c.epochs) {
+    if (o.max_epochs > 0 && *budget <= 0) return;
+    opt.seed = Mix(s.seed, 0xD157, uint64_t(s.round), uint64_t(s.epoch));
+    Distiller dist(net_.get(), opt);
+    if (adam_steps_ > 0) dist.optimizer().Restore(adam_steps_, adam_m_, adam_v_);
+    const DistillStats st = dist.RunEpoch(samples);
+    adam_steps_ = dist.optimizer().steps();
+    adam_m_ = dist.optimizer().first_moment();
+    adam_v_ = dist.optimizer().second_moment();
+    sum.loss = st.loss, sum.l_bc = st.l_bc, sum.l_g = st.l_g;
+    ++s.epoch;
+    --*budget;
+    ++here;
+    bar.Update(s.round * c.epochs + s.epoch, here, what, st.loss);
+    if (s.epoch < c.epochs) Save(o);
+  }
+  bar.Newline();
+  if (c.epochs == 0) {
+    Distiller dist(net_.get(), opt);
+    const DistillStats st = dist.Evaluate(samples);
+    sum.loss = st.loss, sum.l_bc = st.l_bc, sum.l_g = st.l_g;
+  }
+  sum.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  adam_steps_ = 0;
+  adam_m_.clear();
+  adam_v_.clear();
+  s.phase = "judge";
+  s.epoch = 0;
+  Save(o);
+  if (o.on_model) o.on_model(s.round, ModelBytes());
+}
+
+std::vector<uint8_t> HndpTrainer::ModelBytes() const {
+  ExportInfo info;
+  info.name = "hndp-" + inputs_.state.task;
+  info.task = inputs_.state.task;
+  info.seed = inputs_.state.seed;
+  info.joint_names = inputs_.state.joint_names;
+  info.created_utc = "1970-01-01T00:00:00Z";  // fixed: model bytes depend on inputs + seed only
+  return BuildModel(ToModelSpec(*net_, info));
+}
+
+void HndpTrainer::RefineRound(const std::vector<RegionRun>& runs) {
+  TrainingState& s = inputs_.state;
+  if (s.phase != "judge")
+    throw std::logic_error("RefineRound: round " + std::to_string(s.round) + " is not finished");
+  const size_t n = s.experts.size();
+  const int regions = int(s.region_names.size());
+  // a_i = 1 when the global policy succeeded in region i (any judged run);
+  // the coupling target is the mean of its successful trajectories there.
+  std::vector<std::vector<double>> mean(regions);
+  std::vector<int> count(regions, 0);
+  for (const RegionRun& r : runs) {
+    if (r.region < 0 || r.region >= regions) throw std::out_of_range("run of an unknown region");
+    if (!r.success || r.executed.empty()) continue;
+    if (mean[r.region].empty()) mean[r.region].assign(r.executed.size(), 0.0);
+    for (size_t k = 0; k < r.executed.size(); ++k) mean[r.region][k] += r.executed[k];
+    ++count[r.region];
+  }
+  std::vector<std::vector<double>> couple(n);
+  for (size_t i = 0; i < n; ++i) {
+    Expert& e = s.experts[i];
+    e.a = count[e.region] > 0 ? 1.0 : 0.0;
+    if (e.a > 0) {
+      couple[i] = mean[e.region];
+      for (double& v : couple[i]) v /= count[e.region];
+    }
+  }
+  if (s.config.local_to_global) FitExperts(&couple);
+  // New observations, each assigned to one of its region's experts in turn.
+  std::vector<int> first(regions, -1), per(regions, 0), seen(regions, 0);
+  for (size_t i = 0; i < n; ++i) {
+    if (first[s.experts[i].region] < 0) first[s.experts[i].region] = int(i);
+    ++per[s.experts[i].region];
+  }
+  for (const Observation& x : s.observations) ++seen[x.region];
+  for (const RegionRun& r : runs) {
+    Observation x = r.observation;
+    x.region = r.region;
+    x.expert = first[r.region] + seen[r.region] % per[r.region];
+    ++seen[r.region];
+    s.observations.push_back(std::move(x));
+  }
+  s.round += 1;
+  s.phase = "distill";
+  s.epoch = 0;
+}
+
+bool HndpTrainer::Run(const std::function<RoundExecutor*(int)>& executor, const RunOptions& o) {
+  TrainingState& s = inputs_.state;
+  int budget = o.max_epochs;
+  auto log = [&](const std::string& line) {
+    if (o.log) o.log(line);
+  };
+  for (;;) {
+    if (s.phase == "done") return true;
+    if (o.max_epochs > 0 && budget <= 0 && s.phase != "judge") {
+      Save(o);
+      return false;
+    }
+    if (s.phase == "pretrain") {
+      Pretrain(o, &budget);
+    } else if (s.phase == "distill") {
+      if (!net_) throw std::logic_error("distill without a network");
+      Distill(o, &budget);
+    } else if (s.phase == "judge") {
+      RoundExecutor* ex = executor ? executor(s.round) : nullptr;
+      if (!ex) {
+        Save(o);
+        return false;
+      }
+      const std::vector<RegionRun> runs = ex->Execute(s, ModelBytes(), s.round);
+      RoundSummary& sum = s.history[s.round];
+      sum.judged = 0;
+      sum.successes = 0;
+      double lg = 0;
+      long lgn = 0;
+      for (const RegionRun& r : runs) {
+        if (r.executed.empty()) continue;
+        ++sum.judged;
+        sum.successes += r.success ? 1 : 0;
+        for (const Expert& e : s.experts)
+          if (e.region == r.region && e.rollout.size() == r.executed.size()) {
+            for (size_t k = 0; k < e.rollout.size(); ++k)
+              lg += (r.executed[k] - e.rollout[k]) * (r.executed[k] - e.rollout[k]);
+            lgn += long(e.rollout.size());
+            break;
+          }
+      }
+      sum.local_global_rms = lgn ? std::sqrt(lg / double(lgn)) : -1;
+      char b[256];
+      std::snprintf(b, sizeof b,
+                    "round %d/%d: local RMSE %.4f rad, train success %d/%d (%.2f), loss %.5f "
+                    "(L_BC %.5f, L_g %.5f), global-local RMS %.4f rad, %d observations, %.1f s",
+                    s.round + 1, s.config.rounds, sum.local_rmse, sum.successes, sum.judged,
+                    sum.judged ? double(sum.successes) / sum.judged : 0.0, sum.loss, sum.l_bc,
+                    sum.l_g, sum.local_global_rms, sum.observations, sum.seconds);
+      log(b);
+      if (s.round + 1 < s.config.rounds) {
+        RefineRound(runs);
+      } else {
+        s.phase = "done";
+      }
+      Save(o);
+    } else {
+      throw std::logic_error("unknown phase '" + s.phase + "'");
+    }
+  }
+}
+
+}  // namespace hndp::trainer::driver

@@ -1,0 +1,7 @@
+# trainer/driver: Algorithm 1 (H-NDP rounds), its simulated and robot drivers,
+# training configs, operator labels, model evaluation.
+target_sources(hndp_trainer PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/train_config.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/labels.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/evaluate.cpp)
+target_sources(hndp_trainer PRIVATE ${CMAKE_CURRENT_LIST_DIR}/hndp_driver.cpp)
