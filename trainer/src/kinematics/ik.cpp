@@ -61,7 +61,10 @@ bool SolveIk(const RobotModel& robot, const Eigen::Isometry3d& target, const dou
     const Eigen::Matrix<double, 6, 1> e = PoseError(target, ToEigen(tool));
     converged =
         e.head<3>().norm() < o.position_tolerance && e.tail<3>().norm() < o.orientation_tolerance;
-    if (converged) break;
+    // The null-space step is taken once per solve, never per iteration: the
+    // self-motion per control period must not depend on how many iterations
+    // the pose needed, or the joint trajectory jitters along the redundancy.
+    if (converged && it > 0) break;
     const Eigen::MatrixXd jjt =
         jac * jac.transpose() + o.damping * o.damping * Eigen::MatrixXd::Identity(6, 6);
     const Eigen::MatrixXd pinv =
@@ -74,8 +77,14 @@ bool SolveIk(const RobotModel& robot, const Eigen::Isometry3d& target, const dou
       const double d_lo = std::max(x[i] - lo[i], 1e-3), d_hi = std::max(hi[i] - x[i], 1e-3);
       secondary[i] = to_rest + 0.002 * (1.0 / (d_lo * d_lo) - 1.0 / (d_hi * d_hi));
     }
-    Eigen::VectorXd dx =
-        pinv * e + (Eigen::MatrixXd::Identity(n, n) - pinv * jac) * (o.null_space_gain * secondary);
+    // Exact null-space projector (undamped pseudo-inverse): the secondary
+    // task never disturbs the pose, so the iteration converges onto it.
+    const Eigen::MatrixXd pinv0 =
+        jac.transpose() * (jac * jac.transpose()).ldlt().solve(Eigen::MatrixXd::Identity(6, 6));
+    Eigen::VectorXd dx = pinv * e;
+    if (it == 0) {
+      dx += (Eigen::MatrixXd::Identity(n, n) - pinv0 * jac) * (o.null_space_gain * secondary);
+    }
     const double biggest = dx.cwiseAbs().maxCoeff();
     if (biggest > o.max_step) dx *= o.max_step / biggest;
     x = (x + dx).cwiseMax(lo).cwiseMin(hi);
@@ -105,7 +114,9 @@ JointTrajectory TrackCartesianPath(const RobotModel& robot, const double* start_
       std::ostringstream msg;
       msg << "IK failed at sample " << k << " (t=" << (k + 1) * period << " s): target ("
           << target.translation().transpose() << "), reached (" << tool.position[0] << " "
-          << tool.position[1] << " " << tool.position[2] << ")";
+          << tool.position[1] << " " << tool.position[2] << ") with q = (";
+      for (int j = 0; j < robot.dof; ++j) msg << (j ? " " : "") << q[j];
+      msg << ")";
       throw std::runtime_error(msg.str());
     }
     prev = q;

@@ -16,8 +16,8 @@ namespace hndp::trainer {
 struct IkOptions {
   int max_iterations = 200;
   double damping = 0.02;                // lambda of (J J^T + lambda^2 I)
-  double position_tolerance = 1e-4;     // [m]
-  double orientation_tolerance = 1e-3;  // [rad]
+  double position_tolerance = 1e-6;     // [m]
+  double orientation_tolerance = 1e-5;  // [rad]
   double null_space_gain = 0.2;         // pull toward `rest` / limit centre
   double limit_margin = 0.05;           // [rad] keep at least this far from q_min/q_max
   double max_step = 0.2;                // [rad] per iteration and joint

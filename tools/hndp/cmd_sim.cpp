@@ -1,0 +1,149 @@
+// `hndp sim`: the built-in simulated tasks (scoop, pour, write).
+//   hndp sim demo    --task scoop --split train --region 3 [--round R --seed S] --out demo.csv
+//   hndp sim render  --task scoop --split test --region 2 [--round R --seed S] --out scene.png
+//   hndp sim judge   --task scoop --split test --region 2 --trajectory run.csv
+//   hndp sim dataset --task scoop --split train --obs-per-region K --round R --seed S --out DIR
+#include <cstdio>
+#include <memory>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <string>
+
+#include "cli.h"
+#include "hndp/trainer/atomic_file.h"
+#include "hndp/trainer/dataset.h"
+#include "hndp/trainer/demo_csv.h"
+#include "hndp/trainer/task.h"
+
+namespace {
+
+using namespace hndp::trainer;
+
+struct SimOptions {
+  std::string task = "scoop";
+  std::string split = "train";
+  int region = 0;
+  int round = 0;
+  uint64_t seed = 0;
+  bool nominal = false;
+  std::string out;
+  std::string trajectory;
+  int obs_per_region = 1;
+};
+
+std::unique_ptr<Task> OpenTask(const SimOptions& o) {
+  try {
+    return MakeTask(o.task);
+  } catch (const std::invalid_argument& e) {
+    throw hndp::cli::UserError(std::string("--task: ") + e.what());
+  }
+}
+
+Split OpenSplit(const SimOptions& o) {
+  try {
+    return ParseSplit(o.split);
+  } catch (const std::invalid_argument& e) {
+    throw hndp::cli::UserError(std::string("--split: ") + e.what());
+  }
+}
+
+Scene OpenScene(const Task& task, const SimOptions& o) {
+  const Split split = OpenSplit(o);
+  if (o.region < 0 || o.region >= task.RegionCount(split)) {
+    throw hndp::cli::UserError("--region: " + task.Name() + " has " +
+                               std::to_string(task.RegionCount(split)) + " " + o.split +
+                               " regions (0.." + std::to_string(task.RegionCount(split) - 1) +
+                               "), got " + std::to_string(o.region));
+  }
+  return o.nominal ? task.NominalScene(split, o.region)
+                   : task.SampleScene(split, o.region, o.round, o.seed);
+}
+
+void AddSceneOptions(CLI::App* s, SimOptions* o) {
+  s->add_option("--task", o->task, "scoop | pour | write")->capture_default_str();
+  s->add_option("--split", o->split, "train | test")->capture_default_str();
+  s->add_option("--region", o->region, "region index within the split")->capture_default_str();
+  s->add_option("--round", o->round, "refinement round (perturbations)")->capture_default_str();
+  s->add_option("--seed", o->seed, "seed of the perturbations")->capture_default_str();
+  s->add_flag("--nominal", o->nominal, "the unperturbed scene (ignores --round/--seed)");
+}
+
+void RunDemo(const SimOptions& o) {
+  const auto task = OpenTask(o);
+  const Scene scene = OpenScene(*task, o);
+  const JointTrajectory demo = task->ExpertDemo(scene);
+  WriteTrajectoryCsv(o.out, scene, demo);
+  const Verdict v = task->Judge(scene, demo);
+  std::printf("%s: expert demo %s (%d points at %.0f Hz) -> %s\n", o.out.c_str(),
+              v.success ? "succeeds" : "FAILS", demo.points(), 1.0 / demo.period,
+              v.success ? "ok" : v.reasons.front().c_str());
+}
+
+void RunRender(const SimOptions& o) {
+  const auto task = OpenTask(o);
+  const cv::Mat rgb = task->RenderObservation(OpenScene(*task, o));
+  WriteImageAtomically(o.out, rgb);
+  std::printf("%s: %dx%d %s\n", o.out.c_str(), rgb.cols, rgb.rows,
+              rgb.channels() == 3 ? "RGB" : "gray");
+}
+
+void RunJudge(const SimOptions& o) {
+  const auto task = OpenTask(o);
+  const Scene scene = OpenScene(*task, o);
+  JointTrajectory traj;
+  try {
+    traj = ReadTrajectoryCsv(o.trajectory, scene);
+  } catch (const FileFormatError& e) {
+    throw hndp::cli::UserError(e.what());
+  }
+  const Verdict v = task->Judge(scene, traj);
+  std::printf("%s %s region %d: %s\n", task->Name().c_str(), o.split.c_str(), o.region,
+              v.success ? "SUCCESS" : "FAILURE");
+  for (const auto& r : v.reasons) std::printf("  - %s\n", r.c_str());
+  for (const auto& [k, val] : v.metrics) std::printf("  %s = %.4g\n", k.c_str(), val);
+  if (!v.success) throw hndp::cli::ExitWith{hndp::cli::kExitFailure};
+}
+
+void RunDataset(const SimOptions& o) {
+  const auto task = OpenTask(o);
+  DatasetRequest req;
+  req.split = OpenSplit(o);
+  req.observations_per_region = o.obs_per_region;
+  req.round = o.round;
+  req.seed = o.seed;
+  if (o.obs_per_region < 1) throw hndp::cli::UserError("--obs-per-region must be >= 1");
+  const DatasetSummary s = WriteSimulatedDataset(*task, req, o.out);
+  std::printf("%s: %s %s, %d regions, %d observations, %d demos\n", o.out.c_str(),
+              task->Name().c_str(), o.split.c_str(), s.regions, s.observations, s.demos);
+}
+
+hndp::cli::Registrar reg("sim", [](CLI::App& app) {
+  auto* sim =
+      app.add_subcommand("sim", "built-in simulated tasks: demos, images, judges, datasets");
+  sim->require_subcommand(1);
+  auto o = std::make_shared<SimOptions>();
+  auto* demo = sim->add_subcommand("demo", "write the expert's joint trajectory (CSV t,j1..j7)");
+  AddSceneOptions(demo, o.get());
+  demo->add_option("--out", o->out, "output CSV")->required();
+  demo->callback([o] { RunDemo(*o); });
+  auto* render = sim->add_subcommand("render", "write the webcam image of a scene (PNG)");
+  AddSceneOptions(render, o.get());
+  render->add_option("--out", o->out, "output PNG")->required();
+  render->callback([o] { RunRender(*o); });
+  auto* judge = sim->add_subcommand("judge", "judge an executed trajectory CSV in a scene");
+  AddSceneOptions(judge, o.get());
+  judge->add_option("--trajectory", o->trajectory, "CSV t,j1..j7 (350 points, optional t=0 row)")
+      ->required();
+  judge->callback([o] { RunJudge(*o); });
+  auto* ds = sim->add_subcommand("dataset", "write a dataset (DESIGN.md §6, docs/FORMATS.md)");
+  ds->add_option("--task", o->task, "scoop | pour | write")->capture_default_str();
+  ds->add_option("--split", o->split, "train | test")->capture_default_str();
+  ds->add_option("--obs-per-region", o->obs_per_region, "observations (images) per region")
+      ->capture_default_str();
+  ds->add_option("--round", o->round, "refinement round")->capture_default_str();
+  ds->add_option("--seed", o->seed, "seed")->capture_default_str();
+  ds->add_option("--out", o->out, "output folder")->required();
+  ds->callback([o] { RunDataset(*o); });
+});
+
+}  // namespace
