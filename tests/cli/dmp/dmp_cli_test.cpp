@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -17,7 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Run {
+struct CliResult {
   int code;
   std::string out, err;
 };
@@ -43,7 +44,7 @@ class DmpCli : public testing::Test {
     ss << in.rdbuf();
     return ss.str();
   }
-  Run Hndp(const std::string& args) const {
+  CliResult Hndp(const std::string& args) const {
     const std::string out = P("stdout.txt"), err = P("stderr.txt");
     const std::string cmd = std::string(HNDP_EXE) + " " + args + " >" + out + " 2>" + err;
     const int status = std::system(cmd.c_str());
@@ -54,12 +55,12 @@ class DmpCli : public testing::Test {
 
 TEST_F(DmpCli, RolloutOfAGoldenFileMatchesTheReference) {
   const std::string golden = std::string(HNDP_TEST_DATA_DIR) + "/dmp_golden/dof3_n8_t200_dy0.json";
-  const Run r = Hndp("dmp rollout --params " + golden + " --out " + P("y.csv"));
+  const CliResult r = Hndp("dmp rollout --params " + golden + " --out " + P("y.csv"));
   ASSERT_EQ(r.code, 0) << r.err;
   const Demo y = ReadDemoCsv(P("y.csv"));  // k as time, y_* columns
   ASSERT_EQ(y.rows(), 200);
   ASSERT_EQ(y.dof(), 3);
-  EXPECT_EQ(Slurp(P("y.csv")).substr(0, 48), "k,y_0,y_1,y_2,dy_0,dy_1,dy_2,ddy_0,ddy_1,ddy_2\n1,");
+  EXPECT_EQ(Slurp(P("y.csv")).substr(0, 49), "k,y_0,y_1,y_2,dy_0,dy_1,dy_2,ddy_0,ddy_1,ddy_2\n1,");
   const DmpParams p = ReadDmpParamsJson(golden);
   std::vector<double> ref(600);
   DmpIntegrate<double>(p.settings, p.w.data(), p.goal.data(), p.y0.data(), p.dy0.data(), ref.data(),
@@ -69,9 +70,9 @@ TEST_F(DmpCli, RolloutOfAGoldenFileMatchesTheReference) {
 
 TEST_F(DmpCli, FitWritesParamsThatRollOutToTheDemoAndAPlot) {
   ASSERT_EQ(Hndp("dmp example-demo --out " + P("demo.csv")).code, 0);
-  const Run r = Hndp("dmp fit --demo " + P("demo.csv") +
-                     " --basis 12 --forcing unscaled --points 200 --out " + P("p.json") +
-                     " --plot " + P("fit.png") + " --report");
+  const CliResult r = Hndp("dmp fit --demo " + P("demo.csv") +
+                           " --basis 12 --forcing unscaled --points 200 --out " + P("p.json") +
+                           " --plot " + P("fit.png") + " --report");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("rmse [rad]"), std::string::npos);
   EXPECT_NE(r.out.find("Solver Summary"), std::string::npos) << "--report prints FullReport";
@@ -104,8 +105,8 @@ TEST_F(DmpCli, BadDemoFilesGiveOneLineErrorsAndWriteNothing) {
   for (const auto& c : cases) {
     SCOPED_TRACE(c.name);
     Write(c.name, c.text);
-    const Run r = Hndp("dmp fit --demo " + P(c.name) + " --basis 5 --out " + P("p.json") +
-                       " --plot " + P("fit.png"));
+    const CliResult r = Hndp("dmp fit --demo " + P(c.name) + " --basis 5 --out " + P("p.json") +
+                             " --plot " + P("fit.png"));
     EXPECT_EQ(r.code, 2);
     EXPECT_EQ(r.err.rfind("hndp: error: " + P(c.name) + c.message, 0), 0u) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
@@ -116,7 +117,7 @@ TEST_F(DmpCli, BadDemoFilesGiveOneLineErrorsAndWriteNothing) {
 
 TEST_F(DmpCli, BadOptionsAndParamFilesAreRejected) {
   ASSERT_EQ(Hndp("dmp example-demo --out " + P("demo.csv")).code, 0);
-  Run r = Hndp("dmp fit --demo " + P("demo.csv") + " --robust huber:-1 --out " + P("p.json"));
+  CliResult r = Hndp("dmp fit --demo " + P("demo.csv") + " --robust huber:-1 --out " + P("p.json"));
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("robust loss 'huber:-1'"), std::string::npos) << r.err;
   r = Hndp("dmp fit --demo " + P("demo.csv") + " --basis 1 --out " + P("p.json"));
