@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # DMP rollout 350 points x 7 DoF, N = 10 (tests/bench/dmp) beside the NDP
 # reference loop in PyTorch (tools/peers/ndp_rollout.py, one thread), and one
-# region's Ceres fit. ratio = peer / ours (> 1: we are faster). Median times.
+# region's Ceres fit. ratio = peer / ours (> 1: we are faster). Median thread CPU
+# times (steadier than wall clock on this shared machine), for ours and the peer.
 # Env: HNDP_BUILD, HNDP_ROOT.
 set -euo pipefail
 root="${HNDP_ROOT:-$(cd "$(dirname "$0")/../.." && pwd)}"
@@ -31,7 +32,7 @@ def medians(path):
             continue
         scale = {"ns": 1e-3, "us": 1.0, "ms": 1e3, "s": 1e6}[b["time_unit"]]
         name = b["run_name"] + (" " + b["label"] if b.get("label") else "")
-        out[name] = b["real_time"] * scale
+        out[name] = b["cpu_time"] * scale
     return out
 ours = medians(f"{tmp}/ours.json")
 fit = medians(f"{tmp}/fit.json")

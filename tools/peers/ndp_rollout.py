@@ -4,7 +4,7 @@
 Written after the public reference (shikharbahl/neural-dynamic-policies,
 dmp/dmp/utils/dmp_layer.py, `integrate`): a Python for-loop over the Euler
 sub-steps on torch tensors, conventions of DESIGN.md section 3 (scaled forcing).
-Times a 350-point x 7-DoF rollout with N = 10 on one thread and prints JSON
+Times a 350-point x 7-DoF rollout with N = 10 on one thread (thread CPU time) and prints JSON
 {"median_us", "p10_us", "p90_us", "runs"}. With --golden FILE it instead checks
 the loop against a golden rollout and prints {"max_abs_err"}.
 """
@@ -61,9 +61,9 @@ def main():
             integrate(w, goal, y0, dy0, steps)
         times = []
         for _ in range(a.runs):
-            t0 = time.perf_counter()
+            t0 = time.thread_time()
             integrate(w, goal, y0, dy0, steps)
-            times.append((time.perf_counter() - t0) * 1e6)
+            times.append((time.thread_time() - t0) * 1e6)
     times.sort()
     print(json.dumps({"median_us": statistics.median(times),
                       "p10_us": times[len(times) // 10], "p90_us": times[9 * len(times) // 10],
