@@ -150,7 +150,17 @@ JointTrajectory WritingDemo(const RobotModel& pen_robot, const WritingBoard& boa
   const Eigen::Isometry3d h = ToEigen(home);
   const CartesianSample start{h.translation(), Eigen::Quaterniond(h.linear())};
   const std::vector<CartesianSample> path = WritingPath(board, strokes, start, style);
-  return TrackCartesianPath(pen_robot, start_q, path, kControlPeriod);
+  JointTrajectory demo = TrackCartesianPath(pen_robot, start_q, path, kControlPeriod);
+  // Once the pen has retreated the target no longer changes: hold the joints
+  // exactly, so IK null-space drift cannot keep the arm creeping (libfranka
+  // and the runtime require the motion to end at rest).
+  int settled = static_cast<int>(path.size()) - 1;
+  while (settled > 0 && (path[settled - 1].position - path.back().position).norm() < 1e-12 &&
+         path[settled - 1].orientation.isApprox(path.back().orientation, 1e-12))
+    --settled;
+  for (int k = settled + 1; k < demo.points(); ++k)
+    std::copy(demo.point(settled), demo.point(settled) + demo.dof, demo.point(k));
+  return demo;
 }
 
 }  // namespace hndp::trainer::writing
