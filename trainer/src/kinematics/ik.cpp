@@ -61,10 +61,7 @@ bool SolveIk(const RobotModel& robot, const Eigen::Isometry3d& target, const dou
     const Eigen::Matrix<double, 6, 1> e = PoseError(target, ToEigen(tool));
     converged =
         e.head<3>().norm() < o.position_tolerance && e.tail<3>().norm() < o.orientation_tolerance;
-    // The null-space step is taken once per solve, never per iteration: the
-    // self-motion per control period must not depend on how many iterations
-    // the pose needed, or the joint trajectory jitters along the redundancy.
-    if (converged && it > 0) break;
+    if (converged) break;
     const Eigen::MatrixXd jjt =
         jac * jac.transpose() + o.damping * o.damping * Eigen::MatrixXd::Identity(6, 6);
     const Eigen::MatrixXd pinv =
@@ -81,10 +78,8 @@ bool SolveIk(const RobotModel& robot, const Eigen::Isometry3d& target, const dou
     // task never disturbs the pose, so the iteration converges onto it.
     const Eigen::MatrixXd pinv0 =
         jac.transpose() * (jac * jac.transpose()).ldlt().solve(Eigen::MatrixXd::Identity(6, 6));
-    Eigen::VectorXd dx = pinv * e;
-    if (it == 0) {
-      dx += (Eigen::MatrixXd::Identity(n, n) - pinv0 * jac) * (o.null_space_gain * secondary);
-    }
+    Eigen::VectorXd dx = pinv * e + (Eigen::MatrixXd::Identity(n, n) - pinv0 * jac) *
+                                        (o.null_space_gain * secondary);
     const double biggest = dx.cwiseAbs().maxCoeff();
     if (biggest > o.max_step) dx *= o.max_step / biggest;
     x = (x + dx).cwiseMax(lo).cwiseMin(hi);
