@@ -3,6 +3,10 @@
 if(TARGET hndp-run)
   hndp_add_gtest(NAME hndp_run_test SOURCES hndp_run_test.cpp
     LIBS hndp_deploy hndp::recording LABELS bridge)
-  target_compile_definitions(hndp_run_test PRIVATE HNDP_RUN_EXE="$<TARGET_FILE:hndp-run>")
+  # Cross builds: hndp-run runs under the emulator too (qemu-aarch64 -L ...).
+  list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " _hndp_run_emulator)
+  target_compile_definitions(hndp_run_test PRIVATE HNDP_RUN_EXE="$<TARGET_FILE:hndp-run>"
+                                                   HNDP_RUN_EMULATOR="${_hndp_run_emulator}")
+  unset(_hndp_run_emulator)
   add_dependencies(hndp_run_test hndp-run)
 endif()

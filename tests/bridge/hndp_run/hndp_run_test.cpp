@@ -27,7 +27,9 @@ struct Result {
 
 Result RunTool(const std::string& args) {
   Result r;
-  const std::string cmd = std::string(HNDP_RUN_EXE) + " " + args + " 2>&1";
+  const std::string emulator = HNDP_RUN_EMULATOR;  // empty unless cross-compiled
+  const std::string cmd =
+      (emulator.empty() ? "" : emulator + " ") + HNDP_RUN_EXE + " " + args + " 2>&1";
   FILE* p = ::popen(cmd.c_str(), "r");
   if (!p) return r;
   char buf[4096];
@@ -82,7 +84,7 @@ hndp::deploy::Image HndpRun::image_;
 TEST_F(HndpRun, InfersStreamsAndRecords) {
   const std::string rec = Path("rec_basic");
   Result r = RunTool("--model " + Path("m.hndp") + " --image " + Path("scene.png") +
-                 " --bus sim --record " + rec);
+                     " --bus sim --record " + rec);
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_TRUE(Contains(r.out, "safety ok")) << r.out;
   EXPECT_TRUE(Contains(r.out, "stream  done after 125 cycles"))
@@ -144,11 +146,11 @@ TEST_F(HndpRun, AppendsRunsAndUsesTheGivenSimStart) {
   const std::string rec = Path("rec_append");
   const std::string q = "0.1,-0.7,0.05,-2.2,0.02,1.6,0.8";
   ASSERT_EQ(RunTool("--quiet --model " + Path("m.hndp") + " --image " + Path("scene.png") +
-                " --record " + rec)
+                    " --record " + rec)
                 .code,
             0);
-  Result r = RunTool("--model " + Path("m.hndp") + " --image " + Path("scene.png") + " --sim-start " +
-                 q + " --record " + rec);
+  Result r = RunTool("--model " + Path("m.hndp") + " --image " + Path("scene.png") +
+                     " --sim-start " + q + " --record " + rec);
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_TRUE(Contains(r.out, "joint state 0.1000 -0.7000 0.0500 -2.2000 0.0200 1.6000 0.8000 rad"))
       << r.out;
@@ -163,7 +165,7 @@ TEST_F(HndpRun, RefusesAnUnsafeTrajectoryAndRecordsWhy) {
   const std::string rec = Path("rec_unsafe");
   // Limits scaled down to 0.1 %: the same trajectory now exceeds the velocity limits.
   Result r = RunTool("--model " + Path("m.hndp") + " --image " + Path("scene.png") +
-                 " --limit-scale 0.001 --record " + rec);
+                     " --limit-scale 0.001 --record " + rec);
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_TRUE(Contains(r.out, "safety REFUSED")) << r.out;
   EXPECT_TRUE(Contains(r.out, "rad/s")) << r.out;  // a FormatViolation line
@@ -179,7 +181,8 @@ TEST_F(HndpRun, RefusesAnUnsafeTrajectoryAndRecordsWhy) {
 }
 
 TEST_F(HndpRun, NoStreamOnlyChecks) {
-  Result r = RunTool("--model " + Path("m.hndp") + " --image " + Path("scene.png") + " --no-stream");
+  Result r =
+      RunTool("--model " + Path("m.hndp") + " --image " + Path("scene.png") + " --no-stream");
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_TRUE(Contains(r.out, "safety ok")) << r.out;
   EXPECT_FALSE(Contains(r.out, "stream  ")) << r.out;
@@ -219,7 +222,8 @@ TEST_F(HndpRun, BadInputIsOneLineAndExitTwo) {
 
 TEST_F(HndpRun, ARealBusNamesTheInterface) {
   // This machine's kernel may have no CAN at all; either way the error names the interface.
-  Result r = RunTool("--model " + Path("m.hndp") + " --image " + Path("scene.png") + " --bus hndpcan9");
+  Result r =
+      RunTool("--model " + Path("m.hndp") + " --image " + Path("scene.png") + " --bus hndpcan9");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_TRUE(Contains(r.out, "hndp-run: error: --bus hndpcan9: ")) << r.out;
 }
