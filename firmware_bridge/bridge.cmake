@@ -33,7 +33,8 @@ hndp_target_defaults(hndp_bridge)
 
 # The shipped Panda bus layout (nodes 1..7), found by tools at run time.
 set(HNDP_BRIDGE_CONFIG_DIR ${CMAKE_CURRENT_LIST_DIR}/config CACHE INTERNAL "")
+# Build tree only: installed programs find it under share/hndp (hndp_DATA_DIR).
 target_compile_definitions(hndp_bridge PUBLIC
-  HNDP_BRIDGE_DEFAULT_CONFIG="${CMAKE_CURRENT_LIST_DIR}/config/panda_bus.json")
+  $<BUILD_INTERFACE:HNDP_BRIDGE_DEFAULT_CONFIG="${CMAKE_CURRENT_LIST_DIR}/config/panda_bus.json">)
 install(FILES ${CMAKE_CURRENT_LIST_DIR}/config/panda_bus.json
         DESTINATION ${CMAKE_INSTALL_DATADIR}/hndp)

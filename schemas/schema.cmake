@@ -17,3 +17,6 @@ add_custom_target(hndp_schema_generate DEPENDS ${HNDP_SCHEMA_HEADER})
 add_dependencies(hndp_schema hndp_schema_generate)
 target_include_directories(hndp_schema INTERFACE $<BUILD_INTERFACE:${HNDP_SCHEMA_OUT_DIR}>)
 target_link_libraries(hndp_schema INTERFACE flatbuffers::flatbuffers)
+# Weight vectors are force_align'ed to 64 bytes (AVX-512 loads); FlatBuffers'
+# builder asserts alignments above its default maximum of 32.
+target_compile_definitions(hndp_schema INTERFACE FLATBUFFERS_MAX_ALIGNMENT=64)
