@@ -37,7 +37,9 @@ void RunTable1Cmd(const BenchOptions& o) {
   while (std::getline(ss, name, ',')) {
     bool ok = false;
     for (const auto& k : known) ok |= k == name;
-    if (!ok) throw hndp::cli::UserError("--tasks: unknown task '" + name + "' (known: write, scoop, pour)");
+    if (!ok)
+      throw hndp::cli::UserError("--tasks: unknown task '" + name +
+                                 "' (known: write, scoop, pour)");
     t.tasks.push_back(name);
   }
   if (t.tasks.empty()) throw hndp::cli::UserError("--tasks: empty");
@@ -56,8 +58,9 @@ void RunTable1Cmd(const BenchOptions& o) {
   const Table1Result r = RunTable1(t);
   std::printf("%s", FormatTable1(r, o.trials).c_str());
   if (!o.out.empty())
-    std::printf("wrote %s/table1.md, table1.json, fig6_success_vs_round.png, fig4_<task>_joints.png\n",
-                o.out.c_str());
+    std::printf(
+        "wrote %s/table1.md, table1.json, fig6_success_vs_round.png, fig4_<task>_joints.png\n",
+        o.out.c_str());
 }
 
 hndp::cli::Registrar reg("bench", [](CLI::App& app) {
@@ -66,7 +69,8 @@ hndp::cli::Registrar reg("bench", [](CLI::App& app) {
   auto o = std::make_shared<BenchOptions>();
   auto* t = b->add_subcommand("table1", "train every Table I method, evaluate on held-out scenes");
   t->add_option("--tasks", o->tasks, "comma-separated: write,scoop,pour")->capture_default_str();
-  t->add_option("--trials", o->trials, "held-out trials per method and task")->capture_default_str();
+  t->add_option("--trials", o->trials, "held-out trials per method and task")
+      ->capture_default_str();
   t->add_option("--budget", o->budget, "tiny | small | paper")->capture_default_str();
   t->add_option("--out", o->out, "folder for table1.md/json and the PNGs (\"\" = none)")
       ->capture_default_str();

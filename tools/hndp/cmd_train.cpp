@@ -14,6 +14,7 @@
 #include "cli.h"
 #include "hndp/model_builder.h"
 #include "hndp/trainer/dataset.h"
+#include "hndp/trainer/driver/evaluate.h"
 #include "hndp/trainer/driver/hndp_driver.h"
 #include "hndp/trainer/task.h"
 
@@ -29,6 +30,7 @@ struct TrainOptions {
   int round = -1;
   bool resume = false, progress = false;
   int max_epochs = 0;
+  int eval_trials = 0;
   uint64_t seed = 1;
 };
 
@@ -42,7 +44,8 @@ void RunTrain(const TrainOptions& o) {
     throw hndp::cli::UserError("give exactly one of --task NAME or --data DIR");
   const bool robot_round = o.round >= 0;
   if (robot_round && (o.recordings.empty() || o.labels.empty() || o.checkpoint_dir.empty()))
-    throw hndp::cli::UserError("--round needs --recordings DIR, --labels L.csv and --checkpoint-dir D");
+    throw hndp::cli::UserError(
+        "--round needs --recordings DIR, --labels L.csv and --checkpoint-dir D");
   if (!robot_round && (!o.recordings.empty() || !o.labels.empty()))
     throw hndp::cli::UserError("--recordings/--labels go with --round k");
   TrainConfig cfg;
@@ -141,15 +144,30 @@ void RunTrain(const TrainOptions& o) {
   WriteBytes(o.out, bytes);
   std::printf("%s: model %d of %s (%zu bytes)\n", o.out.c_str(), trainer->state().round,
               trainer->state().task.c_str(), bytes.size());
+  if (o.eval_trials > 0) {
+    if (!task) throw hndp::cli::UserError("--eval-trials needs a simulated task");
+    const EvalResult e = EvaluateModel(*task, bytes, Split::kTest, o.eval_trials, o.seed * 31 + 17);
+    double lo, hi;
+    WilsonInterval(e.successes, e.trials, &lo, &hi);
+    std::printf(
+        "held-out test: %d/%d succeeded (%.2f, 95%% CI [%.2f, %.2f]), RMS jerk %.1f rad/s^3\n",
+        e.successes, e.trials, e.rate(), lo, hi, e.rms_jerk);
+    for (const EvalTrial& t : e.details)
+      std::printf("  %s-%02d: %s%s%s\n", SplitName(t.scene.split), t.scene.region,
+                  t.verdict.success ? "success" : "fail", t.verdict.reasons.empty() ? "" : " - ",
+                  t.verdict.reasons.empty() ? "" : t.verdict.reasons.front().c_str());
+  }
   if (!finished)
-    std::printf("next: run %s on the robot in every training region, label the runs, then\n"
-                "  hndp train --round %d --recordings DIR --labels L.csv --checkpoint-dir %s ...\n",
-                o.out.c_str(), trainer->state().round, o.checkpoint_dir.c_str());
+    std::printf(
+        "next: run %s on the robot in every training region, label the runs, then\n"
+        "  hndp train --round %d --recordings DIR --labels L.csv --checkpoint-dir %s ...\n",
+        o.out.c_str(), trainer->state().round, o.checkpoint_dir.c_str());
 }
 
 hndp::cli::Registrar reg("train", [](CLI::App& app) {
   auto o = std::make_shared<TrainOptions>();
-  auto* t = app.add_subcommand("train", "H-NDP: local DMP fits + distilled global NDP (docs/HNDP.md)");
+  auto* t =
+      app.add_subcommand("train", "H-NDP: local DMP fits + distilled global NDP (docs/HNDP.md)");
   t->add_option("--task", o->task, "built-in simulated task: scoop | pour | write");
   t->add_option("--data", o->data, "dataset folder (docs/FORMATS.md)");
   t->add_option("--config", o->config, "training config JSON (default: the small budget)");
@@ -160,8 +178,11 @@ hndp::cli::Registrar reg("train", [](CLI::App& app) {
   t->add_flag("--progress", o->progress, "progress bar on stderr even when not a terminal");
   t->add_option("--max-epochs", o->max_epochs, "stop after N epochs (continue with --resume)");
   t->add_option("--models-dir", o->models_dir, "also write every round's model-<k>.hndp here");
+  t->add_option("--eval-trials", o->eval_trials,
+                "simulated task: evaluate the final model on N held-out scenes");
   t->add_option("--round", o->round, "robot: refine with round k's recordings -> model k+1");
-  t->add_option("--recordings", o->recordings, "robot: recording folder of round k (docs/RECORDING.md)");
+  t->add_option("--recordings", o->recordings,
+                "robot: recording folder of round k (docs/RECORDING.md)");
   t->add_option("--labels", o->labels, "robot: labels CSV region,round,success[,run]");
   t->callback([o] { RunTrain(*o); });
 });

@@ -16,13 +16,14 @@
 namespace hndp::trainer::driver {
 
 std::vector<Table1Method> Table1Methods() {
-  const std::string a = "No local-to-global structure", b = "No local-to-global structure with 5x Demos",
+  const std::string a = "No local-to-global structure",
+                    b = "No local-to-global structure with 5x Demos",
                     c = "Local-to-global but no iterative refinement",
                     d = "Both local-to-global and iterative refinement";
-  return {{a, "NDP", "ndp", false, 1, false},      {a, "Vanilla NN", "vanilla", false, 1, false},
-          {b, "NDP", "ndp", false, 5, false},      {b, "Vanilla NN", "vanilla", false, 5, false},
-          {c, "GPS", "vanilla", true, 5, false},   {c, "H-NDP (ours)", "ndp", true, 5, false},
-          {d, "GPS", "vanilla", true, 1, true},    {"", "H-NDP (ours)", "ndp", true, 1, true}};
+  return {{a, "NDP", "ndp", false, 1, false},    {a, "Vanilla NN", "vanilla", false, 1, false},
+          {b, "NDP", "ndp", false, 5, false},    {b, "Vanilla NN", "vanilla", false, 5, false},
+          {c, "GPS", "vanilla", true, 5, false}, {c, "H-NDP (ours)", "ndp", true, 5, false},
+          {d, "GPS", "vanilla", true, 1, true},  {"", "H-NDP (ours)", "ndp", true, 1, true}};
 }
 
 TrainConfig MethodConfig(const Table1Method& m, const TrainConfig& base) {
@@ -62,7 +63,8 @@ void Fig4(const Task& task, const HndpTrainer& tr, const std::vector<uint8_t>& b
     p.title = "j" + std::to_string(j + 1);
     p.x_label = "t [s]";
     p.y_label = "q [rad]";
-    Series sd{"demo", {}, {}, kPlotGray}, sl{"local", {}, {}, kPlotBlue}, sg{"global", {}, {}, kPlotOrange};
+    Series sd{"demo", {}, {}, kPlotGray}, sl{"local", {}, {}, kPlotBlue},
+        sg{"global", {}, {}, kPlotOrange};
     sd.dashed = true;
     for (int k = 0; k < s.points; ++k) {
       const double t = (k + 1) * kControlPeriod;

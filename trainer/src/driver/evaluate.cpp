@@ -5,7 +5,8 @@
 
 namespace hndp::trainer::driver {
 
-RuntimePolicy::RuntimePolicy(const std::vector<uint8_t>& bytes) : model_(std::make_shared<Model>()) {
+RuntimePolicy::RuntimePolicy(const std::vector<uint8_t>& bytes)
+    : model_(std::make_shared<Model>()) {
   Status s = Model::LoadBytes(bytes.data(), bytes.size(), model_.get());
   if (!s.ok()) throw std::runtime_error(std::string("model: ") + s.message());
   PolicyOptions o;

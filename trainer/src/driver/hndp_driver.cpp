@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <array>
-#include <random>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <random>
 #include <stdexcept>
 
 #include "hndp/model_builder.h"
@@ -62,9 +62,12 @@ DmpSettings Settings(const TrainConfig& c, int dof, int points) {
 std::string FormatDuration(double s) {
   char b[32];
   if (s < 0 || !std::isfinite(s)) return "?";
-  if (s >= 3600) std::snprintf(b, sizeof b, "%dh%02dm", int(s / 3600), int(s / 60) % 60);
-  else if (s >= 60) std::snprintf(b, sizeof b, "%dm%02ds", int(s / 60), int(s) % 60);
-  else std::snprintf(b, sizeof b, "%ds", int(s));
+  if (s >= 3600)
+    std::snprintf(b, sizeof b, "%dh%02dm", int(s / 3600), int(s / 60) % 60);
+  else if (s >= 60)
+    std::snprintf(b, sizeof b, "%dm%02ds", int(s / 60), int(s) % 60);
+  else
+    std::snprintf(b, sizeof b, "%ds", int(s));
   return b;
 }
 
@@ -216,9 +219,12 @@ cv::Mat FileImageSource::Load(const Observation& o) const {
   if (img.empty()) throw std::runtime_error(o.image + ": cannot read image");
   if (img.depth() != CV_8U) throw std::runtime_error(o.image + ": not an 8-bit image");
   cv::Mat rgb;
-  if (img.channels() == 3) cv::cvtColor(img, rgb, cv::COLOR_BGR2RGB);
-  else if (img.channels() == 4) cv::cvtColor(img, rgb, cv::COLOR_BGRA2RGB);
-  else rgb = img;
+  if (img.channels() == 3)
+    cv::cvtColor(img, rgb, cv::COLOR_BGR2RGB);
+  else if (img.channels() == 4)
+    cv::cvtColor(img, rgb, cv::COLOR_BGRA2RGB);
+  else
+    rgb = img;
   return rgb;
 }
 
@@ -417,8 +423,7 @@ std::vector<RegionRun> RecordingExecutor::Execute(const TrainingState& state,
     run.why = "label " + where;
     runs.push_back(std::move(run));
   }
-  if (runs.empty())
-    throw LabelsError(labels_ + ": no labels for round " + std::to_string(round));
+  if (runs.empty()) throw LabelsError(labels_ + ": no labels for round " + std::to_string(round));
   return runs;
 }
 
@@ -480,8 +485,7 @@ void HndpTrainer::FitExperts(const std::vector<std::vector<double>>* couple) {
                     } else {
                       DmpFitOptions o = fo;
                       if (coupled) o.couple = (*couple)[i], o.couple_weight = wgt;
-                      const DmpFitResult r =
-                          FitDmp(e.demo, e.y0, std::vector<double>(dof, 0.0), o);
+                      const DmpFitResult r = FitDmp(e.demo, e.y0, std::vector<double>(dof, 0.0), o);
                       e.w = r.params.w;
                       e.goal = r.params.goal;
                       e.rollout = r.fitted;
@@ -495,8 +499,8 @@ nn::NetworkSpec HndpTrainer::PolicySpec() const {
   const TrainConfig& c = s.config;
   const int side_w = c.image > 0 ? c.image : inputs_.native_width;
   const int side_h = c.image > 0 ? c.image : inputs_.native_height;
-  nn::NetworkSpec spec = nn::DefaultNetworkSpec(inputs_.robot, side_h, side_w, inputs_.channels,
-                                                s.points, c.n_basis);
+  nn::NetworkSpec spec =
+      nn::DefaultNetworkSpec(inputs_.robot, side_h, side_w, inputs_.channels, s.points, c.n_basis);
   spec.convs = c.convs;
   spec.hidden = c.hidden;
   spec.dmp = Settings(c, inputs_.robot.dof, s.points);
@@ -539,7 +543,8 @@ void HndpTrainer::Save(const RunOptions& o) const {
   nn::Adam adam(net_->parameter_count(), {});
   if (adam_steps_ > 0) adam.Restore(adam_steps_, adam_m_, adam_v_);
   json meta = {{"state", StateToJson(inputs_.state)}};
-  nn::SaveCheckpoint(o.checkpoint_path, nn::MakeCheckpoint(*net_, adam_steps_ > 0 ? &adam : nullptr, meta));
+  nn::SaveCheckpoint(o.checkpoint_path,
+                     nn::MakeCheckpoint(*net_, adam_steps_ > 0 ? &adam : nullptr, meta));
 }
 
 void HndpTrainer::Pretrain(const RunOptions& o, int* budget) {
@@ -565,7 +570,8 @@ void HndpTrainer::Pretrain(const RunOptions& o, int* budget) {
   }
   if (pretrain_prepared_.size() != data.size()) {
     pretrain_prepared_.clear();
-    for (const Observation* x : data) pretrain_prepared_.push_back(PrepareFor(images_->Load(*x), ps));
+    for (const Observation* x : data)
+      pretrain_prepared_.push_back(PrepareFor(images_->Load(*x), ps));
   }
   // Object position targets normalised over the set (the head is discarded).
   double mean[3] = {0, 0, 0}, sd[3] = {0, 0, 0};
@@ -577,7 +583,8 @@ void HndpTrainer::Pretrain(const RunOptions& o, int* budget) {
   std::vector<std::vector<float>> qs;
   for (const Observation* x : data) {
     std::array<float, 3> t{};
-    for (int i = 0; i < 3; ++i) t[i] = float((x->object[i] - mean[i]) / std::max(0.01, std::sqrt(sd[i])));
+    for (int i = 0; i < 3; ++i)
+      t[i] = float((x->object[i] - mean[i]) / std::max(0.01, std::sqrt(sd[i])));
     targets.push_back(t);
     qs.push_back(ToFloat(x->q));
   }

@@ -53,10 +53,12 @@ std::vector<Label> ParseLabelsCsv(const std::string& text, const std::string& so
     if (!header) {
       std::string h;
       for (auto& c : cells) {
-        std::transform(c.begin(), c.end(), c.begin(), [](unsigned char ch) { return std::tolower(ch); });
+        std::transform(c.begin(), c.end(), c.begin(),
+                       [](unsigned char ch) { return std::tolower(ch); });
         h += (h.empty() ? "" : ",") + c;
       }
-      if (h == "region,round,success,run") has_run = true;
+      if (h == "region,round,success,run")
+        has_run = true;
       else if (h != "region,round,success")
         fail("header must be 'region,round,success' or 'region,round,success,run', got '" + line +
              "'");
@@ -80,12 +82,17 @@ std::vector<Label> ParseLabelsCsv(const std::string& text, const std::string& so
       fail("unknown region '" + cells[0] + "' (known: " + known + ")");
     }
     l.region = id;
-    if (!ParseInt(cells[1], &l.round)) fail("round must be a non-negative integer, got '" + cells[1] + "'");
+    if (!ParseInt(cells[1], &l.round))
+      fail("round must be a non-negative integer, got '" + cells[1] + "'");
     std::string s = cells[2];
-    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char ch) { return std::tolower(ch); });
-    if (s == "1" || s == "true" || s == "yes") l.success = true;
-    else if (s == "0" || s == "false" || s == "no") l.success = false;
-    else fail("success must be 1/0, true/false or yes/no, got '" + cells[2] + "'");
+    std::transform(s.begin(), s.end(), s.begin(),
+                   [](unsigned char ch) { return std::tolower(ch); });
+    if (s == "1" || s == "true" || s == "yes")
+      l.success = true;
+    else if (s == "0" || s == "false" || s == "no")
+      l.success = false;
+    else
+      fail("success must be 1/0, true/false or yes/no, got '" + cells[2] + "'");
     if (has_run) {
       l.run = cells[3];
       if (l.run.empty()) fail("run id is empty");

@@ -5,3 +5,5 @@ target_sources(hndp_trainer PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/labels.cpp
   ${CMAKE_CURRENT_LIST_DIR}/evaluate.cpp)
 target_sources(hndp_trainer PRIVATE ${CMAKE_CURRENT_LIST_DIR}/hndp_driver.cpp)
+# The robot driver reads recordings (runtime/src/recording, its own library).
+target_link_libraries(hndp_trainer PUBLIC hndp::recording)

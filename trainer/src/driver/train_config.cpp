@@ -187,31 +187,33 @@ TrainConfig ReadTrainConfig(const std::string& path) {
 json TrainConfigToJson(const TrainConfig& c) {
   json convs = json::array();
   for (const auto& l : c.convs) convs.push_back({l.out_channels, l.kernel, l.stride});
-  return {{"budget", c.budget},
-          {"rounds", c.rounds},
-          {"epochs", c.epochs},
-          {"batch", c.batch},
-          {"lr", c.lr},
-          {"alpha", c.alpha},
-          {"beta", c.beta},
-          {"obs_per_region", c.obs_per_region},
-          {"regions", c.regions},
-          {"demos_per_region", c.demos_per_region},
-          {"local_to_global", c.local_to_global},
-          {"head", c.head},
-          {"image", c.image},
-          {"n_basis", c.n_basis},
-          {"forcing", c.forcing},
-          {"vanilla_knots", c.vanilla_knots},
-          {"convs", convs},
-          {"hidden", c.hidden},
-          {"pretrain_scenes", c.pretrain_scenes},
-          {"pretrain_epochs", c.pretrain_epochs},
-          {"pretrain_lr", c.pretrain_lr},
-          {"velocity_weight", c.velocity_weight},
-          {"max_grad_norm", c.max_grad_norm},
-          {"threads", c.threads},
-          {"robust_loss", c.robust_loss}};
+  json j = {{"budget", c.budget},
+            {"rounds", c.rounds},
+            {"epochs", c.epochs},
+            {"batch", c.batch},
+            {"lr", c.lr},
+            {"alpha", c.alpha},
+            {"beta", c.beta},
+            {"obs_per_region", c.obs_per_region},
+            {"regions", c.regions},
+            {"demos_per_region", c.demos_per_region},
+            {"local_to_global", c.local_to_global},
+            {"head", c.head},
+            {"image", c.image},
+            {"n_basis", c.n_basis},
+            {"forcing", c.forcing},
+            {"vanilla_knots", c.vanilla_knots},
+            {"convs", convs},
+            {"hidden", c.hidden},
+            {"pretrain_scenes", c.pretrain_scenes},
+            {"pretrain_epochs", c.pretrain_epochs},
+            {"pretrain_lr", c.pretrain_lr},
+            {"velocity_weight", c.velocity_weight},
+            {"max_grad_norm", c.max_grad_norm},
+            {"threads", c.threads},
+            {"robust_loss", c.robust_loss}};
+  if (c.alpha < 0) j.erase("alpha");  // task default
+  return j;
 }
 
 double DefaultAlpha(const std::string& task) { return task == "write" ? 1.0 : 0.5; }

@@ -51,7 +51,7 @@ struct Expert {
 struct Observation {
   int expert = 0;  // whose trajectory it learns (index into TrainingState::experts)
   int round = 0;
-  std::string image;   // image file; empty = the simulated scene (region, round, seed)
+  std::string image;  // image file; empty = the simulated scene (region, round, seed)
   int region = 0;
   uint64_t seed = 0;
   std::vector<double> q;  // joint state when the image was taken [rad]
@@ -62,7 +62,7 @@ struct Observation {
 
 struct RoundSummary {
   int round = 0;
-  double local_rmse = 0;       // mean over experts [rad]
+  double local_rmse = 0;               // mean over experts [rad]
   double loss = 0, l_bc = 0, l_g = 0;  // last distillation epoch
   int judged = 0, successes = -1;      // model `round` in the training regions (-1 = not judged)
   double local_global_rms = -1;        // RMS of executed (global) - local rollout [rad]

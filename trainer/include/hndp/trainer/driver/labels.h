@@ -22,8 +22,8 @@ struct LabelsError : std::runtime_error {
 };
 
 struct Label {
-  int line = 0;     // 1-based line in the file
-  int region = 0;   // index into the known region names
+  int line = 0;    // 1-based line in the file
+  int region = 0;  // index into the known region names
   int round = 0;
   bool success = false;
   std::string run;  // empty = match by order

@@ -30,7 +30,7 @@ struct Table1Method {
   std::string name;   // "NDP", "Vanilla NN", "GPS", "H-NDP"
   std::string head;   // "ndp" | "vanilla"
   bool local_to_global = false;
-  int demos = 1;       // demos per region (1x / 5x)
+  int demos = 1;           // demos per region (1x / 5x)
   bool iterative = false;  // K rounds (else 1)
 };
 std::vector<Table1Method> Table1Methods();
@@ -58,7 +58,9 @@ struct Table1Result {
   std::vector<Table1Method> methods;
   std::vector<std::string> tasks;
   std::vector<Table1Cell> cells;  // methods x tasks, row-major
-  const Table1Cell* Cell(int method, int task) const { return &cells[size_t(method) * tasks.size() + task]; }
+  const Table1Cell* Cell(int method, int task) const {
+    return &cells[size_t(method) * tasks.size() + task];
+  }
 };
 
 Table1Result RunTable1(const Table1Options& options);

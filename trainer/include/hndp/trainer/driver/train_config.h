@@ -21,20 +21,21 @@ struct ConfigError : std::runtime_error {
 struct TrainConfig {
   std::string budget = "small";
   // Algorithm 1
-  int rounds = 5;             // K: distillations (round 0 from the demos, then K-1 refinements)
-  int epochs = 5;             // distillation epochs per round
-  int batch = 16;             // minibatch size
-  double lr = 1e-3;           // Adam learning rate (distillation)
-  double alpha = -1;          // weight of L_g; < 0: task default (1 writing, 0.5 otherwise)
-  double beta = 0.1;          // coupling weight of the local fits (a_i * beta)
-  int obs_per_region = 2;     // new observations rendered / recorded per region and round
-  int regions = 0;            // use the first N training regions (0 = all)
-  int demos_per_region = 1;   // 5 = the "5x demos" baselines
-  bool local_to_global = true;  // false: the global policy learns the demos directly (NDP, vanilla NN)
+  int rounds = 5;            // K: distillations (round 0 from the demos, then K-1 refinements)
+  int epochs = 5;            // distillation epochs per round
+  int batch = 16;            // minibatch size
+  double lr = 1e-3;          // Adam learning rate (distillation)
+  double alpha = -1;         // weight of L_g; < 0: task default (1 writing, 0.5 otherwise)
+  double beta = 0.1;         // coupling weight of the local fits (a_i * beta)
+  int obs_per_region = 2;    // new observations rendered / recorded per region and round
+  int regions = 0;           // use the first N training regions (0 = all)
+  int demos_per_region = 1;  // 5 = the "5x demos" baselines
+  bool local_to_global =
+      true;  // false: the global policy learns the demos directly (NDP, vanilla NN)
   // Network
-  std::string head = "ndp";  // "ndp" | "vanilla"
-  int image = 48;            // network input side in pixels (0 = the task's native size)
-  int n_basis = 30;          // DMP basis functions per joint
+  std::string head = "ndp";          // "ndp" | "vanilla"
+  int image = 48;                    // network input side in pixels (0 = the task's native size)
+  int n_basis = 30;                  // DMP basis functions per joint
   std::string forcing = "unscaled";  // DMP forcing mode of local and global policies
   int vanilla_knots = 35;            // time-basis knots of the vanilla head (0 = raw points)
   std::vector<nn::ConvLayerSpec> convs{{64, 7, 2, 0}, {32, 5, 1, 0}, {32, 5, 1, 0}};
@@ -44,9 +45,9 @@ struct TrainConfig {
   int pretrain_epochs = 4;
   double pretrain_lr = 1e-3;
   // Optimiser details
-  double velocity_weight = 0;  // finite-difference velocity term in both losses
-  double max_grad_norm = 1.0;  // 0 = no clipping
-  int threads = 0;             // 0 = all cores (results do not depend on it)
+  double velocity_weight = 0;        // finite-difference velocity term in both losses
+  double max_grad_norm = 1.0;        // 0 = no clipping
+  int threads = 0;                   // 0 = all cores (results do not depend on it)
   std::string robust_loss = "none";  // local fits: "none" | "huber:0.05" | "cauchy:0.02"
 };
 

@@ -1,0 +1,5 @@
+hndp_add_gtest(NAME trainer_driver_test
+               SOURCES labels_test.cpp config_test.cpp loop_test.cpp
+               LIBS hndp::trainer LABELS trainer)
+hndp_add_gtest(NAME trainer_table1_test SOURCES table1_test.cpp
+               LIBS hndp::trainer LABELS trainer)

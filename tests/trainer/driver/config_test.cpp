@@ -1,0 +1,62 @@
+#include <gtest/gtest.h>
+
+#include "hndp/trainer/driver/table1.h"
+#include "hndp/trainer/driver/train_config.h"
+
+namespace hndp::trainer::driver {
+namespace {
+
+std::string Error(const std::string& text) {
+  try {
+    ParseTrainConfig(nlohmann::json::parse(text), "cfg.json");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(TrainConfig, PresetThenFields) {
+  const TrainConfig c = ParseTrainConfig(
+      nlohmann::json::parse(R"({"budget":"tiny","rounds":4,"alpha":1,"convs":[[8,5,2]]})"), "c");
+  EXPECT_EQ(c.budget, "tiny");
+  EXPECT_EQ(c.rounds, 4);
+  EXPECT_EQ(c.image, BudgetPreset("tiny").image);
+  EXPECT_DOUBLE_EQ(EffectiveAlpha(c, "scoop"), 1.0);
+  ASSERT_EQ(c.convs.size(), 1u);
+  EXPECT_EQ(c.convs[0].out_channels, 8);
+  // The paper's alpha per task when not given, and beta = 0.1.
+  const TrainConfig d = ParseTrainConfig(nlohmann::json::object(), "c");
+  EXPECT_DOUBLE_EQ(EffectiveAlpha(d, "write"), 1.0);
+  EXPECT_DOUBLE_EQ(EffectiveAlpha(d, "pour"), 0.5);
+  EXPECT_DOUBLE_EQ(d.beta, 0.1);
+  // Round trip.
+  EXPECT_EQ(TrainConfigToJson(ParseTrainConfig(TrainConfigToJson(c), "c")), TrainConfigToJson(c));
+}
+
+TEST(TrainConfig, ErrorsNameTheField) {
+  EXPECT_EQ(Error(R"({"rounds":0})"), "cfg.json: field 'rounds': expected an integer >= 1, got 0");
+  EXPECT_EQ(Error(R"({"head":"mlp"})"), "cfg.json: field 'head': 'mlp' is not one of ndp, vanilla");
+  EXPECT_EQ(Error(R"({"rouns":3})"), "cfg.json: unknown field 'rouns' (see docs/HNDP.md)");
+  EXPECT_EQ(Error(R"({"budget":"huge"})"),
+            "cfg.json: field 'budget': 'huge' is not one of tiny, small, paper");
+  EXPECT_EQ(Error(R"({"convs":[[8,5]]})"),
+            "cfg.json: field 'convs': entry 0 is not [out_channels, kernel, stride]");
+}
+
+TEST(Table1, MethodsKeepTheBudget) {
+  const TrainConfig base = BudgetPreset("small");
+  const auto methods = Table1Methods();
+  ASSERT_EQ(methods.size(), 8u);
+  for (const auto& m : methods) {
+    const TrainConfig c = MethodConfig(m, base);
+    // Every method sees the same number of observations and epochs in total.
+    EXPECT_EQ(c.rounds * c.obs_per_region, base.rounds * base.obs_per_region) << m.name;
+    EXPECT_EQ(c.rounds * c.epochs, base.rounds * base.epochs) << m.name;
+    EXPECT_EQ(c.convs.size(), base.convs.size());
+  }
+  EXPECT_EQ(MethodConfig(methods.back(), base).rounds, base.rounds);
+  EXPECT_EQ(MethodConfig(methods.back(), base).head, "ndp");
+}
+
+}  // namespace
+}  // namespace hndp::trainer::driver

@@ -1,0 +1,219 @@
+// The H-NDP loop on the simulated scooping task at a very small budget:
+// determinism, exact resume, the refinement actually pulling local and global
+// together, and the robot's round-based path (recordings + labels).
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "hndp/model.h"
+#include "hndp/recording.h"
+#include "hndp/trainer/driver/evaluate.h"
+#include "hndp/trainer/driver/hndp_driver.h"
+#include "hndp/trainer/task.h"
+
+namespace hndp::trainer::driver {
+namespace {
+
+namespace fs = std::filesystem;
+
+TrainConfig TestConfig() {
+  TrainConfig c = BudgetPreset("tiny");
+  c.regions = 3;
+  c.rounds = 3;
+  c.epochs = 2;
+  c.batch = 2;
+  c.image = 24;
+  c.convs = {{8, 5, 2, 0}, {8, 3, 1, 0}};
+  c.hidden = {16};
+  c.n_basis = 10;
+  c.obs_per_region = 2;
+  c.pretrain_scenes = 6;
+  c.pretrain_epochs = 1;
+  c.threads = 2;
+  return c;
+}
+
+struct Fixture {
+  std::unique_ptr<Task> task = MakeTask("scoop");
+  SimImageSource images{*task};
+  SimExecutor sim{*task};
+  std::unique_ptr<HndpTrainer> Fresh(const TrainConfig& c, uint64_t seed) {
+    return std::make_unique<HndpTrainer>(InputsFromTask(*task, c, seed), &images);
+  }
+  std::unique_ptr<HndpTrainer> Resume(const std::string& path, const TrainConfig& c,
+                                      uint64_t seed) {
+    return HndpTrainer::Resume(path, InputsFromTask(*task, c, seed), &images);
+  }
+  std::function<RoundExecutor*(int)> Sim() {
+    return [this](int) -> RoundExecutor* { return &sim; };
+  }
+};
+
+std::string TempPath(const std::string& name) {
+  const fs::path p =
+      fs::path(testing::TempDir()) / ("hndp_driver_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(p);
+  return p.string();
+}
+
+TEST(HndpLoop, SameInputsAndSeedGiveIdenticalModelBytes) {
+  Fixture f;
+  const TrainConfig c = TestConfig();
+  auto a = f.Fresh(c, 7);
+  ASSERT_TRUE(a->Run(f.Sim(), {}));
+  auto b = f.Fresh(c, 7);
+  ASSERT_TRUE(b->Run(f.Sim(), {}));
+  EXPECT_EQ(a->ModelBytes(), b->ModelBytes());
+  TrainConfig one = c;
+  one.rounds = 1;
+  auto d = f.Fresh(one, 8);
+  ASSERT_TRUE(d->Run(f.Sim(), {}));
+  EXPECT_NE(a->ModelBytes(), d->ModelBytes());
+}
+
+TEST(HndpLoop, ResumeAfterInterruptionsGivesTheUninterruptedBytes) {
+  Fixture f;
+  const TrainConfig c = TestConfig();
+  auto whole = f.Fresh(c, 3);
+  ASSERT_TRUE(whole->Run(f.Sim(), {}));
+  const std::vector<uint8_t> expected = whole->ModelBytes();
+
+  const std::string dir = TempPath("resume");
+  fs::create_directories(dir);
+  RunOptions o;
+  o.checkpoint_path = dir + "/train.ckpt";
+  o.max_epochs = 2;  // stops inside pretraining, inside rounds and at round boundaries
+  auto first = f.Fresh(c, 3);
+  ASSERT_FALSE(first->Run(f.Sim(), o));
+  int pieces = 1;
+  for (;;) {
+    auto t = f.Resume(o.checkpoint_path, c, 3);
+    ++pieces;
+    if (t->Run(f.Sim(), o)) {
+      EXPECT_EQ(t->ModelBytes(), expected);
+      break;
+    }
+    ASSERT_LT(pieces, 50);
+  }
+  EXPECT_GE(pieces, 3);
+  // A checkpoint of another config is refused.
+  TrainConfig other = c;
+  other.epochs = 3;
+  EXPECT_THROW(f.Resume(o.checkpoint_path, other, 3), std::runtime_error);
+  fs::remove_all(dir);
+}
+
+TEST(HndpLoop, RefinementPullsGlobalTowardsLocalAndLowersTheLoss) {
+  Fixture f;
+  TrainConfig c = TestConfig();
+  c.rounds = 4;
+  auto t = f.Fresh(c, 5);
+  std::vector<std::string> lines;
+  RunOptions o;
+  o.log = [&](const std::string& l) { lines.push_back(l); };
+  ASSERT_TRUE(t->Run(f.Sim(), o));
+  const auto& h = t->state().history;
+  ASSERT_EQ(h.size(), 4u);
+  for (const auto& r : h) {
+    EXPECT_EQ(r.judged, 3);
+    EXPECT_GE(r.local_global_rms, 0);
+    EXPECT_LT(r.local_rmse, 0.02);  // local DMPs reproduce the demos
+  }
+  EXPECT_LT(h.back().local_global_rms, h.front().local_global_rms);
+  EXPECT_LT(h.back().l_bc, h.front().l_bc);
+  EXPECT_EQ(h.back().observations, 3 * 2 * 4 - 3 * 2);  // round-3 data: 2 per region x 3 rounds
+  ASSERT_EQ(lines.size(), 4u + 1u);                     // pretrain + one summary per round
+  EXPECT_NE(lines.back().find("round 4/4: local RMSE"), std::string::npos) << lines.back();
+}
+
+// The robot path: model 0 "runs on the robot" (we record what the runtime
+// produced), an operator labels region 0 a success, and `--round 0` refines.
+TEST(HndpLoop, RobotRoundFromRecordingsAndLabels) {
+  Fixture f;
+  TrainConfig c = TestConfig();
+  c.obs_per_region = 1;
+  auto t = f.Fresh(c, 11);
+  EXPECT_FALSE(t->Run([](int) -> RoundExecutor* { return nullptr; }, {}));
+  ASSERT_EQ(t->state().phase, "judge");
+  ASSERT_EQ(t->state().round, 0);
+  const std::vector<uint8_t> model0 = t->ModelBytes();
+  RuntimePolicy policy(model0);
+
+  const std::string rec = TempPath("rec");
+  RecordingHeader header;
+  header.robot_name = "panda";
+  for (int j = 0; j < 7; ++j) header.joint_names.push_back("j" + std::to_string(j + 1));
+  std::vector<std::vector<double>> executed;
+  for (int i = 0; i < 3; ++i) {
+    const Scene s = f.task->SampleScene(Split::kTrain, i, 1, 99 + i);
+    const cv::Mat img = f.task->RenderObservation(s);
+    const JointTrajectory traj = policy.Run(img, s.start_q.data());
+    executed.push_back(traj.q);
+    RecordedRun run;
+    run.started_utc = "2026-12-12T23:00:00.000Z";
+    run.source = "test";
+    run.image_width = img.cols, run.image_height = img.rows, run.image_channels = img.channels();
+    run.q.assign(s.start_q.begin(), s.start_q.end());
+    run.model_name = policy.model().name();
+    run.model_hash = policy.model().content_hash();
+    run.points = traj.points(), run.dof = traj.dof, run.period = traj.period;
+    run.trajectory.assign(traj.q.begin(), traj.q.end());
+    run.bus = "none";
+    run.stream_state = "not_streamed";
+    run.safety_ok = true;
+    cv::Mat bgr;
+    cv::cvtColor(img, bgr, cv::COLOR_RGB2BGR);
+    std::vector<uint8_t> png;
+    ASSERT_TRUE(cv::imencode(".png", bgr, png));
+    const RecordingError e = AppendRun(rec, header, run, png);
+    ASSERT_TRUE(e.ok()) << e.message;
+  }
+  const std::string labels = TempPath("labels.csv");
+  std::ofstream(labels) << "region,round,success\ntrain-00,0,1\ntrain-01,0,0\ntrain-02,0,no\n";
+  const std::string bad = TempPath("bad.csv");
+  std::ofstream(bad) << "region,round,success\ntrain-00,0,1\ntrain-07,0,1\n";
+  {
+    RecordingExecutor ex(rec, bad);
+    EXPECT_THROW(
+        {
+          try {
+            t->Run([&](int) -> RoundExecutor* { return &ex; }, {});
+          } catch (const LabelsError& e) {
+            EXPECT_EQ(std::string(e.what()).find(bad + ":3: unknown region 'train-07'"), 0u)
+                << e.what();
+            throw;
+          }
+        },
+        LabelsError);
+  }
+  const std::vector<double> before = t->state().experts[0].rollout;
+  RecordingExecutor ex(rec, labels);
+  EXPECT_FALSE(t->Run([&](int r) -> RoundExecutor* { return r == 0 ? &ex : nullptr; }, {}));
+  const TrainingState& s = t->state();
+  EXPECT_EQ(s.round, 1);
+  EXPECT_EQ(s.phase, "judge");
+  EXPECT_EQ(s.history[0].judged, 3);
+  EXPECT_EQ(s.history[0].successes, 1);
+  EXPECT_EQ(s.experts[0].a, 1.0);
+  EXPECT_EQ(s.experts[1].a, 0.0);
+  EXPECT_EQ(s.observations.size(), 3u + 3u);
+  EXPECT_EQ(s.observations.back().image, rec + "/run-0003/image.png");
+  // The successful region's local expert moved towards what the robot did.
+  auto rms = [](const std::vector<double>& a, const std::vector<double>& b) {
+    double q = 0;
+    for (size_t k = 0; k < a.size(); ++k) q += (a[k] - b[k]) * (a[k] - b[k]);
+    return std::sqrt(q / a.size());
+  };
+  EXPECT_LT(rms(s.experts[0].rollout, executed[0]), rms(before, executed[0]));
+  EXPECT_NE(t->ModelBytes(), model0);
+  fs::remove_all(rec);
+}
+
+}  // namespace
+}  // namespace hndp::trainer::driver
