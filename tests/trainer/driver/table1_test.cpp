@@ -38,7 +38,7 @@ TEST(Table1, TinyBudgetRunsAndTheTableIsWellFormed) {
     if (line.rfind("|", 0) != 0) continue;
     ++rows;
     EXPECT_EQ(std::count(line.begin(), line.end(), '|'), 5) << line;  // method, demos, iter, 1 task
-    if (line.find(" 1x ") != std::string::npos || line.find(" 5x ") != std::string::npos)
+    if (line.find("| 1x |") != std::string::npos || line.find("| 5x |") != std::string::npos)
       ++method_rows;
   }
   EXPECT_EQ(method_rows, 16);  // 8 methods, success and jerk tables
