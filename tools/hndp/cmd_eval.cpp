@@ -1,13 +1,21 @@
-// `hndp eval`: judge trajectories on held-out scenes of a simulated task.
+// `hndp eval`: judge a model, or recorded trajectories, on scenes of a simulated task.
+//   hndp eval --task scoop --model m.hndp --split test --trials N [--plots DIR]
+//     runs the model through the runtime (Model + Policy, exactly as on the
+//     robot) on N scenes per region of the split, judges each, prints the
+//     success rate with a 95 % Wilson interval, the failure reasons and the RMS
+//     jerk; --plots writes per scene the joint trajectory vs the expert's and
+//     the task's outcome picture (tool path over the scene / digit beside the
+//     input). Exit 0: the rate is the result.
 //   hndp eval --task scoop --split test --trajectories DIR [--trials N] [--plots DIR]
-// DIR holds one CSV per scene, named <split>-<region>-<trial>.csv (e.g.
-// test-03-0.csv; t,j1..j7, 350 points at 50 Hz, optional t = 0 row); trial t
-// is the scene SampleScene(split, region, round 0, seed t). Prints the success
-// rate with a 95 % Wilson interval and the failure reasons; exit 1 if any
-// scene fails. Running a model (--model m.hndp) is not wired up yet.
+//     DIR holds one CSV per scene, named <split>-<region>-<trial>.csv (e.g.
+//     test-03-0.csv; t,j1..j7, 350 points at 50 Hz, optional t = 0 row); trial t
+//     is the scene SampleScene(split, region, round 0, seed t). Exit 1 if any
+//     scene fails.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <string>
@@ -15,6 +23,8 @@
 #include "cli.h"
 #include "hndp/trainer/dataset.h"
 #include "hndp/trainer/demo_csv.h"
+#include "hndp/trainer/driver/evaluate.h"
+#include "hndp/trainer/plot.h"
 #include "hndp/trainer/task.h"
 
 namespace {
@@ -41,6 +51,92 @@ std::pair<double, double> Wilson(int k, int n) {
   return {std::max(0.0, mid - half), std::min(1.0, mid + half)};
 }
 
+// Why a scene failed, grouped by the text before the first number.
+std::string ReasonKey(const Verdict& v) {
+  const std::string& first = v.reasons.empty() ? std::string("no reason given") : v.reasons.front();
+  return first.substr(0, first.find_first_of("0123456789"));
+}
+
+// Per joint: the model's trajectory against the expert's for the same scene.
+void PlotAgainstExpert(const Task& task, const Scene& scene, const JointTrajectory& executed,
+                       const std::string& path) {
+  JointTrajectory expert;
+  try {
+    expert = task.ExpertDemo(scene);
+  } catch (const std::exception&) {
+    // The expert cannot plan every perturbed scene; plot the model alone then.
+  }
+  Figure fig;
+  fig.title = task.Name() + " " + SplitName(scene.split) + " region " +
+              std::to_string(scene.region) + ": model (blue) vs expert (orange)";
+  fig.columns = 4;
+  fig.panel_width = 360;
+  fig.panel_height = 240;
+  for (int j = 0; j < executed.dof; ++j) {
+    Panel& p = fig.panels.emplace_back();
+    p.title = "j" + std::to_string(j + 1);
+    p.x_label = "t [s]";
+    p.y_label = "q [rad]";
+    auto series = [&](const JointTrajectory& tr, const char* label, PlotColor c) {
+      Series s{label, {}, {}, c};
+      s.x.push_back(0);
+      s.y.push_back(scene.start_q[j]);
+      for (int k = 0; k < tr.points(); ++k) {
+        s.x.push_back((k + 1) * tr.period);
+        s.y.push_back(tr.point(k)[j]);
+      }
+      return s;
+    };
+    p.series.push_back(series(executed, "model", kPlotBlue));
+    if (expert.points() > 0) p.series.push_back(series(expert, "expert", kPlotOrange));
+  }
+  SaveFigurePng(fig, path);
+}
+
+void EvalModel(const EvalOptions& o, const Task& task, Split split) {
+  std::ifstream in(o.model, std::ios::binary);
+  if (!in) throw hndp::cli::UserError(o.model + ": cannot open");
+  const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)),
+                                   std::istreambuf_iterator<char>());
+  const int regions = task.RegionCount(split);
+  driver::EvalResult result;
+  try {
+    result = driver::EvaluateModel(task, bytes, split, o.trials * regions, /*seed=*/0);
+  } catch (const std::runtime_error& e) {
+    throw hndp::cli::UserError(o.model + ": " + e.what());
+  }
+  if (!o.plots.empty()) fs::create_directories(o.plots);
+  std::map<std::string, int> reasons;
+  for (size_t t = 0; t < result.details.size(); ++t) {
+    const driver::EvalTrial& trial = result.details[t];
+    char name[64];
+    std::snprintf(name, sizeof name, "%s-%02d-%zu", SplitName(split), trial.scene.region,
+                  t / regions);
+    std::printf("%s: %s%s%s (RMS jerk %.1f rad/s^3)\n", name,
+                trial.verdict.success ? "success" : "FAILURE", trial.verdict.success ? "" : " - ",
+                trial.verdict.success || trial.verdict.reasons.empty()
+                    ? ""
+                    : trial.verdict.reasons.front().c_str(),
+                trial.rms_jerk);
+    if (!trial.verdict.success) reasons[ReasonKey(trial.verdict)]++;
+    if (!o.plots.empty()) {
+      PlotAgainstExpert(task, trial.scene, trial.executed,
+                        (fs::path(o.plots) / (std::string(name) + "_joints.png")).string());
+      cv::Mat pic = task.RenderOutcome(trial.scene, trial.executed);
+      if (!pic.empty())
+        WriteImageAtomically((fs::path(o.plots) / (std::string(name) + "_outcome.png")).string(),
+                             pic);
+    }
+  }
+  double lo = 0, hi = 1;
+  driver::WilsonInterval(result.successes, result.trials, &lo, &hi);
+  std::printf(
+      "%s %s: %d/%d succeeded = %.0f%% (95%% CI %.0f-%.0f%%, Wilson), mean RMS jerk %.1f rad/s^3\n",
+      task.Name().c_str(), SplitName(split), result.successes, result.trials, 100.0 * result.rate(),
+      100 * lo, 100 * hi, result.rms_jerk);
+  for (const auto& [text, count] : reasons) std::printf("  %3d x %s...\n", count, text.c_str());
+}
+
 void RunEval(const EvalOptions& o) {
   std::unique_ptr<Task> task;
   try {
@@ -54,13 +150,12 @@ void RunEval(const EvalOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw hndp::cli::UserError(std::string("--split: ") + e.what());
   }
-  if (!o.model.empty()) {
-    throw hndp::cli::UserError(
-        "--model: running a model inside eval is not implemented yet; run the model, write one "
-        "CSV per scene and pass --trajectories DIR");
-  }
-  if (o.trajectories.empty()) throw hndp::cli::UserError("--trajectories DIR is required");
   if (o.trials < 1) throw hndp::cli::UserError("--trials must be >= 1");
+  if (!o.model.empty() && !o.trajectories.empty())
+    throw hndp::cli::UserError("give either --model or --trajectories, not both");
+  if (!o.model.empty()) return EvalModel(o, *task, split);
+  if (o.trajectories.empty())
+    throw hndp::cli::UserError("--model FILE or --trajectories DIR is required");
   if (!o.plots.empty()) fs::create_directories(o.plots);
   int ok = 0, n = 0;
   std::map<std::string, int> reasons;
@@ -81,11 +176,7 @@ void RunEval(const EvalOptions& o) {
       ok += v.success ? 1 : 0;
       std::printf("%s %s: %s%s%s\n", SplitName(split), name, v.success ? "success" : "FAILURE",
                   v.success ? "" : " - ", v.success ? "" : v.reasons.front().c_str());
-      if (!v.success) {
-        // Group reasons by their text before the first number.
-        const std::string& first = v.reasons.front();
-        reasons[first.substr(0, first.find_first_of("0123456789"))]++;
-      }
+      if (!v.success) reasons[ReasonKey(v)]++;
       if (!o.plots.empty()) {
         cv::Mat pic = task->RenderOutcome(scene, traj);
         if (!pic.empty()) {
@@ -105,10 +196,11 @@ void RunEval(const EvalOptions& o) {
 
 hndp::cli::Registrar reg("eval", [](CLI::App& app) {
   auto o = std::make_shared<EvalOptions>();
-  auto* s = app.add_subcommand("eval", "judge trajectories on a simulated task's scenes");
+  auto* s = app.add_subcommand("eval",
+                               "run a model (or judge trajectories) on a simulated task's scenes");
   s->add_option("--task", o->task, "scoop | pour | write")->capture_default_str();
   s->add_option("--split", o->split, "train | test")->capture_default_str();
-  s->add_option("--model", o->model, "model file (not wired up yet: use --trajectories)");
+  s->add_option("--model", o->model, "model file (.hndp) to run through the runtime");
   s->add_option("--trajectories", o->trajectories, "folder of <split>-<region>-<trial>.csv");
   s->add_option("--trials", o->trials, "trials (scene seeds) per region")->capture_default_str();
   s->add_option("--plots", o->plots, "write the tool path over each scene as PNG here");
