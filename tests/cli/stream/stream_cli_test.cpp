@@ -9,6 +9,7 @@
 #include <map>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <string>
 #include <vector>
 
@@ -177,7 +178,9 @@ TEST(StreamCli, InjectedEmcyEndsInQuickStopInTheLog) {
     const CanFrame& f = log[i].frame;
     if (f.id > 0x200 && f.id <= 0x207) {
       if (GetU16(f.data + 4) == 0x0002) after = true;
-      if (after) EXPECT_NE(GetU16(f.data + 4), 0x000F) << "line " << i + 1;
+      if (after) {
+        EXPECT_NE(GetU16(f.data + 4), 0x000F) << "line " << i + 1;
+      }
     }
   }
   const Result bad = Hndp("stream --trajectory " + P("f.csv") + " --bus sim --sim-fault emcy:9:1");
