@@ -107,12 +107,17 @@ TEST(StreamCli, StreamsACsvOntoSimulatedDrivesAndLogsEveryFrame) {
   }
   EXPECT_EQ(log.front().frame.id, 0x000u);  // NMT reset communication of node 1 comes first
   EXPECT_EQ(count[0x000], 7 + 7);           // 7 x reset communication, 7 x start
-  EXPECT_EQ(count[0x701], count[0x707]);
+  // Heartbeats every 100 ms from every node; nodes boot one after another, so
+  // their counts over the run may differ by one.
+  EXPECT_GE(count[0x701], 75);
+  EXPECT_NEAR(count[0x701], count[0x707], 1);
   // 375 cycles + the shutdown RPDO after the hold.
   EXPECT_EQ(syncs, 376);
   for (int j = 0; j < 7; ++j) {
     EXPECT_EQ(count[0x201u + static_cast<uint32_t>(j)], 376) << j;
-    EXPECT_EQ(count[0x181u + static_cast<uint32_t>(j)], 376) << j;  // one TPDO per SYNC
+    // One TPDO per SYNC, logged one bus step later: the answers to the last two
+    // SYNCs (end of the hold, shutdown) come after the program stops reading.
+    EXPECT_EQ(count[0x181u + static_cast<uint32_t>(j)], 376 - 2) << j;
     EXPECT_EQ(last_target[j],
               RadToCounts(cfg.joint[j], static_cast<float>(rows.back()[static_cast<size_t>(j)])));
   }
@@ -122,12 +127,13 @@ TEST(StreamCli, StreamsACsvOntoSimulatedDrivesAndLogsEveryFrame) {
 }
 
 TEST(StreamCli, RealTimeRunPrintsJitter) {
-  WriteCsv(P("short.csv"), 25, nullptr);
+  // 1 s: a faster min-jerk move to kGoal would exceed j2's 7.5 rad/s^2 and be refused.
+  WriteCsv(P("short.csv"), 50, nullptr);
   const Result r =
       Hndp("stream --trajectory " + P("short.csv") + " --bus sim --hold 0.1 --rate 100");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_TRUE(
-      Has(r.out, "streamed:   60 cycles (0.60 s at 100 Hz, cubic Hermite between 50 Hz points)"))
+      Has(r.out, "streamed:   110 cycles (1.10 s at 100 Hz, cubic Hermite between 50 Hz points)"))
       << r.out;
   EXPECT_TRUE(Has(r.out, "(SCHED_OTHER)") || Has(r.out, "(SCHED_FIFO")) << r.out;
 }

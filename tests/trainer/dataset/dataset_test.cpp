@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -24,8 +25,10 @@ void Spit(const fs::path& p, const std::string& text) {
   std::ofstream(p, std::ios::binary) << text;
 }
 
+// CTest runs each test in its own process, several at once: one folder per process.
 fs::path Fresh(const std::string& name) {
-  const fs::path p = fs::path(HNDP_BINARY_DIR) / "test_out" / name;
+  const fs::path p =
+      fs::path(HNDP_BINARY_DIR) / "test_out" / (name + "." + std::to_string(::getpid()));
   fs::remove_all(p);
   return p;
 }
