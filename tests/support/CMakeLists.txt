@@ -11,3 +11,7 @@ target_link_options(hndp_test_alloc_counter INTERFACE
 # The counter must itself be able to fail: it has to see new, malloc and Eigen.
 hndp_add_gtest(NAME alloc_counter_test SOURCES alloc_counter_test.cpp
                LIBS hndp_test_alloc_counter Eigen3::Eigen LABELS runtime)
+
+# RunCommand() for the end-to-end CLI tests.
+add_library(hndp_test_command INTERFACE)
+target_include_directories(hndp_test_command INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -12,6 +12,8 @@
 
 #include <gtest/gtest.h>
 
+#include "run_command.h"
+
 #include "hndp/model.h"
 #include "hndp/model_builder.h"
 #include "hndp/policy.h"
@@ -20,24 +22,12 @@
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out;  // stdout + stderr
-};
+using Result = hndp::test::CommandResult;
 
 Result RunTool(const std::string& args) {
-  Result r;
   const std::string emulator = HNDP_RUN_EMULATOR;  // empty unless cross-compiled
-  const std::string cmd =
-      (emulator.empty() ? "" : emulator + " ") + HNDP_RUN_EXE + " " + args + " 2>&1";
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return hndp::test::RunCommand((emulator.empty() ? "" : emulator + " ") + HNDP_RUN_EXE + " " +
+                                args);
 }
 
 bool Contains(const std::string& haystack, const std::string& needle) {

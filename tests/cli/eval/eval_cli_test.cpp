@@ -2,7 +2,9 @@
 // moves) must fail every held-out scooping scene for the judge's reasons, and
 // the plots must be written; a broken model file is a one-line named error.
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
+#include "run_command.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -13,21 +15,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code = -1;
-  std::string out;  // stdout + stderr
-};
+using Result = hndp::test::CommandResult;
 
 Result RunHndp(const std::string& args) {
-  Result r;
-  FILE* p = ::popen((std::string(HNDP_EXE) + " " + args + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return hndp::test::RunCommand(std::string(HNDP_EXE) + " " + args);
 }
 
 TEST(EvalCli, BringUpModelFailsEveryHeldOutScoopWithReasonsAndPlots) {
@@ -37,8 +28,8 @@ TEST(EvalCli, BringUpModelFailsEveryHeldOutScoopWithReasonsAndPlots) {
   const std::string model = (dir / "m.hndp").string();
   ASSERT_EQ(RunHndp("model init --task scoop --seed 3 --out " + model).code, 0);
 
-  const Result r = RunHndp("eval --task scoop --model " + model + " --split test --trials 1 --plots " +
-                       (dir / "plots").string());
+  const Result r = RunHndp("eval --task scoop --model " + model +
+                           " --split test --trials 1 --plots " + (dir / "plots").string());
   ASSERT_EQ(r.code, 0) << r.out;
   // 10 held-out bowl locations, one trial each; a model that holds still never scoops.
   EXPECT_NE(r.out.find("scoop test: 0/10 succeeded = 0% (95% CI 0-28%, Wilson)"), std::string::npos)

@@ -1,8 +1,10 @@
 // `hndp model init`, `hndp inspect`, `hndp infer` end to end, including every
 // kind of bad model file (named error, exit 2) and an unsafe model (exit 1).
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
 #include <unistd.h>
+#include "run_command.h"
 
 #include <cinttypes>
 #include <cmath>
@@ -21,22 +23,9 @@
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out;  // stdout + stderr
-};
+using Result = hndp::test::CommandResult;
 
-Result Shell(const std::string& cmd) {
-  Result r;
-  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+Result Shell(const std::string& cmd) { return hndp::test::RunCommand(cmd); }
 
 bool Has(const std::string& s, const std::string& needle) {
   return s.find(needle) != std::string::npos;

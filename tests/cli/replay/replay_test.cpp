@@ -12,28 +12,17 @@
 
 #include <gtest/gtest.h>
 
+#include "run_command.h"
+
 #include "hndp/model_builder.h"
 #include "hndp/recording.h"
 #include "image_io.h"
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out;  // stdout + stderr
-};
+using Result = hndp::test::CommandResult;
 
-Result Shell(const std::string& cmd) {
-  Result r;
-  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+Result Shell(const std::string& cmd) { return hndp::test::RunCommand(cmd); }
 
 bool Contains(const std::string& s, const std::string& needle) {
   return s.find(needle) != std::string::npos;

@@ -1,7 +1,9 @@
 // `hndp stream --bus sim`: bring-up, stream, hold, summary; the candump log
 // it writes is read back and every frame checked.
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
+#include "run_command.h"
 
 #include <cmath>
 #include <cstdio>
@@ -21,21 +23,10 @@ namespace {
 
 using namespace hndp::bridge;
 
-struct Result {
-  int code = -1;
-  std::string out;
-};
+using Result = hndp::test::CommandResult;
 
 Result Hndp(const std::string& args) {
-  Result r;
-  FILE* p = ::popen((std::string(HNDP_EXE) + " " + args + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return hndp::test::RunCommand(std::string(HNDP_EXE) + " " + args);
 }
 
 bool Has(const std::string& s, const std::string& needle) {

@@ -1,0 +1,29 @@
+// Runs a shell command for end-to-end CLI tests: exit code and everything it
+// printed (stdout and stderr interleaved, as a user sees it).
+#pragma once
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <string>
+
+namespace hndp::test {
+
+struct CommandResult {
+  int code = -1;    // exit code; -1 if it could not run or was killed by a signal
+  std::string out;  // stdout + stderr
+};
+
+inline CommandResult RunCommand(const std::string& command) {
+  CommandResult r;
+  FILE* p = ::popen((command + " 2>&1").c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int status = ::pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+}  // namespace hndp::test
