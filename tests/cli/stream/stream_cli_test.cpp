@@ -187,6 +187,32 @@ TEST(StreamCli, InjectedEmcyEndsInQuickStopInTheLog) {
       << bad.out;
 }
 
+// Ctrl-C in the middle of a real-time stream: quick stop on every node, the
+// report names the operator, and no drive is asked to re-enable afterwards.
+TEST(StreamCli, SigintQuickStopsEveryDrive) {
+  WriteCsv(P("sigint.csv"), 350, nullptr);  // 7 s at 50 Hz; interrupted after 1 s
+  std::remove(P("sigint.log").c_str());
+  const Result r = hndp::test::RunCommand("timeout -s INT 1 " + std::string(HNDP_EXE) +
+                                          " stream --trajectory " + P("sigint.csv") +
+                                          " --bus sim --log " + P("sigint.log"));
+  EXPECT_EQ(r.code, 124) << r.out;  // timeout's code: the signal was delivered
+  EXPECT_TRUE(Has(r.out, "[operator stop]; quick stop sent to all nodes")) << r.out;
+  std::vector<CandumpRecord> log;
+  std::string err;
+  ASSERT_TRUE(ReadCandumpLog(P("sigint.log"), &log, &err)) << err;
+  std::map<uint32_t, bool> stopped;
+  for (const auto& rec : log) {
+    const CanFrame& f = rec.frame;
+    if (f.id > 0x200 && f.id <= 0x207) {
+      if (GetU16(f.data + 4) == 0x0002) stopped[f.id] = true;
+      if (stopped[f.id]) {
+        EXPECT_NE(GetU16(f.data + 4), 0x000F) << "node " << (f.id - 0x200);
+      }
+    }
+  }
+  EXPECT_EQ(stopped.size(), 7u);
+}
+
 TEST(StreamCli, BadInputIsANamedOneLineError) {
   {
     std::ofstream f(P("bad.csv"));
