@@ -190,9 +190,9 @@ TEST(StreamCli, InjectedEmcyEndsInQuickStopInTheLog) {
 // Ctrl-C in the middle of a real-time stream: quick stop on every node, the
 // report names the operator, and no drive is asked to re-enable afterwards.
 TEST(StreamCli, SigintQuickStopsEveryDrive) {
-  WriteCsv(P("sigint.csv"), 350, nullptr);  // 7 s at 50 Hz; interrupted after 1 s
+  WriteCsv(P("sigint.csv"), 350, nullptr);  // 7 s at 50 Hz; interrupted after 2 s
   std::remove(P("sigint.log").c_str());
-  const Result r = hndp::test::RunCommand("timeout -s INT 1 " + std::string(HNDP_EXE) +
+  const Result r = hndp::test::RunCommand("timeout -s INT 2 " + std::string(HNDP_EXE) +
                                           " stream --trajectory " + P("sigint.csv") +
                                           " --bus sim --log " + P("sigint.log"));
   EXPECT_EQ(r.code, 124) << r.out;  // timeout's code: the signal was delivered
