@@ -192,9 +192,9 @@ TEST(StreamCli, InjectedEmcyEndsInQuickStopInTheLog) {
 TEST(StreamCli, SigintQuickStopsEveryDrive) {
   WriteCsv(P("sigint.csv"), 350, nullptr);  // 7 s at 50 Hz; interrupted after 2 s
   std::remove(P("sigint.log").c_str());
-  const Result r = hndp::test::RunCommand("timeout -s INT 2 " + std::string(HNDP_EXE) +
-                                          " stream --trajectory " + P("sigint.csv") +
-                                          " --bus sim --log " + P("sigint.log"));
+  const Result r =
+      hndp::test::RunCommand("timeout -s INT 2 " + std::string(HNDP_EXE) + " stream --trajectory " +
+                             P("sigint.csv") + " --bus sim --log " + P("sigint.log"));
   EXPECT_EQ(r.code, 124) << r.out;  // timeout's code: the signal was delivered
   EXPECT_TRUE(Has(r.out, "[operator stop]; quick stop sent to all nodes")) << r.out;
   std::vector<CandumpRecord> log;
