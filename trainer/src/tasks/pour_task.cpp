@@ -42,11 +42,7 @@ Vessel TargetAt(const ObjectPose& p) {
 }
 
 // Yaw psi of the pour direction, tilt theta of the cup axis from vertical.
-Eigen::Quaterniond CupOrientation(double psi, double theta) {
-  return Eigen::Quaterniond(Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()) *
-                            Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitY()) *
-                            Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitX()));
-}
+Eigen::Quaterniond CupOrientation(double psi, double theta) { return ToolOrientation(psi, theta); }
 
 struct HeldCup {
   Eigen::Vector3d axis;           // bottom → mouth

@@ -45,11 +45,7 @@ Vessel BowlAt(const ObjectPose& p) {
 
 // Tool orientation: yaw psi toward the bowl from the base, handle pitched by
 // phi (phi = 0: handle straight down, cup facing forward; phi = -45 deg: cup level).
-Eigen::Quaterniond SpoonOrientation(double psi, double phi) {
-  return Eigen::Quaterniond(Eigen::AngleAxisd(psi, Eigen::Vector3d::UnitZ()) *
-                            Eigen::AngleAxisd(phi, Eigen::Vector3d::UnitY()) *
-                            Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitX()));
-}
+Eigen::Quaterniond SpoonOrientation(double psi, double phi) { return ToolOrientation(psi, phi); }
 
 struct SpoonState {
   Eigen::Vector3d tip;

@@ -149,6 +149,12 @@ double ArmLowestPoint(const RobotModel& robot, const double* q) {
   return lowest;
 }
 
+Eigen::Quaterniond ToolOrientation(double yaw, double pitch) {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                            Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                            Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitX()));
+}
+
 Eigen::Isometry3d FlangePose(const RobotModel& robot, const double* q) {
   Pose flange;
   ForwardKinematics(robot, q, nullptr, &flange);

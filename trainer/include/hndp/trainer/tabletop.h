@@ -72,6 +72,11 @@ double ArmLowestPoint(const RobotModel& robot, const double* q);
 // Flange pose as Eigen (for tool geometry computed by the tasks).
 Eigen::Isometry3d FlangePose(const RobotModel& robot, const double* q);
 
+// Flange orientation for a hand-held tool: pointing down (flange z along -z
+// of the base), turned by `yaw` about the base z, then pitched by `pitch`
+// about the turned y axis. The spoon and the cup share this parametrisation.
+Eigen::Quaterniond ToolOrientation(double yaw, double pitch);
+
 // Base for scooping and pouring: regions are table locations of one object.
 class TabletopTask : public Task {
  public:
