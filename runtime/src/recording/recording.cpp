@@ -141,12 +141,21 @@ void AppendNumber(std::string* out, double v, bool as_float) {
   out->append(buf);
 }
 
+// The t columns: seconds with 6 decimals (1 us, as candump -l timestamps), so
+// 0.02 is "0.020000", not "0.019999999552965164" (the float period) or
+// "0.020000000000000004" (ns * 1e-9).
+void AppendSeconds(std::string* out, double t) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.6f", t);
+  out->append(buf);
+}
+
 std::string TrajectoryCsv(const RecordedRun& run, const std::vector<std::string>& names) {
   std::string s = "t";
   for (int j = 0; j < run.dof; ++j) s += "," + names[size_t(j)];
   s += "\n";
   for (int p = 0; p < run.points; ++p) {
-    AppendNumber(&s, (p + 1) * run.period, false);
+    AppendSeconds(&s, (p + 1) * run.period);
     for (int j = 0; j < run.dof; ++j) {
       s += ",";
       AppendNumber(&s, run.trajectory[size_t(p) * size_t(run.dof) + size_t(j)], true);
@@ -165,7 +174,7 @@ std::string StreamCsv(const RecordedRun& run, const std::vector<std::string>& na
   for (int c = 0; c < cycles; ++c) {
     s += std::to_string(c);
     s += ",";
-    AppendNumber(&s, size_t(c) < run.stream_time.size() ? run.stream_time[size_t(c)] : 0.0, false);
+    AppendSeconds(&s, size_t(c) < run.stream_time.size() ? run.stream_time[size_t(c)] : 0.0);
     for (const std::vector<double>* v : {&run.stream_target, &run.stream_actual})
       for (int j = 0; j < run.dof; ++j) {
         s += ",";

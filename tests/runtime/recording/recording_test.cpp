@@ -85,7 +85,7 @@ RecordedRun MakeRun(float offset) {
       r.trajectory.push_back(offset + 0.1f * float(p) + 1e-7f * float(j) + 1.0f / 3);
   r.bus = "sim";
   for (int c = 0; c < 4; ++c) {
-    r.stream_time.push_back(0.02 * c);
+    r.stream_time.push_back(0.02 * (c + 1) + 3e-6 * c + 1e-9);  // bus time: jitter, ns
     for (int j = 0; j < r.dof; ++j) {
       r.stream_target.push_back(0.5 + 0.01 * c + j);
       r.stream_actual.push_back(0.49 + 0.01 * c + j);
@@ -123,13 +123,22 @@ TEST(Recording, RoundTripKeepsEveryValueExactly) {
   EXPECT_EQ(r.trajectory, want.trajectory);  // floats survive the CSV bit for bit
   EXPECT_EQ(r.stream_target, want.stream_target);
   EXPECT_EQ(r.stream_actual, want.stream_actual);
-  EXPECT_EQ(r.stream_time, want.stream_time);
+  ASSERT_EQ(r.stream_time.size(), want.stream_time.size());
+  for (size_t c = 0; c < want.stream_time.size(); ++c)  // kept to 1 us (RECORDING.md)
+    EXPECT_NEAR(r.stream_time[c], want.stream_time[c], 0.5e-6) << "cycle " << c;
   EXPECT_EQ(r.stream_cycles(), 4);
   EXPECT_DOUBLE_EQ(r.period, 0.02);
   EXPECT_TRUE(r.approved);
   EXPECT_EQ(r.stream_state, "done");
   EXPECT_EQ(Read(rec.ImagePath(r)), std::string(kPng.begin(), kPng.end()));
-  EXPECT_EQ(Read(dir + "/run-0001/trajectory.csv").substr(0, 12), "t,j1,j2,j3\n0");
+  // t columns: 6 decimals, not 17 significant digits of 0.02 * i.
+  const std::string traj = Read(dir + "/run-0001/trajectory.csv");
+  EXPECT_EQ(traj.substr(0, traj.find(',', 11) + 1), "t,j1,j2,j3\n0.020000,") << traj;
+  EXPECT_NE(traj.find("\n0.060000,"), std::string::npos)
+      << traj;  // 3 * 0.02: 0.06000000000000000472
+  const std::string stream = Read(dir + "/run-0001/stream.csv");
+  EXPECT_NE(stream.find("\n0,0.020000,0.5,"), std::string::npos) << stream;
+  EXPECT_NE(stream.find("\n2,0.060006,"), std::string::npos) << stream;
 }
 
 TEST(Recording, AppendAddsRunsAndLeavesNoTemporaries) {
