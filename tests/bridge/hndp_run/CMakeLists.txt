@@ -10,3 +10,23 @@ if(TARGET hndp-run)
   unset(_hndp_run_emulator)
   add_dependencies(hndp_run_test hndp-run)
 endif()
+
+# hndp-run links neither Ceres nor OpenCV (readelf on the binary); runs in the
+# runtime-only sanitizer build too (label bridge).
+if(TARGET hndp-run)
+  find_program(HNDP_READELF NAMES readelf)
+  set(_hndp_readelf "${CMAKE_READELF}")
+  if(NOT _hndp_readelf)
+    set(_hndp_readelf "${HNDP_READELF}")
+  endif()
+  set(_hndp_plugin "")
+  if(TARGET hndp_camera_opencv)
+    set(_hndp_plugin "$<TARGET_FILE:hndp_camera_opencv>")
+  endif()
+  add_test(NAME hndp_run_links_no_ceres_opencv
+           COMMAND ${CMAKE_COMMAND} -DREADELF=${_hndp_readelf} -DEXE=$<TARGET_FILE:hndp-run>
+                   -DPLUGIN=${_hndp_plugin} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_needed.cmake)
+  set_tests_properties(hndp_run_links_no_ceres_opencv PROPERTIES LABELS bridge)
+  unset(_hndp_readelf)
+  unset(_hndp_plugin)
+endif()
