@@ -9,7 +9,7 @@ endif()
 # stb_image / stb_image_write from Debian's libstb-dev (header only).
 find_path(HNDP_STB_INCLUDE stb/stb_image.h REQUIRED)
 
-add_library(hndp_deploy STATIC image_io.cpp image_io_stb.cpp drive_session.cpp)
+add_library(hndp_deploy STATIC image_io.cpp image_io_stb.cpp drive_session.cpp bus_spec.cpp)
 hndp_target_defaults(hndp_deploy)
 target_include_directories(hndp_deploy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(hndp_deploy SYSTEM PRIVATE ${HNDP_STB_INCLUDE})

@@ -7,6 +7,8 @@
 
 #include <unistd.h>
 
+#include "bus_spec.h"
+#include "hndp/bridge/candump_log.h"
 #include "hndp/bridge/clock.h"
 #include "hndp/bridge/inproc_bus.h"
 #include "hndp/bridge/master.h"
@@ -29,6 +31,9 @@ struct DriveSession::World {
   // real
   SocketCanEndpoint socket;
   MonotonicClock monotonic;
+  // --log: wraps the master's port
+  CandumpWriter can_log;
+  std::unique_ptr<LoggingEndpoint> logged;
   std::unique_ptr<CanopenMaster> master;
   JointLimits limits[kMaxJoints];
   Clock* clock = nullptr;
@@ -69,12 +74,17 @@ BusConfig SimBusConfig(const RobotModel& robot, const std::vector<std::string>& 
 }
 
 DriveSession::DriveSession() : world_(std::make_unique<World>()) {}
-DriveSession::~DriveSession() = default;
+DriveSession::~DriveSession() {
+  std::string ignored;
+  world_->can_log.Close(&ignored);
+}
 
 bool DriveSession::Open(const RobotModel& robot, const std::vector<std::string>& names,
                         double rate_hz, const DriveOptions& options, std::string* error) {
   World& w = *world_;
-  simulated_ = options.bus == "sim";
+  BusSpec bus;
+  if (!ParseBusSpec(options.bus, &bus, error)) return false;
+  simulated_ = bus.kind == BusSpec::Kind::kSim;
   hold_s_ = options.hold_s;
   if (!options.bus_config.empty()) {
     if (!LoadBusConfig(options.bus_config, &config_, error)) return false;
@@ -121,15 +131,19 @@ bool DriveSession::Open(const RobotModel& robot, const std::vector<std::string>&
     w.port = w.bus.AddEndpoint();
     w.drives->PowerOn(w.virtual_clock.Now());
     w.clock = &w.virtual_clock;
-    w.master =
-        std::make_unique<CanopenMaster>(*w.port, w.virtual_clock, config_, w.limits, rate_hz);
   } else {
     SocketCanOptions so;
-    if (!w.socket.Open(options.bus, so, error)) return false;
+    if (!w.socket.Open(bus.interface, so, error)) return false;
     w.clock = &w.monotonic;
-    w.master = std::make_unique<CanopenMaster>(w.socket, w.monotonic, config_, w.limits, rate_hz);
   }
-  if (!w.master->BringUp()) {
+  CanEndpoint* port = simulated_ ? static_cast<CanEndpoint*>(w.port) : &w.socket;
+  if (!options.can_log.empty()) {
+    if (!w.can_log.Open(options.can_log, bus.interface, error)) return false;
+    w.logged = std::make_unique<LoggingEndpoint>(*port, w.can_log, *w.clock);
+    port = w.logged.get();
+  }
+  w.master = std::make_unique<CanopenMaster>(*port, *w.clock, config_, w.limits, rate_hz);
+  if (!w.master->Connect()) {
     *error = std::string("drive bring-up failed: ") + w.master->fault().message;
     return false;
   }
@@ -138,9 +152,27 @@ bool DriveSession::Open(const RobotModel& robot, const std::vector<std::string>&
   return true;
 }
 
+bool DriveSession::Enable(std::string* error) {
+  if (!world_->master) {
+    *error = "drive bring-up failed: Enable() before Open()";
+    return false;
+  }
+  if (!world_->master->Enable()) {
+    *error = std::string("drive bring-up failed: ") + world_->master->fault().message;
+    return false;
+  }
+  enabled_ = true;
+  return true;
+}
+
 bool DriveSession::Stream(const TrajectoryView& trajectory, StreamLog* log) {
   World& w = *world_;
   *log = StreamLog();
+  if (!enabled_) {
+    log->state = "faulted";
+    log->fault = "the drives are not enabled (DriveSession::Enable)";
+    return false;
+  }
   const auto t_start = std::chrono::steady_clock::now();
   StreamOptions so;
   so.hold_s = hold_s_;
@@ -180,6 +212,7 @@ bool DriveSession::Stream(const TrajectoryView& trajectory, StreamLog* log) {
     streamer.Step();
   log->wall_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_start).count();
+  enabled_ = false;  // the streamer ends with Shutdown (done) or quick stop + Disable voltage
   if (w.master->faulted()) {
     log->state = "faulted";
     log->fault = w.master->fault().message;
@@ -189,9 +222,11 @@ bool DriveSession::Stream(const TrajectoryView& trajectory, StreamLog* log) {
   return true;
 }
 
-void DriveSession::Close() {
-  if (world_->master && !world_->master->faulted())
+bool DriveSession::Close(std::string* error) {
+  if (enabled_ && world_->master && !world_->master->faulted())
     world_->master->SendControlwordAll(cia402::kCwShutdown);
+  enabled_ = false;
+  return world_->can_log.Close(error);
 }
 
 }  // namespace hndp::deploy

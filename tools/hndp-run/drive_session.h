@@ -1,12 +1,14 @@
 // The drives as hndp-run and `hndp replay` use them: open a bus (simulated
 // CiA 402 drives on the in-process bus and a virtual clock, or SocketCAN),
-// bring the drives up, read the joint state, stream one trajectory and log
+// configure the drives and read the joint state with the drives still
+// disabled, enable them only for a checked trajectory, stream it and log
 // every cycle (target sent, position fed back).
 //
 //   DriveSession drives;
-//   if (!drives.Open(model.robot(), names, options, &error)) die(error);
-//   q0 = drives.measured();
+//   if (!drives.Open(model.robot(), names, rate_hz, options, &error)) die(error);
+//   q0 = drives.measured();            // drives configured, not enabled
 //   ... infer from q0, check ...
+//   if (!drives.Enable(&error)) die(error);
 //   StreamLog log;
 //   drives.Stream(trajectory, &log);   // log.state "done" | "faulted"
 #pragma once
@@ -22,7 +24,8 @@
 namespace hndp::deploy {
 
 struct DriveOptions {
-  std::string bus = "sim";  // "sim" or a SocketCAN interface ("can0")
+  std::string bus = "sim";  // bus_spec.h: "sim", "socketcan:can0" or "can0"
+  std::string can_log;      // candump log of every frame sent and received; empty: none
   std::string bus_config;   // JSON file (bus_config.h); empty: sim builds one from the model
   std::vector<double>
       sim_start;        // sim: initial joint positions; empty: middle of each joint's range
@@ -48,17 +51,24 @@ class DriveSession {
   DriveSession(const DriveSession&) = delete;
   DriveSession& operator=(const DriveSession&) = delete;
 
-  // Opens the bus and brings every drive up (NMT, SDO configuration, CiA 402
-  // Operation enabled). `rate_hz`: bus cycle rate (the trajectory's 1/period).
+  // Opens the bus, configures every drive over SDO (NMT reset, mode 8, PDO
+  // mapping) and reads its position. The drives stay pre-operational and
+  // disabled: no NMT start, no controlword. `rate_hz`: bus cycle rate (the
+  // trajectory's 1/period).
   bool Open(const RobotModel& robot, const std::vector<std::string>& joint_names, double rate_hz,
             const DriveOptions& options, std::string* error);
-  // Joint positions the drives reported at bring-up [rad].
+  // Joint positions the drives reported when opened [rad].
   const std::vector<double>& measured() const { return measured_; }
+  // NMT start and the CiA 402 sequence to Operation enabled (after Open).
+  bool Enable(std::string* error);
+  bool enabled() const { return enabled_; }
   // Streams `trajectory` (starting at the measured position) to the end plus
-  // the hold, or until a fault. Returns true when it ran to the end.
+  // the hold, or until a fault; needs Enable(). True when it ran to the end.
   bool Stream(const TrajectoryView& trajectory, StreamLog* log);
-  // Switches the drives off (used when nothing is streamed).
-  void Close();
+  // Switches enabled drives off (Shutdown); sends nothing to drives that were
+  // never enabled. Then closes the CAN log (atomic rename); false + *error if
+  // that fails. The destructor only closes the log.
+  bool Close(std::string* error);
 
   const bridge::BusConfig& config() const { return config_; }
   bool simulated() const { return simulated_; }
@@ -69,6 +79,7 @@ class DriveSession {
   bridge::BusConfig config_{};
   std::vector<double> measured_;
   bool simulated_ = true;
+  bool enabled_ = false;
   double hold_s_ = 0.5;
 };
 

@@ -3,11 +3,14 @@
 //
 //   hndp-run --model scoop.hndp --image scene.png --bus sim --record recordings/scoop
 //
-// Steps: load + verify the model; open the bus and bring the drives up (the
-// joint state is what they report); read the image; Policy::Infer; the
-// safety check (inside Infer); stream (only a safe trajectory); append the
-// run to the recording (atomic). Exit 0: streamed to the end; 1: refused
-// (unsafe) or a drive fault; 2: bad input; 3: internal error.
+// Steps: load + verify the model; read the image; open the bus and configure
+// the drives, which report the joint state while still disabled;
+// Policy::Infer; the safety check (inside Infer); only for a safe
+// trajectory: enable the drives and stream; append the run to the recording
+// (atomic). Bad input (model, image, bus name) stops before the first frame
+// is sent; nothing enables a drive before the trajectory has passed the
+// check. Exit 0: streamed to the end; 1: refused (unsafe) or a drive fault;
+// 2: bad input or bring-up failure; 3: internal error.
 //
 // Runtime + firmware bridge only: builds with HNDP_RUNTIME_ONLY (no OpenCV,
 // Ceres, CLI11 or nlohmann CMake packages), hence the small argv parser.
@@ -24,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "bus_spec.h"
 #include "drive_session.h"
 #include "hndp/model.h"
 #include "hndp/policy.h"
@@ -46,7 +50,8 @@ const char kUsage[] =
     "  --model FILE        .hndp model\n"
     "  --image FILE        PNG or JPEG image\n"
     "  --camera DEV        grab one frame from a V4L2 camera (/dev/video0 or 0; OpenCV builds)\n"
-    "  --bus NAME          sim (simulated drives, default) or a SocketCAN interface (can0)\n"
+    "  --bus NAME          sim (simulated drives, default), socketcan:can0 or can0 (SocketCAN)\n"
+    "  --log FILE          candump log of every CAN frame sent and received\n"
     "  --bus-config FILE   bus layout JSON (nodes, counts/rad); sim default: built from the model\n"
     "  --sim-start Q,...   sim: initial joint positions [rad] (default: middle of each range)\n"
     "  --record DIR        append the run to this recording (created if absent)\n"
@@ -56,18 +61,20 @@ const char kUsage[] =
     "  --version, --help\n";
 
 struct Args {
-  std::string model, image, camera, bus = "sim", bus_config, record;
+  std::string model, image, camera, bus = "sim", bus_config, record, can_log;
   std::vector<double> sim_start;
   bool stream = true, quiet = false;
   double limit_scale = 1.0;
 };
 
 [[noreturn]] void Usage(const std::string& message) {
+  std::fflush(stdout);  // progress lines before the error when both go to one pipe
   std::fprintf(stderr, "hndp-run: error: %s\n(see hndp-run --help)\n", message.c_str());
   std::exit(kExitUsage);
 }
 
 [[noreturn]] void Fail(const std::string& message) {
+  std::fflush(stdout);
   std::fprintf(stderr, "hndp-run: error: %s\n", message.c_str());
   std::exit(kExitUsage);
 }
@@ -113,6 +120,8 @@ Args Parse(int argc, char** argv) {
       a.camera = value();
     } else if (flag == "--bus") {
       a.bus = value();
+    } else if (flag == "--log") {
+      a.can_log = value();
     } else if (flag == "--bus-config") {
       a.bus_config = value();
     } else if (flag == "--sim-start") {
@@ -136,7 +145,11 @@ Args Parse(int argc, char** argv) {
   if (a.model.empty()) Usage("--model is required");
   if (a.image.empty() == a.camera.empty())
     Usage("give exactly one of --image FILE or --camera DEV");
-  if (a.bus.empty()) Usage("--bus: empty name");
+  hndp::deploy::BusSpec bus;
+  std::string error;
+  if (!hndp::deploy::ParseBusSpec(a.bus, &bus, &error)) Usage("--bus " + a.bus + ": " + error);
+  // "rec/" and "rec" are the same recording; print and store it one way.
+  while (a.record.size() > 1 && a.record.back() == '/') a.record.pop_back();
   return a;
 }
 
@@ -149,6 +162,14 @@ __attribute__((format(printf, 1, 2))) void Say(const char* fmt, ...) {
   va_start(ap, fmt);
   std::vfprintf(stdout, fmt, ap);
   va_end(ap);
+}
+
+// Model::Load's messages start with the path; say it once.
+std::string ModelError(const std::string& path, const char* code, const std::string& message) {
+  const std::string prefix = path + ": ";
+  const std::string rest =
+      message.compare(0, prefix.size(), prefix) == 0 ? message.substr(prefix.size()) : message;
+  return prefix + (code ? std::string(code) + ": " : std::string()) + rest;
 }
 
 std::string Hostname() {
@@ -167,12 +188,12 @@ int main(int argc, char** argv) {
   // 1. Model.
   auto model = std::make_shared<Model>();
   Status s = Model::Load(args.model.c_str(), model.get());
-  if (!s.ok()) Fail(args.model + ": " + StatusCodeName(s.code()) + ": " + s.message());
+  if (!s.ok()) Fail(ModelError(args.model, StatusCodeName(s.code()), s.message()));
   PolicyOptions popt;
   popt.safety.limit_scale = args.limit_scale;
   std::unique_ptr<Policy> policy;
   s = Policy::Create(model, &policy, popt);
-  if (!s.ok()) Fail(args.model + ": " + s.message());
+  if (!s.ok()) Fail(ModelError(args.model, nullptr, s.message()));
   const int dof = model->dof();
   std::vector<std::string> names;
   for (int j = 0; j < dof; ++j) names.push_back(model->joint_name(j));
@@ -180,21 +201,8 @@ int main(int argc, char** argv) {
       args.model.c_str(), model->name(), model->content_hash(), dof, model->head().points,
       1.0 / model->head().control_period, policy->kernel_name());
 
-  // 2. Drives: bring-up, then the measured joint state.
-  deploy::DriveSession drives;
-  deploy::DriveOptions dopt;
-  dopt.bus = args.bus;
-  dopt.bus_config = args.bus_config;
-  dopt.sim_start = args.sim_start;
+  // 2. Image, before any frame goes on the bus.
   std::string error;
-  if (!drives.Open(model->robot(), names, 1.0 / model->head().control_period, dopt, &error))
-    Fail("--bus " + args.bus + ": " + error);
-  const std::vector<double> q0 = drives.measured();
-  Say("drives  %d on %s, joint state", drives.config().joints, args.bus.c_str());
-  for (double q : q0) Say(" %.4f", q);
-  Say(" rad\n");
-
-  // 3. Image.
   deploy::Image image;
   const int channels = model->image().channels;
   const bool ok = args.image.empty()
@@ -203,6 +211,26 @@ int main(int argc, char** argv) {
   if (!ok) Fail(error);
   Say("image   %s %dx%dx%d (%s)\n", args.image.empty() ? args.camera.c_str() : args.image.c_str(),
       image.width, image.height, image.channels, deploy::ImageBackendName());
+
+  // 3. Drives: configured and read, still disabled.
+  deploy::DriveSession drives;
+  deploy::DriveOptions dopt;
+  dopt.bus = args.bus;
+  dopt.bus_config = args.bus_config;
+  dopt.sim_start = args.sim_start;
+  dopt.can_log = args.can_log;
+  // Every exit from here on closes the CAN log first (it is most useful when something failed).
+  auto fail = [&](const std::string& message) {
+    std::string log_error;
+    if (!drives.Close(&log_error)) std::fprintf(stderr, "hndp-run: error: %s\n", log_error.c_str());
+    Fail(message);
+  };
+  if (!drives.Open(model->robot(), names, 1.0 / model->head().control_period, dopt, &error))
+    fail("--bus " + args.bus + ": " + error);
+  const std::vector<double> q0 = drives.measured();
+  Say("drives  %d on %s, joint state", drives.config().joints, args.bus.c_str());
+  for (double q : q0) Say(" %.4f", q);
+  Say(" rad\n");
 
   // 4. Infer (+ safety check inside).
   RecordedRun run;
@@ -217,7 +245,7 @@ int main(int argc, char** argv) {
   run.infer_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   if (!s.ok() && s.code() != StatusCode::kUnsafeTrajectory)
-    Fail(std::string("infer: ") + StatusCodeName(s.code()) + ": " + s.message());
+    fail(std::string("infer: ") + StatusCodeName(s.code()) + ": " + s.message());
   run.safety_ok = s.ok();
   const SafetyReport& report = policy->safety_report();
   for (int i = 0; i < report.reported; ++i) {
@@ -232,9 +260,10 @@ int main(int argc, char** argv) {
   if (report.violation_count > report.reported)
     std::fprintf(stderr, "  ... %d more violations\n", report.violation_count - report.reported);
 
-  // 5. Stream (only what passed the check).
+  // 5. Enable and stream (only what passed the check).
   deploy::StreamLog log;
   if (run.safety_ok && args.stream) {
+    if (!drives.Enable(&error)) fail("--bus " + args.bus + ": " + error);
     drives.Stream(traj, &log);
     run.stream_state = log.state;
     run.fault = log.fault;
@@ -247,9 +276,9 @@ int main(int argc, char** argv) {
         names[size_t(log.max_tracking_joint)].c_str());
     if (!log.fault.empty()) std::fprintf(stderr, "hndp-run: drive fault: %s\n", log.fault.c_str());
   } else {
-    drives.Close();
     run.stream_state = "not_streamed";
   }
+  if (!drives.Close(&error)) Fail(error);
   run.approved = run.safety_ok && run.stream_state == "done";
 
   // 6. Record.
@@ -265,7 +294,9 @@ int main(int argc, char** argv) {
     run.dof = traj.dof;
     run.period = traj.period;
     run.trajectory.assign(traj.position, traj.position + size_t(traj.points) * size_t(traj.dof));
-    run.bus = args.bus;
+    deploy::BusSpec bus;
+    deploy::ParseBusSpec(args.bus, &bus, &error);  // checked in Parse
+    run.bus = bus.interface;                       // "sim" or the interface ("can0")
     std::vector<uint8_t> png;
     if (!deploy::EncodePng(image, &png, &error)) Fail(error);
     RecordingHeader header;

@@ -271,8 +271,9 @@ RunResult ReplayRun(const ReplayOptions& o, const std::shared_ptr<const hndp::Mo
     hndp::deploy::DriveOptions dopt;
     dopt.bus = "sim";
     dopt.sim_start = run.q;
-    if (!drives.Open(model->robot(), joints, 1.0 / now.period, dopt, &error)) {
-      r.reasons.push_back("sim drives: bring-up failed: " + error);
+    if (!drives.Open(model->robot(), joints, 1.0 / now.period, dopt, &error) ||
+        !drives.Enable(&error)) {
+      r.reasons.push_back("sim drives: " + error);  // "drive bring-up failed: ..."
     } else {
       hndp::deploy::StreamLog log;
       if (!drives.Stream(now, &log)) {
@@ -302,8 +303,13 @@ void RunReplay(const ReplayOptions& o) {
     throw UserError("--tolerance: must be a positive number of radians");
   auto model = std::make_shared<hndp::Model>();
   const hndp::Status ls = hndp::Model::Load(o.model.c_str(), model.get());
-  if (!ls.ok())
-    throw UserError(o.model + ": " + hndp::StatusCodeName(ls.code()) + ": " + ls.message());
+  if (!ls.ok()) {
+    // Model::Load's message starts with the path: name the file once.
+    const std::string prefix = o.model + ": ";
+    std::string message = ls.message();
+    if (message.compare(0, prefix.size(), prefix) == 0) message.erase(0, prefix.size());
+    throw UserError(prefix + hndp::StatusCodeName(ls.code()) + ": " + message);
+  }
   std::unique_ptr<hndp::Policy> policy;
   const hndp::Status cs = hndp::Policy::Create(model, &policy);
   if (!cs.ok()) throw UserError(o.model + ": " + cs.message());
@@ -330,8 +336,9 @@ void RunReplay(const ReplayOptions& o) {
       const auto t0 = std::chrono::steady_clock::now();
       RunResult r = ReplayRun(o, model, *policy, rec, run);
       r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::printf("%-4s %s/%s  %s\n", r.verdict.c_str(), rec.dir.c_str(), run.id.c_str(),
-                  r.reasons.empty() ? "" : r.reasons[0].c_str());
+      // "PASS rec/run-0001", "FAIL rec/run-0002  regression: ..." (no trailing blanks)
+      std::printf("%s %s/%s%s%s\n", r.verdict.c_str(), rec.dir.c_str(), run.id.c_str(),
+                  r.reasons.empty() ? "" : "  ", r.reasons.empty() ? "" : r.reasons[0].c_str());
       for (size_t i = 1; i < r.reasons.size(); ++i)
         std::printf("       %s\n", r.reasons[i].c_str());
       for (const std::string& d : r.details) std::printf("       %s\n", d.c_str());

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "bus_spec.h"
 #include "cli.h"
 #include "hndp/bridge/bus_load.h"
 #include "hndp/bridge/candump_log.h"
@@ -217,8 +218,13 @@ void RunStream(const StreamCliOptions& o) {
   std::vector<const char*> names(static_cast<size_t>(cfg.joints));
   for (int j = 0; j < cfg.joints; ++j) names[static_cast<size_t>(j)] = cfg.joint[j].name;
 
+  // The same --bus forms as hndp-run: sim, socketcan:can0, can0.
+  hndp::deploy::BusSpec bus_spec;
+  if (!hndp::deploy::ParseBusSpec(o.bus, &bus_spec, &err))
+    throw UserError("--bus " + o.bus + ": " + err);
   std::vector<SimFault> faults = ParseSimFaults(o.sim_faults, cfg);
-  if (!faults.empty() && o.bus != "sim") throw UserError("--sim-fault: only with --bus sim");
+  if (!faults.empty() && bus_spec.kind != hndp::deploy::BusSpec::Kind::kSim)
+    throw UserError("--sim-fault: only with --bus sim");
   CsvTrajectory csv;
   if (!o.trajectory.empty()) csv = ReadTrajectoryCsv(o.trajectory, cfg.joints, o.period);
   cv::Mat image;
@@ -240,7 +246,7 @@ void RunStream(const StreamCliOptions& o) {
   hb::InProcPort* master_port = nullptr;  // --bus sim: the master's port on the in-process bus
   hb::Clock* clock = &mono;
   std::string iface = cfg.interface;
-  if (o.bus == "sim") {
+  if (bus_spec.kind == hndp::deploy::BusSpec::Kind::kSim) {
     std::vector<double> q0(static_cast<size_t>(cfg.joints), 0.0);
     if (!o.sim_start.empty()) {
       q0 = hndp::cli::ParseDoubleList(o.sim_start, "--sim-start");
@@ -266,15 +272,11 @@ void RunStream(const StreamCliOptions& o) {
     drives->PowerOn(clock->Now());
     master_port = bus->AddEndpoint();
     port = master_port;
-  } else if (o.bus.rfind("socketcan:", 0) == 0) {
-    iface = o.bus.substr(10);
+  } else {
+    iface = bus_spec.interface;
     if (o.virtual_time) throw UserError("--virtual-time: only with --bus sim");
     if (!socket.Open(iface, {}, &err)) throw UserError("--bus " + o.bus + ": " + err);
     port = &socket;
-  } else {
-    throw UserError(
-        "--bus: expected 'sim' or 'socketcan:<interface>' (e.g. socketcan:can0), got '" + o.bus +
-        "'");
   }
   hb::CandumpWriter log;
   std::unique_ptr<hb::LoggingEndpoint> logged;
@@ -433,7 +435,8 @@ hndp::cli::Registrar reg("stream", [](CLI::App& app) {
                 "trajectory CSV instead of a model: header 't,j1..' or 'k,q_0..'");
   s->add_option("--period", o->period, "time between points of a 'k' CSV [s]")
       ->capture_default_str();
-  s->add_option("--bus", o->bus, "'sim' (7 simulated drives, in-process) or socketcan:<iface>")
+  s->add_option("--bus", o->bus,
+                "'sim' (7 simulated drives, in-process), socketcan:<iface> or <iface> (can0)")
       ->capture_default_str();
   s->add_option("--config", o->config,
                 "bus config JSON (default: the shipped Panda layout, nodes 1-7)");

@@ -14,6 +14,10 @@
 
 #include "run_command.h"
 
+#include "bus_spec.h"
+#include "hndp/bridge/candump_log.h"
+#include "hndp/bridge/canopen.h"
+#include "hndp/bridge/cia402.h"
 #include "hndp/model.h"
 #include "hndp/model_builder.h"
 #include "hndp/policy.h"
@@ -32,6 +36,62 @@ Result RunTool(const std::string& args) {
 
 bool Contains(const std::string& haystack, const std::string& needle) {
   return haystack.find(needle) != std::string::npos;
+}
+
+std::string ReadFile(const std::string& path) {
+  std::string out;
+  FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return out;
+  char buf[4096];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) out.append(buf, n);
+  std::fclose(f);
+  return out;
+}
+
+size_t Occurrences(const std::string& haystack, const std::string& needle) {
+  size_t n = 0;
+  for (size_t at = haystack.find(needle); at != std::string::npos;
+       at = haystack.find(needle, at + 1))
+    ++n;
+  return n;
+}
+
+// What a candump log of hndp-run's bus says about the drives' power state.
+struct BusTraffic {
+  int frames = 0;
+  int sdo_requests = 0;         // 0x600+node: configuration and position reads
+  int nmt_start = 0;            // NMT "start remote node" (drives go operational)
+  int rpdo = 0;                 // 0x200+node: target + controlword
+  int enable_controlwords = 0;  // controlword 0x0F (Enable operation), by RPDO or SDO 0x6040
+};
+
+BusTraffic ReadTraffic(const std::string& log_path) {
+  BusTraffic t;
+  if (::access(log_path.c_str(), F_OK) != 0) return t;  // never opened: no frame at all
+  std::vector<hndp::bridge::CandumpRecord> records;
+  std::string error;
+  EXPECT_TRUE(hndp::bridge::ReadCandumpLog(log_path, &records, &error)) << error;
+  for (const hndp::bridge::CandumpRecord& r : records) {
+    const hndp::bridge::CanFrame& f = r.frame;
+    ++t.frames;
+    const uint32_t fn = f.id & 0x780;
+    if (f.id == hndp::bridge::canopen::kNmt && f.len >= 1 && f.data[0] == 0x01) ++t.nmt_start;
+    if (fn == hndp::bridge::canopen::kRpdo1Base && f.id != 0) {
+      ++t.rpdo;
+      if (f.len >= 6 && (f.data[4] | (f.data[5] << 8)) == hndp::bridge::cia402::kCwEnableOperation)
+        ++t.enable_controlwords;
+    }
+    if (fn == hndp::bridge::canopen::kSdoRxBase) {
+      ++t.sdo_requests;
+      const bool write = (f.data[0] & 0xE0) == 0x20;
+      const uint16_t index = uint16_t(f.data[1] | (f.data[2] << 8));
+      if (write && index == hndp::bridge::cia402::kControlword &&
+          (f.data[4] | (f.data[5] << 8)) == hndp::bridge::cia402::kCwEnableOperation)
+        ++t.enable_controlwords;
+    }
+  }
+  return t;
 }
 
 class HndpRun : public ::testing::Test {
@@ -129,7 +189,12 @@ TEST_F(HndpRun, InfersStreamsAndRecords) {
     EXPECT_NEAR(run.stream_target[size_t(124 * 7 + j)], last, 1e-6) << "joint " << j;
     EXPECT_NEAR(run.stream_actual[size_t(124 * 7 + j)], last, 1e-4) << "joint " << j;
   }
+  // Row c is the target sent (c + 1) periods after the start, as in trajectory.csv.
+  EXPECT_NEAR(run.stream_time[0], 0.02, 1e-9);
   EXPECT_NEAR(run.stream_time[1] - run.stream_time[0], 0.02, 1e-9);
+  const std::string csv = ReadFile(rec + "/run-0001/stream.csv");
+  EXPECT_NE(csv.find("\n0,0.020000,"), std::string::npos) << csv.substr(0, 400);
+  EXPECT_NE(csv.find("\n124,2.500000,"), std::string::npos);
 }
 
 TEST_F(HndpRun, AppendsRunsAndUsesTheGivenSimStart) {
@@ -215,7 +280,130 @@ TEST_F(HndpRun, ARealBusNamesTheInterface) {
   Result r =
       RunTool("--model " + Path("m.hndp") + " --image " + Path("scene.png") + " --bus hndpcan9");
   EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_TRUE(Contains(r.out, "hndp-run: error: --bus hndpcan9: ")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "hndp-run: error: --bus hndpcan9: hndpcan9: ")) << r.out;
+
+  // `hndp stream`'s form: the interface is hndpcan9, not "socketcan:hndpcan9".
+  r = RunTool("--model " + Path("m.hndp") + " --image " + Path("scene.png") +
+              " --bus socketcan:hndpcan9");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(Contains(r.out, "hndp-run: error: --bus socketcan:hndpcan9: hndpcan9: ")) << r.out;
+  EXPECT_FALSE(Contains(r.out, "socketcan:hndpcan9: socketcan:")) << r.out;
+
+  r = RunTool("--model " + Path("m.hndp") + " --image " + Path("scene.png") +
+              " --bus ethercat:eth0");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(Contains(r.out,
+                       "hndp-run: error: --bus ethercat:eth0: unknown bus scheme 'ethercat'; "
+                       "expected 'sim', 'socketcan:<interface>' or an interface name (e.g. can0)"))
+      << r.out;
+}
+
+TEST(BusSpec, TheFormsHndpRunAndHndpStreamTake) {
+  using hndp::deploy::BusSpec;
+  BusSpec b;
+  std::string error;
+  ASSERT_TRUE(hndp::deploy::ParseBusSpec("sim", &b, &error)) << error;
+  EXPECT_EQ(b.kind, BusSpec::Kind::kSim);
+  ASSERT_TRUE(hndp::deploy::ParseBusSpec("socketcan:can0", &b, &error)) << error;
+  EXPECT_EQ(b.kind, BusSpec::Kind::kSocketCan);
+  EXPECT_EQ(b.interface, "can0");
+  ASSERT_TRUE(hndp::deploy::ParseBusSpec("can1", &b, &error)) << error;
+  EXPECT_EQ(b.kind, BusSpec::Kind::kSocketCan);
+  EXPECT_EQ(b.interface, "can1");
+
+  EXPECT_FALSE(hndp::deploy::ParseBusSpec("pcan:0", &b, &error));
+  EXPECT_EQ(error.rfind("unknown bus scheme 'pcan'", 0), 0u) << error;
+  EXPECT_FALSE(hndp::deploy::ParseBusSpec("socketcan:", &b, &error));
+  EXPECT_EQ(error.rfind("empty interface name", 0), 0u) << error;
+  EXPECT_FALSE(hndp::deploy::ParseBusSpec("", &b, &error));
+  EXPECT_FALSE(hndp::deploy::ParseBusSpec("socketcan:a_very_long_can_name", &b, &error));
+  EXPECT_EQ(error, "interface name 'a_very_long_can_name' is longer than 15 characters");
+}
+
+TEST_F(HndpRun, ABadImageLeavesTheDrivesUntouched) {
+  const std::string log = Path("bad_image.log");
+  Result r = RunTool("--model " + Path("m.hndp") + " --image " + Path("missing.png") +
+                     " --bus sim --log " + log);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(
+      Contains(r.out, "hndp-run: error: " + Path("missing.png") + ": cannot read or decode"))
+      << r.out;
+  EXPECT_FALSE(Contains(r.out, "drives  ")) << r.out;
+  const BusTraffic t = ReadTraffic(log);
+  EXPECT_EQ(t.frames, 0);  // the bus was not even opened
+  EXPECT_EQ(t.nmt_start, 0);
+  EXPECT_EQ(t.rpdo, 0);
+  EXPECT_EQ(t.enable_controlwords, 0);
+}
+
+TEST_F(HndpRun, AnUnsafeTrajectoryNeverEnablesADrive) {
+  // The joint state is read over SDO, the trajectory is refused: no NMT start,
+  // no controlword, no target ever reaches a drive.
+  const std::string log = Path("unsafe.log");
+  Result r = RunTool("--model " + Path("m.hndp") + " --image " + Path("scene.png") +
+                     " --bus sim --limit-scale 0.001 --log " + log);
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_TRUE(Contains(r.out, "safety REFUSED")) << r.out;
+  const BusTraffic t = ReadTraffic(log);
+  EXPECT_GE(t.sdo_requests, 7 * 10) << "configuration + position read of 7 drives";
+  EXPECT_EQ(t.nmt_start, 0);
+  EXPECT_EQ(t.rpdo, 0);
+  EXPECT_EQ(t.enable_controlwords, 0);
+
+  // --no-stream: checked, never enabled either.
+  r = RunTool("--model " + Path("m.hndp") + " --image " + Path("scene.png") +
+              " --bus sim --no-stream --log " + Path("no_stream.log"));
+  EXPECT_EQ(r.code, 0) << r.out;
+  const BusTraffic n = ReadTraffic(Path("no_stream.log"));
+  EXPECT_GT(n.sdo_requests, 0);
+  EXPECT_EQ(n.nmt_start, 0);
+  EXPECT_EQ(n.rpdo, 0);
+}
+
+TEST_F(HndpRun, ASafeTrajectoryEnablesThenStreams) {
+  // The counterpart of the two tests above: the log shows the enable sequence
+  // and one RPDO per drive and cycle.
+  const std::string log = Path("safe.log");
+  Result r = RunTool("--model " + Path("m.hndp") + " --image " + Path("scene.png") +
+                     " --bus sim --log " + log);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const BusTraffic t = ReadTraffic(log);
+  EXPECT_EQ(t.nmt_start, 7);
+  EXPECT_GE(t.enable_controlwords, 7 * 125);
+  EXPECT_GE(t.rpdo, 7 * 125);
+}
+
+TEST_F(HndpRun, NamesTheModelFileOnceAndNormalisesTheRecordingPath) {
+  Result r = RunTool("--model " + Path("nope.hndp") + " --image " + Path("scene.png"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(Contains(r.out, "hndp-run: error: " + Path("nope.hndp") + ": io_error: cannot open"))
+      << r.out;
+  EXPECT_EQ(Occurrences(r.out, "nope.hndp"), 1u) << r.out;
+
+  // One flipped byte in the weights: the content hash no longer matches.
+  {
+    FILE* in = std::fopen(Path("m.hndp").c_str(), "rb");
+    ASSERT_NE(in, nullptr);
+    std::vector<char> bytes(1 << 22);
+    bytes.resize(std::fread(bytes.data(), 1, bytes.size(), in));
+    std::fclose(in);
+    bytes[bytes.size() - 64] ^= 0x01;
+    FILE* out = std::fopen(Path("flipped.hndp").c_str(), "wb");
+    ASSERT_NE(out, nullptr);
+    std::fwrite(bytes.data(), 1, bytes.size(), out);
+    std::fclose(out);
+  }
+  r = RunTool("--model " + Path("flipped.hndp") + " --image " + Path("scene.png"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(Contains(r.out, "hndp-run: error: " + Path("flipped.hndp") + ": ")) << r.out;
+  EXPECT_EQ(Occurrences(r.out, "flipped.hndp"), 1u) << r.out;
+
+  const std::string rec = Path("rec_slash");
+  r = RunTool("--model " + Path("m.hndp") + " --image " + Path("scene.png") + " --record " + rec +
+              "//");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(Contains(r.out, "record  " + rec + "/run-0001 (approved)")) << r.out;
+  EXPECT_FALSE(Contains(r.out, "rec_slash//")) << r.out;
 }
 
 }  // namespace

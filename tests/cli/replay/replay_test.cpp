@@ -96,7 +96,9 @@ TEST_F(Replay, SameModelPasses) {
                         " --junit " + Path("same.xml"));
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_TRUE(Contains(r.out, "PASS " + Path("rec") + "/run-0001")) << r.out;
-  EXPECT_TRUE(Contains(r.out, "PASS " + Path("rec") + "/run-0002")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "PASS " + Path("rec") + "/run-0002\n"))
+      << r.out;  // no trailing blanks
+  EXPECT_FALSE(Contains(r.out, " \n")) << r.out;
   EXPECT_TRUE(Contains(r.out, "max |diff| 0.0e+00 rad"))
       << r.out;  // same model, same CPU: bit for bit
   EXPECT_TRUE(Contains(r.out, "sim drives done (125 cycles")) << r.out;
@@ -193,6 +195,16 @@ TEST_F(Replay, ModelForAnotherRobotIsRefused) {
   const Result r = Hndp("replay --model " + Path("other.hndp") + " --recording " + Path("rec"));
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_TRUE(Contains(r.out, "not the same robot")) << r.out;
+}
+
+TEST_F(Replay, ACorruptModelIsNamedOnce) {
+  ASSERT_EQ(Shell("head -c 2000 '" + Path("m.hndp") + "' > '" + Path("cut.hndp") + "'").code, 0);
+  const Result r = Hndp("replay --model " + Path("cut.hndp") + " --recording " + Path("rec"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(
+      Contains(r.out, "hndp: error: " + Path("cut.hndp") + ": verifier_failed: FlatBuffers"))
+      << r.out;
+  EXPECT_EQ(r.out.find("cut.hndp"), r.out.rfind("cut.hndp")) << r.out;
 }
 
 }  // namespace

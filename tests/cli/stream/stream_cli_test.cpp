@@ -238,9 +238,16 @@ TEST(StreamCli, BadInputIsANamedOneLineError) {
   r = Hndp("stream --trajectory " + P("ok.csv") + " --bus socketcan:can0");
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(Has(r.out, "hndp: error: --bus socketcan:can0: can0: ")) << r.out;
-  r = Hndp("stream --trajectory " + P("ok.csv") + " --bus ethercat");
+  // Same --bus forms as hndp-run: a bare interface name is SocketCAN too.
+  r = Hndp("stream --trajectory " + P("ok.csv") + " --bus can0");
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(Has(r.out, "--bus: expected 'sim' or 'socketcan:<interface>'")) << r.out;
+  EXPECT_TRUE(Has(r.out, "hndp: error: --bus can0: can0: ")) << r.out;
+  r = Hndp("stream --trajectory " + P("ok.csv") + " --bus ethercat:eth0");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_TRUE(Has(r.out,
+                  "hndp: error: --bus ethercat:eth0: unknown bus scheme 'ethercat'; "
+                  "expected 'sim', 'socketcan:<interface>' or an interface name"))
+      << r.out;
 }
 
 TEST(StreamCli, RefusesAnUnsafeTrajectoryBeforeEnablingTheDrives) {
