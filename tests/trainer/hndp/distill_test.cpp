@@ -70,7 +70,9 @@ TEST(Distill, LossFallsAndTrainingIsReproducible) {
   nn::Network<float> a(spec), b(spec);
   a.Initialize(2);
   b.Initialize(2);
-  Distiller da(&a, opt), db(&b, {opt.alpha, 0, 8, 3, 7, opt.adam});  // other thread count
+  DistillOptions other = opt;
+  other.threads = 3;  // other thread count
+  Distiller da(&a, opt), db(&b, other);
   const DistillStats before = da.Evaluate(data.samples);
   DistillStats last;
   for (int e = 0; e < 60; ++e) {

@@ -224,6 +224,28 @@ TEST(Losses, TrajectoryAndVelocityMseGradients) {
   EXPECT_EQ(TrajectoryMse(target.data(), target.data(), points, dof, 1.0, g0.data()), 0.0);
 }
 
+TEST(Losses, EndVelocityTermSeesOnlyTheTrajectoryEnd) {
+  std::mt19937_64 rng(9);
+  const int points = 12, dof = 2, first = 9;  // velocities of points 9..11
+  auto y = RandomVector(points * dof, rng);
+  const std::vector<double> target(y.size(), 0.0);  // at rest
+  std::vector<double> g(y.size(), 0.0);
+  const double dt = 0.02, l = VelocityMse(y.data(), target.data(), points, dof, dt, 1.0, g.data(),
+                                          first);
+  double ref = 0;
+  for (int t = first; t < points; ++t)
+    for (int d = 0; d < dof; ++d) ref += std::pow((y[t * dof + d] - y[(t - 1) * dof + d]) / dt, 2);
+  EXPECT_NEAR(l, ref / ((points - first) * dof), 1e-9 * ref);
+  // Points before first-1 get no gradient; the moving end does.
+  for (int i = 0; i < (first - 1) * dof; ++i) EXPECT_EQ(g[i], 0.0) << i;
+  EXPECT_NE(g[(points - 1) * dof], 0.0);
+  auto loss = [&] {
+    std::vector<double> scratch(y.size(), 0.0);
+    return VelocityMse(y.data(), target.data(), points, dof, dt, 1.0, scratch.data(), first);
+  };
+  EXPECT_LT(GradientError(y, g, loss, SomeIndices(y.size(), 24, rng)), 1e-7);
+}
+
 TEST(Losses, CrossEntropyValueAndGradient) {
   std::mt19937_64 rng(6);
   auto z = RandomVector(10, rng, -3, 3);

@@ -536,6 +536,52 @@ std::vector<float> PrepareFor(const cv::Mat& img, const nn::NetworkSpec& spec) {
   return nn::PrepareImage(m.data, m.cols, m.rows, m.channels(), m.step[0], spec);
 }
 
+// Learning rate of distillation epoch e of a round: cosine from lr down to
+// lr/20 over the round's epochs (Adam restarts each round), or constant. The
+// late small steps settle the fit that the noisy early ones only approach.
+double ScheduledRate(const TrainConfig& c, int round, int epoch) {
+  const double peak = round == 0 ? c.lr : c.lr * c.refine_lr;
+  if (c.lr_schedule != "cosine" || c.epochs <= 1) return peak;
+  const double lo = 0.05 * c.lr, f = double(epoch) / double(c.epochs - 1);
+  return lo + 0.5 * (peak - lo) * (1 + std::cos(3.14159265358979323846 * f));
+}
+
+// The head's bias starts at the mean local expert (its DMP goal offset and
+// weights, or its trajectory at the vanilla knots, in the head's normalised
+// units). A random head makes the DMP trajectories diverge by metres at the
+// start and the first epochs only undo that; from the mean, distillation
+// learns only how the trajectory varies with the image.
+void StartHeadAtMeanExpert(nn::Network<float>& net, const TrainingState& s) {
+  const nn::NetworkSpec& spec = net.spec();
+  if (!spec.trajectory_head() || s.experts.empty()) return;
+  const int last = net.dense_count() - 1;
+  const nn::Dense<float>& head = net.dense(last);
+  float* bias = net.parameters().data() + net.dense_offset(last) + head.in() * head.out();
+  const int dof = spec.dof(), points = spec.dmp.points;
+  std::vector<double> mean(size_t(head.out()), 0.0);
+  const double share = 1.0 / double(s.experts.size());
+  for (const Expert& e : s.experts) {
+    if (spec.head == nn::HeadType::kNdp) {
+      if (e.goal.empty()) return;
+      const int n = spec.dmp.n_basis;
+      for (int d = 0; d < dof; ++d) {
+        mean[size_t(d) * (n + 1)] += share * (e.goal[d] - e.y0[d]) / spec.goal_scale[d];
+        for (int i = 0; i < n; ++i)
+          mean[size_t(d) * (n + 1) + 1 + i] += share * e.w[size_t(d) * n + i] / spec.weight_scale[d];
+      }
+    } else {
+      const int knots = head.out() / dof;
+      const double spacing = knots > 1 ? double(points - 1) / (knots - 1) : 0.0;
+      for (int k = 0; k < knots; ++k) {
+        const size_t t = size_t(std::lround(k * spacing));
+        for (int d = 0; d < dof; ++d)
+          mean[size_t(k) * dof + d] += share * (e.demo[t * dof + d] - e.y0[d]) / spec.traj_scale[d];
+      }
+    }
+  }
+  for (int i = 0; i < head.out(); ++i) bias[i] = float(mean[size_t(i)]);
+}
+
 }  // namespace
 
 void HndpTrainer::Save(const RunOptions& o) const {
@@ -558,6 +604,7 @@ void HndpTrainer::Pretrain(const RunOptions& o, int* budget) {
   if (data.empty() || c.pretrain_epochs == 0) {
     net_ = std::make_unique<nn::Network<float>>(policy);
     net_->Initialize(Mix(s.seed, 0x1417));
+    StartHeadAtMeanExpert(*net_, s);
     s.phase = "distill";
     s.epoch = 0;
     return;
@@ -635,6 +682,7 @@ void HndpTrainer::Pretrain(const RunOptions& o, int* budget) {
     if (s.epoch < c.pretrain_epochs) Save(o);
   }
   net_ = std::make_unique<nn::Network<float>>(net_->WithHead(policy, Mix(s.seed, 0x4EAD)));
+  StartHeadAtMeanExpert(*net_, s);
   adam_steps_ = 0;
   adam_m_.clear();
   adam_v_.clear();
@@ -681,6 +729,8 @@ void HndpTrainer::Distill(const RunOptions& o, int* budget) {
   DistillOptions opt;
   opt.alpha = s.alpha;
   opt.velocity_weight = c.velocity_weight;
+  opt.rest_weight = c.rest_weight;
+  opt.rest_points = std::max(1, int(std::lround(0.5 / spec.control_period)));
   opt.batch_size = c.batch;
   opt.threads = c.threads;
   opt.adam.learning_rate = c.lr;
@@ -693,6 +743,7 @@ void HndpTrainer::Distill(const RunOptions& o, int* budget) {
   while (s.epoch < c.epochs) {
     if (o.max_epochs > 0 && *budget <= 0) return;
     opt.seed = Mix(s.seed, 0xD157, uint64_t(s.round), uint64_t(s.epoch));
+    opt.adam.learning_rate = ScheduledRate(c, s.round, s.epoch);
     Distiller dist(net_.get(), opt);
     if (adam_steps_ > 0) dist.optimizer().Restore(adam_steps_, adam_m_, adam_v_);
     const DistillStats st = dist.RunEpoch(samples);

@@ -25,31 +25,40 @@ TrainConfig BudgetPreset(const std::string& budget) {
     c.pretrain_scenes = 24;
     c.pretrain_epochs = 3;
     c.pretrain_lr = 3e-3;
-  } else if (budget == "small") {  // a few minutes on 2 cores
+    c.refine_lr = 0.25;
+    c.velocity_weight = 0.05;
+    c.rest_weight = 1;
+  } else if (budget == "small") {  // ./tools/demo: ~3 minutes for 5 scooping rounds on 2 cores
     c.rounds = 5;
-    c.epochs = 4;
-    c.batch = 8;
+    c.epochs = 60;
+    c.batch = 16;
     c.lr = 2e-3;
-    c.obs_per_region = 1;
+    c.refine_lr = 0.25;
+    c.obs_per_region = 4;
     c.regions = 0;
-    c.image = 40;
+    c.image = 64;
     c.n_basis = 30;
     c.convs = {{32, 7, 2, 0}, {16, 5, 1, 0}, {16, 5, 1, 0}};
-    c.pretrain_scenes = 48;
-    c.pretrain_epochs = 4;
+    c.pretrain_scenes = 1000;
+    c.pretrain_epochs = 20;
     c.pretrain_lr = 2e-3;
+    c.velocity_weight = 0.05;
+    c.rest_weight = 1;
   } else if (budget == "paper") {  // the paper's network and image sizes (appendix)
     c.rounds = 5;
-    c.epochs = 30;
+    c.epochs = 100;
     c.batch = 32;
     c.lr = 1e-3;
+    c.refine_lr = 0.25;
     c.obs_per_region = 5;
     c.regions = 0;
     c.image = 0;
     c.n_basis = 30;
     c.convs = {{64, 7, 2, 0}, {32, 5, 1, 0}, {32, 5, 1, 0}};
-    c.pretrain_scenes = 200;
-    c.pretrain_epochs = 10;
+    c.pretrain_scenes = 1000;
+    c.pretrain_epochs = 20;
+    c.velocity_weight = 0.05;
+    c.rest_weight = 1;
   } else {
     throw ConfigError("unknown budget '" + budget + "' (known: tiny, small, paper)");
   }
@@ -161,6 +170,9 @@ TrainConfig ParseTrainConfig(const json& j, const std::string& source) {
   r.Int("pretrain_epochs", &c.pretrain_epochs, 0);
   r.Num("pretrain_lr", &c.pretrain_lr, 0, true);
   r.Num("velocity_weight", &c.velocity_weight, 0, false);
+  r.Num("rest_weight", &c.rest_weight, 0, false);
+  r.Num("refine_lr", &c.refine_lr, 0, true);
+  r.Str("lr_schedule", &c.lr_schedule, {"cosine", "constant"});
   r.Num("max_grad_norm", &c.max_grad_norm, 0, false);
   r.Int("threads", &c.threads, 0);
   r.Str("robust_loss", &c.robust_loss, {});
@@ -209,6 +221,9 @@ json TrainConfigToJson(const TrainConfig& c) {
             {"pretrain_epochs", c.pretrain_epochs},
             {"pretrain_lr", c.pretrain_lr},
             {"velocity_weight", c.velocity_weight},
+            {"rest_weight", c.rest_weight},
+            {"refine_lr", c.refine_lr},
+            {"lr_schedule", c.lr_schedule},
             {"max_grad_norm", c.max_grad_norm},
             {"threads", c.threads},
             {"robust_loss", c.robust_loss}};

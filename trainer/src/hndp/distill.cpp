@@ -24,15 +24,22 @@ double Distiller::SampleLoss(const DistillSample& s, nn::Network<float>::Workspa
   const nn::NetworkSpec& spec = net_->spec();
   const int T = spec.dmp.points, dof = spec.dof();
   const float dt = float(spec.control_period), vw = float(options_.velocity_weight);
-  double l_bc = nn::TrajectoryMse(ws.position.data(), s.local, T, dof, 1.0f, ws.d_position.data());
-  if (vw > 0)
-    l_bc += nn::VelocityMse(ws.position.data(), s.local, T, dof, dt, vw, ws.d_position.data());
+  const float rw = float(options_.rest_weight);
+  const int rest_from = std::max(1, T - options_.rest_points);
+  // Position, velocity and end-at-rest terms against one target, scaled by w.
+  auto terms = [&](const float* target, float w) {
+    double l = nn::TrajectoryMse(ws.position.data(), target, T, dof, w, ws.d_position.data());
+    if (vw > 0)
+      l += nn::VelocityMse(ws.position.data(), target, T, dof, dt, w * vw, ws.d_position.data());
+    if (rw > 0)
+      l += nn::VelocityMse(ws.position.data(), target, T, dof, dt, w * rw, ws.d_position.data(),
+                           rest_from);
+    return l;
+  };
+  double l_bc = terms(s.local, 1.0f);
   double l_g = 0;
   if (s.demo) {
-    const float a = float(options_.alpha);
-    l_g = nn::TrajectoryMse(ws.position.data(), s.demo, T, dof, a, ws.d_position.data());
-    if (vw > 0)
-      l_g += nn::VelocityMse(ws.position.data(), s.demo, T, dof, dt, a * vw, ws.d_position.data());
+    l_g = terms(s.demo, float(options_.alpha));
     l_g /= options_.alpha > 0 ? options_.alpha : 1.0;
   }
   *bc = l_bc;

@@ -21,12 +21,14 @@ S TrajectoryMse(const S* y, const S* target, int points, int dof, S weight, S* g
 }
 
 template <typename S>
-S VelocityMse(const S* y, const S* target, int points, int dof, S dt, S weight, S* grad) {
-  if (points < 2) return S(0);
-  const long n = static_cast<long>(points - 1) * dof;
+S VelocityMse(const S* y, const S* target, int points, int dof, S dt, S weight, S* grad,
+              int first) {
+  first = first < 1 ? 1 : first;
+  if (points <= first) return S(0);
+  const long n = static_cast<long>(points - first) * dof;
   const S scale = weight / S(n), inv_dt = S(1) / dt;
   S loss = S(0);
-  for (int t = 1; t < points; ++t)
+  for (int t = first; t < points; ++t)
     for (int d = 0; d < dof; ++d) {
       const long i = static_cast<long>(t) * dof + d, j = i - dof;
       const S e = ((y[i] - y[j]) - (target[i] - target[j])) * inv_dt;
@@ -64,7 +66,7 @@ S CrossEntropy(const S* logits, int n, int label, S* grad) {
 
 #define HNDP_INSTANTIATE(S)                                          \
   template S TrajectoryMse<S>(const S*, const S*, int, int, S, S*);  \
-  template S VelocityMse<S>(const S*, const S*, int, int, S, S, S*); \
+  template S VelocityMse<S>(const S*, const S*, int, int, S, S, S*, int); \
   template S Mse<S>(const S*, const S*, int, S*);                    \
   template S CrossEntropy<S>(const S*, int, int, S*);
 HNDP_INSTANTIATE(float)

@@ -46,6 +46,9 @@ struct TrainConfig {
   double pretrain_lr = 1e-3;
   // Optimiser details
   double velocity_weight = 0;        // finite-difference velocity term in both losses
+  double rest_weight = 0;            // velocity term over the last 0.5 s: end at rest
+  double refine_lr = 1.0;            // rounds >= 1 start at lr * refine_lr (fine-tuning)
+  std::string lr_schedule = "cosine";  // per round: "cosine" (to lr/20) | "constant"
   double max_grad_norm = 1.0;        // 0 = no clipping
   int threads = 0;                   // 0 = all cores (results do not depend on it)
   std::string robust_loss = "none";  // local fits: "none" | "huber:0.05" | "cauchy:0.02"

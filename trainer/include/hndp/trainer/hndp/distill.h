@@ -4,7 +4,8 @@
 //   L_BC = mean (y - y_local)^2    the local expert's trajectory for that region
 //   L_g  = mean (y - y_demo)^2     the region's demonstration
 // with Adam. alpha = 1 writing, 0.5 scooping/pouring (appendix). Optional
-// velocity term (finite differences, see losses.h) on both. Epoch order is a
+// velocity term (finite differences, see losses.h) on both, and an
+// end-at-rest velocity term over the final points. Epoch order is a
 // seeded shuffle, so the same samples + seed give the same model bytes.
 #ifndef HNDP_TRAINER_HNDP_DISTILL_H_
 #define HNDP_TRAINER_HNDP_DISTILL_H_
@@ -31,6 +32,12 @@ struct DistillSample {
 struct DistillOptions {
   double alpha = 0.5;            // weight of L_g
   double velocity_weight = 0.0;  // weight of the finite-difference velocity terms
+  // Weight of a velocity term over the last `rest_points` points only. The
+  // position loss barely sees a trajectory that is still moving at its end,
+  // but the robot must stop there (the hold after the last point turns the
+  // final velocity into an acceleration step that the limit check rejects).
+  double rest_weight = 0.0;
+  int rest_points = 25;  // 0.5 s at 50 Hz
   int batch_size = 32;
   int threads = 0;  // 0: all cores
   uint64_t seed = 1;

@@ -10,10 +10,12 @@ namespace hndp::trainer::nn {
 template <typename S>
 S TrajectoryMse(const S* y, const S* target, int points, int dof, S weight, S* grad);
 
-// weight * mean over (points-1) x dof of (v - v_target)^2 with finite-difference
-// velocities v_t = (y_t - y_{t-1}) / dt, t = 1..points-1 (same for target).
+// weight * mean over (points-first) x dof of (v - v_target)^2 with finite-difference
+// velocities v_t = (y_t - y_{t-1}) / dt, t = first..points-1 (same for target).
+// first > 1 restricts the term to the trajectory's end (the end-at-rest term).
 template <typename S>
-S VelocityMse(const S* y, const S* target, int points, int dof, S dt, S weight, S* grad);
+S VelocityMse(const S* y, const S* target, int points, int dof, S dt, S weight, S* grad,
+              int first = 1);
 
 // mean over n of (y - target)^2 (object-position pretraining).
 template <typename S>
