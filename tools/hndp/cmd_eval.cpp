@@ -101,7 +101,7 @@ void EvalModel(const EvalOptions& o, const Task& task, Split split) {
   const int regions = task.RegionCount(split);
   driver::EvalResult result;
   try {
-    result = driver::EvaluateModel(task, bytes, split, o.trials * regions, /*seed=*/0);
+    result = driver::EvaluateModel(task, bytes, split, o.trials * regions, driver::kHeldOutSeed);
   } catch (const std::runtime_error& e) {
     throw hndp::cli::UserError(o.model + ": " + e.what());
   }

@@ -146,7 +146,7 @@ void RunTrain(const TrainOptions& o) {
               trainer->state().task.c_str(), bytes.size());
   if (o.eval_trials > 0) {
     if (!task) throw hndp::cli::UserError("--eval-trials needs a simulated task");
-    const EvalResult e = EvaluateModel(*task, bytes, Split::kTest, o.eval_trials, o.seed * 31 + 17);
+    const EvalResult e = EvaluateModel(*task, bytes, Split::kTest, o.eval_trials, kHeldOutSeed);
     double lo, hi;
     WilsonInterval(e.successes, e.trials, &lo, &hi);
     std::printf(

@@ -101,7 +101,7 @@ Table1Result RunTable1(const Table1Options& o) {
       cell.method = m.name;
       RunOptions ro;
       ro.progress = o.progress;
-      const uint64_t eval_seed = o.seed * 31 + 17;
+      const uint64_t eval_seed = kHeldOutSeed;
       if (m.iterative)
         ro.on_model = [&](int, const std::vector<uint8_t>& bytes) {
           const EvalResult e = EvaluateModel(*task, bytes, Split::kTest, o.trials, eval_seed);

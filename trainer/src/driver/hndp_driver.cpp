@@ -546,17 +546,20 @@ double ScheduledRate(const TrainConfig& c, int round, int epoch) {
   return lo + 0.5 * (peak - lo) * (1 + std::cos(3.14159265358979323846 * f));
 }
 
-// The head's bias starts at the mean local expert (its DMP goal offset and
-// weights, or its trajectory at the vanilla knots, in the head's normalised
-// units). A random head makes the DMP trajectories diverge by metres at the
-// start and the first epochs only undo that; from the mean, distillation
-// learns only how the trajectory varies with the image.
+// The head's layer starts with zero weights and its bias at the mean local
+// expert (its DMP goal offset and weights, or its trajectory at the vanilla
+// knots, in the head's normalised units), so the first policy is the mean
+// trajectory for every image. A random head on a pretrained trunk (whose
+// activations grow large, classification especially) makes the DMP diverge
+// by metres and the first epochs only undo that.
 void StartHeadAtMeanExpert(nn::Network<float>& net, const TrainingState& s) {
   const nn::NetworkSpec& spec = net.spec();
   if (!spec.trajectory_head() || s.experts.empty()) return;
   const int last = net.dense_count() - 1;
   const nn::Dense<float>& head = net.dense(last);
-  float* bias = net.parameters().data() + net.dense_offset(last) + head.in() * head.out();
+  float* weights = net.parameters().data() + net.dense_offset(last);
+  float* bias = weights + head.in() * head.out();
+  std::fill(weights, bias, 0.0f);
   const int dof = spec.dof(), points = spec.dmp.points;
   std::vector<double> mean(size_t(head.out()), 0.0);
   const double share = 1.0 / double(s.experts.size());

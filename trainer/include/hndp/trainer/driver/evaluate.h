@@ -51,6 +51,11 @@ struct EvalResult {
   double rate() const { return trials ? double(successes) / trials : 0.0; }
 };
 
+// Scene seed of the held-out evaluation: one fixed set of test scenes for every
+// training seed, so `hndp train --eval-trials N`, `hndp bench table1 --trials N`
+// and `hndp eval` judge the same first N scenes and their verdicts compare.
+inline constexpr uint64_t kHeldOutSeed = 0;
+
 // `trials` scenes of `split`, cycling over its regions (trial t: region t %
 // count, scene seed from `seed` and t, round `round`). Deterministic.
 EvalResult EvaluateModel(const Task& task, const std::vector<uint8_t>& model_bytes, Split split,
