@@ -37,10 +37,31 @@ TEST(TrainConfig, ErrorsNameTheField) {
   EXPECT_EQ(Error(R"({"rounds":0})"), "cfg.json: field 'rounds': expected an integer >= 1, got 0");
   EXPECT_EQ(Error(R"({"head":"mlp"})"), "cfg.json: field 'head': 'mlp' is not one of ndp, vanilla");
   EXPECT_EQ(Error(R"({"rouns":3})"), "cfg.json: unknown field 'rouns' (see docs/HNDP.md)");
+  EXPECT_EQ(Error(R"({"lr_schedule":"step"})"),
+            "cfg.json: field 'lr_schedule': 'step' is not one of cosine, constant");
+  EXPECT_EQ(Error(R"({"refine_lr":0})"),
+            "cfg.json: field 'refine_lr': expected a number > 0.000000, got 0");
   EXPECT_EQ(Error(R"({"budget":"huge"})"),
             "cfg.json: field 'budget': 'huge' is not one of tiny, small, paper");
   EXPECT_EQ(Error(R"({"convs":[[8,5]]})"),
             "cfg.json: field 'convs': entry 0 is not [out_channels, kernel, stride]");
+}
+
+TEST(TrainConfig, DistillLearningRateIsACosinePerRound) {
+  TrainConfig c = BudgetPreset("small");
+  c.lr = 2e-3;
+  c.refine_lr = 0.25;
+  c.epochs = 11;
+  EXPECT_DOUBLE_EQ(DistillLearningRate(c, 0, 0), 2e-3);
+  EXPECT_NEAR(DistillLearningRate(c, 0, 5), 0.5 * (2e-3 + 1e-4), 1e-12);  // half-way
+  EXPECT_NEAR(DistillLearningRate(c, 0, 10), 1e-4, 1e-12);                // lr / 20
+  EXPECT_DOUBLE_EQ(DistillLearningRate(c, 3, 0), 5e-4);                   // fine-tuning peak
+  EXPECT_NEAR(DistillLearningRate(c, 3, 10), 1e-4, 1e-12);
+  for (int e = 1; e < c.epochs; ++e)
+    EXPECT_LT(DistillLearningRate(c, 0, e), DistillLearningRate(c, 0, e - 1)) << e;
+  c.lr_schedule = "constant";
+  EXPECT_DOUBLE_EQ(DistillLearningRate(c, 0, 10), 2e-3);
+  EXPECT_DOUBLE_EQ(DistillLearningRate(c, 2, 10), 5e-4);
 }
 
 TEST(Table1, MethodsKeepTheBudget) {

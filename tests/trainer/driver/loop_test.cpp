@@ -109,6 +109,36 @@ TEST(HndpLoop, ResumeAfterInterruptionsGivesTheUninterruptedBytes) {
   fs::remove_all(dir);
 }
 
+// Before any distillation step the policy is the mean local expert for every
+// image (zero head weights, bias = mean DMP parameters; the DMP is linear in
+// goal and weights), not a random DMP.
+TEST(HndpLoop, UntrainedPolicyIsTheMeanLocalExpert) {
+  Fixture f;
+  TrainConfig c = TestConfig();
+  c.rounds = 1;
+  c.epochs = 0;
+  auto t = f.Fresh(c, 3);
+  ASSERT_TRUE(t->Run(f.Sim(), {}));
+  const auto& experts = t->state().experts;
+  ASSERT_EQ(experts.size(), 3u);
+  std::vector<double> mean(experts[0].rollout.size(), 0.0);
+  for (const auto& e : experts)
+    for (size_t k = 0; k < mean.size(); ++k) mean[k] += e.rollout[k] / double(experts.size());
+  RuntimePolicy policy(t->ModelBytes());
+  for (int region : {0, 7}) {
+    const Scene scene = f.task->SampleScene(Split::kTest, region, 0, 11);
+    const JointTrajectory y = policy.Run(f.task->RenderObservation(scene), scene.start_q.data());
+    ASSERT_EQ(y.q.size(), mean.size());
+    double worst = 0, spread = 0;
+    for (size_t k = 0; k < mean.size(); ++k) {
+      worst = std::max(worst, std::abs(y.q[k] - mean[k]));
+      spread = std::max(spread, std::abs(experts[0].rollout[k] - experts[2].rollout[k]));
+    }
+    EXPECT_LT(worst, 2e-3) << "region " << region;
+    EXPECT_GT(spread, 0.05);  // the experts differ: the mean is not trivially any of them
+  }
+}
+
 TEST(HndpLoop, RefinementPullsGlobalTowardsLocalAndLowersTheLoss) {
   Fixture f;
   TrainConfig c = TestConfig();
@@ -128,7 +158,7 @@ TEST(HndpLoop, RefinementPullsGlobalTowardsLocalAndLowersTheLoss) {
   EXPECT_LT(h.back().local_global_rms, h.front().local_global_rms);
   EXPECT_LT(h.back().l_bc, h.front().l_bc);
   EXPECT_EQ(h.back().observations, 3 * 2 * 4);  // 3 regions x 2 observations x 4 rounds
-  ASSERT_EQ(lines.size(), 4u + 1u);                     // pretrain + one summary per round
+  ASSERT_EQ(lines.size(), 4u + 1u);             // pretrain + one summary per round
   EXPECT_NE(lines.back().find("round 4/4: local RMSE"), std::string::npos) << lines.back();
 }
 

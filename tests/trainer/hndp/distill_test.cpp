@@ -10,6 +10,7 @@
 
 #include "hndp/kinematics.h"
 #include "hndp/trainer/hndp/distill.h"
+#include "hndp/trainer/nn/losses.h"
 
 namespace hndp::trainer {
 namespace {
@@ -87,6 +88,38 @@ TEST(Distill, LossFallsAndTrainingIsReproducible) {
   EXPECT_LT(after.l_g, 0.2 * before.l_g);
   EXPECT_EQ(0, std::memcmp(a.parameters().data(), b.parameters().data(),
                            a.parameters().size() * sizeof(float)));
+}
+
+// The end-at-rest term is the velocity error over the last rest_points
+// points, against both targets (L_BC and alpha * L_g), added to the loss.
+TEST(Distill, RestTermAddsTheEndVelocityErrorOfBothTargets) {
+  const nn::NetworkSpec spec = Spec();
+  const Data data = MakeData(spec, 6);
+  nn::Network<float> net(spec);
+  net.Initialize(2);
+  DistillOptions plain;
+  plain.alpha = 0.5;
+  DistillOptions rest = plain;
+  rest.rest_weight = 0.3;
+  rest.rest_points = 5;
+  const DistillStats a = Distiller(&net, plain).Evaluate(data.samples);
+  const DistillStats b = Distiller(&net, rest).Evaluate(data.samples);
+  const int T = spec.dmp.points, dof = spec.dof();
+  const float dt = float(spec.control_period);
+  auto ws = net.MakeWorkspace();
+  std::vector<float> g(size_t(T) * dof);
+  double expected = 0;
+  for (const DistillSample& x : data.samples) {
+    net.Forward({x.image, x.q, nullptr}, ws);
+    expected +=
+        nn::VelocityMse(ws.position.data(), x.local, T, dof, dt, 0.3f, g.data(), T - 5) +
+        0.5 * nn::VelocityMse(ws.position.data(), x.demo, T, dof, dt, 0.3f, g.data(), T - 5);
+  }
+  expected /= double(data.samples.size());
+  ASSERT_GT(expected, 0);
+  EXPECT_NEAR(b.loss - a.loss, expected, 1e-4 * expected);
+  EXPECT_GT(b.l_bc, a.l_bc);
+  EXPECT_GT(b.l_g, a.l_g);
 }
 
 TEST(Distill, NeedsATrajectoryHead) {

@@ -230,8 +230,8 @@ TEST(Losses, EndVelocityTermSeesOnlyTheTrajectoryEnd) {
   auto y = RandomVector(points * dof, rng);
   const std::vector<double> target(y.size(), 0.0);  // at rest
   std::vector<double> g(y.size(), 0.0);
-  const double dt = 0.02, l = VelocityMse(y.data(), target.data(), points, dof, dt, 1.0, g.data(),
-                                          first);
+  const double dt = 0.02,
+               l = VelocityMse(y.data(), target.data(), points, dof, dt, 1.0, g.data(), first);
   double ref = 0;
   for (int t = first; t < points; ++t)
     for (int d = 0; d < dof; ++d) ref += std::pow((y[t * dof + d] - y[(t - 1) * dof + d]) / dt, 2);

@@ -536,16 +536,6 @@ std::vector<float> PrepareFor(const cv::Mat& img, const nn::NetworkSpec& spec) {
   return nn::PrepareImage(m.data, m.cols, m.rows, m.channels(), m.step[0], spec);
 }
 
-// Learning rate of distillation epoch e of a round: cosine from lr down to
-// lr/20 over the round's epochs (Adam restarts each round), or constant. The
-// late small steps settle the fit that the noisy early ones only approach.
-double ScheduledRate(const TrainConfig& c, int round, int epoch) {
-  const double peak = round == 0 ? c.lr : c.lr * c.refine_lr;
-  if (c.lr_schedule != "cosine" || c.epochs <= 1) return peak;
-  const double lo = 0.05 * c.lr, f = double(epoch) / double(c.epochs - 1);
-  return lo + 0.5 * (peak - lo) * (1 + std::cos(3.14159265358979323846 * f));
-}
-
 // The head's layer starts with zero weights and its bias at the mean local
 // expert (its DMP goal offset and weights, or its trajectory at the vanilla
 // knots, in the head's normalised units), so the first policy is the mean
@@ -570,7 +560,8 @@ void StartHeadAtMeanExpert(nn::Network<float>& net, const TrainingState& s) {
       for (int d = 0; d < dof; ++d) {
         mean[size_t(d) * (n + 1)] += share * (e.goal[d] - e.y0[d]) / spec.goal_scale[d];
         for (int i = 0; i < n; ++i)
-          mean[size_t(d) * (n + 1) + 1 + i] += share * e.w[size_t(d) * n + i] / spec.weight_scale[d];
+          mean[size_t(d) * (n + 1) + 1 + i] +=
+              share * e.w[size_t(d) * n + i] / spec.weight_scale[d];
       }
     } else {
       const int knots = head.out() / dof;
@@ -746,7 +737,7 @@ void HndpTrainer::Distill(const RunOptions& o, int* budget) {
   while (s.epoch < c.epochs) {
     if (o.max_epochs > 0 && *budget <= 0) return;
     opt.seed = Mix(s.seed, 0xD157, uint64_t(s.round), uint64_t(s.epoch));
-    opt.adam.learning_rate = ScheduledRate(c, s.round, s.epoch);
+    opt.adam.learning_rate = DistillLearningRate(c, s.round, s.epoch);
     Distiller dist(net_.get(), opt);
     if (adam_steps_ > 0) dist.optimizer().Restore(adam_steps_, adam_m_, adam_v_);
     const DistillStats st = dist.RunEpoch(samples);

@@ -1,5 +1,7 @@
 #include "hndp/trainer/driver/train_config.h"
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -229,6 +231,13 @@ json TrainConfigToJson(const TrainConfig& c) {
             {"robust_loss", c.robust_loss}};
   if (c.alpha < 0) j.erase("alpha");  // task default
   return j;
+}
+
+double DistillLearningRate(const TrainConfig& c, int round, int epoch) {
+  const double peak = round == 0 ? c.lr : c.lr * c.refine_lr;
+  if (c.lr_schedule != "cosine" || c.epochs <= 1) return peak;
+  const double lo = std::min(0.05 * c.lr, peak), f = double(epoch) / double(c.epochs - 1);
+  return lo + 0.5 * (peak - lo) * (1 + std::cos(3.14159265358979323846 * f));
 }
 
 double DefaultAlpha(const std::string& task) { return task == "write" ? 1.0 : 0.5; }

@@ -64,10 +64,10 @@ S CrossEntropy(const S* logits, int n, int label, S* grad) {
   return log_z - logits[label];
 }
 
-#define HNDP_INSTANTIATE(S)                                          \
-  template S TrajectoryMse<S>(const S*, const S*, int, int, S, S*);  \
+#define HNDP_INSTANTIATE(S)                                               \
+  template S TrajectoryMse<S>(const S*, const S*, int, int, S, S*);       \
   template S VelocityMse<S>(const S*, const S*, int, int, S, S, S*, int); \
-  template S Mse<S>(const S*, const S*, int, S*);                    \
+  template S Mse<S>(const S*, const S*, int, S*);                         \
   template S CrossEntropy<S>(const S*, int, int, S*);
 HNDP_INSTANTIATE(float)
 HNDP_INSTANTIATE(double)

@@ -45,13 +45,13 @@ struct TrainConfig {
   int pretrain_epochs = 4;
   double pretrain_lr = 1e-3;
   // Optimiser details
-  double velocity_weight = 0;        // finite-difference velocity term in both losses
-  double rest_weight = 0;            // velocity term over the last 0.5 s: end at rest
-  double refine_lr = 1.0;            // rounds >= 1 start at lr * refine_lr (fine-tuning)
+  double velocity_weight = 0;          // finite-difference velocity term in both losses
+  double rest_weight = 0;              // velocity term over the last 0.5 s: end at rest
+  double refine_lr = 1.0;              // rounds >= 1 start at lr * refine_lr (fine-tuning)
   std::string lr_schedule = "cosine";  // per round: "cosine" (to lr/20) | "constant"
-  double max_grad_norm = 1.0;        // 0 = no clipping
-  int threads = 0;                   // 0 = all cores (results do not depend on it)
-  std::string robust_loss = "none";  // local fits: "none" | "huber:0.05" | "cauchy:0.02"
+  double max_grad_norm = 1.0;          // 0 = no clipping
+  int threads = 0;                     // 0 = all cores (results do not depend on it)
+  std::string robust_loss = "none";    // local fits: "none" | "huber:0.05" | "cauchy:0.02"
 };
 
 // The presets. Throws ConfigError for an unknown name.
@@ -61,6 +61,13 @@ TrainConfig BudgetPreset(const std::string& budget);
 TrainConfig ParseTrainConfig(const nlohmann::json& j, const std::string& source);
 TrainConfig ReadTrainConfig(const std::string& path);
 nlohmann::json TrainConfigToJson(const TrainConfig& c);
+
+// Adam's rate in distillation epoch `epoch` of round `round`: cosine from the
+// round's peak (lr in round 0, lr * refine_lr after: later rounds fine-tune)
+// down to lr/20 at the round's last epoch, or the peak throughout with
+// lr_schedule "constant". The late small steps settle the fit that the noisy
+// early ones only approach.
+double DistillLearningRate(const TrainConfig& c, int round, int epoch);
 
 double DefaultAlpha(const std::string& task);  // 1 for "write", 0.5 otherwise
 inline double EffectiveAlpha(const TrainConfig& c, const std::string& task) {
