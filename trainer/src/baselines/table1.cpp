@@ -129,7 +129,7 @@ Table1Result RunTable1(const Table1Options& o) {
   // Put cells in methods x tasks order (they were produced in that order).
   if (!o.out_dir.empty()) {
     Figure fig;
-    fig.title = "success vs round (H-NDP and GPS, 1x demos, K rounds)";
+    fig.title = "success vs round (1x demos)";  // fits a one-task figure
     fig.columns = int(std::min<size_t>(3, o.tasks.size()));
     for (size_t ti = 0; ti < o.tasks.size(); ++ti) {
       Panel& p = fig.panels.emplace_back();

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
@@ -308,6 +309,10 @@ TrainingInputs InputsFromDataset(const Dataset& ds, const TrainConfig& config, u
   s.alpha = EffectiveAlpha(config, s.task);
   s.joint_names = ds.joint_names;
   in.robot = ds.robot;
+  in.dataset_id = std::filesystem::path(ds.dir).lexically_normal().filename().string();
+  if (in.dataset_id.empty())  // "data/scoop/"
+    in.dataset_id =
+        std::filesystem::path(ds.dir).lexically_normal().parent_path().filename().string();
   in.native_width = ds.image.width, in.native_height = ds.image.height;
   in.channels = ds.image.channels;
   const int dof = ds.robot.dof;
@@ -773,6 +778,7 @@ std::vector<uint8_t> HndpTrainer::ModelBytes() const {
   info.task = inputs_.state.task;
   info.seed = inputs_.state.seed;
   info.joint_names = inputs_.state.joint_names;
+  info.dataset_id = inputs_.dataset_id;
   info.created_utc = "1970-01-01T00:00:00Z";  // fixed: model bytes depend on inputs + seed only
   return BuildModel(ToModelSpec(*net_, info));
 }

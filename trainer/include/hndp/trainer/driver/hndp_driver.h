@@ -162,6 +162,7 @@ struct TrainingInputs {
   std::vector<Observation> pretrain;  // observations with object pose / label
   RobotModel robot;
   int native_width = 0, native_height = 0, channels = 0;
+  std::string dataset_id;  // the dataset folder's name (model provenance); "" for --task
 };
 TrainingInputs InputsFromTask(const Task& task, const TrainConfig& config, uint64_t seed);
 TrainingInputs InputsFromDataset(const Dataset& dataset, const TrainConfig& config, uint64_t seed);
