@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdarg>
+#include <cstdio>
 #include <cstdlib>
 
 namespace hndp::cli {
@@ -16,6 +18,15 @@ Registrar::Registrar(std::string group, RegisterFn fn) {
   Registry().emplace_back(std::move(group), std::move(fn));
 }
 
+std::string Format(const char* fmt, ...) {
+  char buf[512];
+  va_list args;
+  va_start(args, fmt);
+  std::vsnprintf(buf, sizeof buf, fmt, args);
+  va_end(args);
+  return buf;
+}
+
 std::vector<double> ParseDoubleList(const std::string& text, const std::string& what) {
   std::vector<double> out;
   size_t start = 0;
@@ -26,7 +37,8 @@ std::vector<double> ParseDoubleList(const std::string& text, const std::string& 
     char* stop = nullptr;
     errno = 0;
     const double v = std::strtod(item.c_str(), &stop);
-    if (item.empty() || stop != item.c_str() + item.size() || errno == ERANGE || !std::isfinite(v)) {
+    if (item.empty() || stop != item.c_str() + item.size() || errno == ERANGE ||
+        !std::isfinite(v)) {
       throw UserError(what + ": item " + std::to_string(out.size() + 1) + " ('" + item +
                       "') is not a finite number");
     }

@@ -20,9 +20,9 @@
 namespace hndp::cli {
 
 inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;  // the job ran and its verdict is "no" (e.g. regression)
-inline constexpr int kExitUsage = 2;    // bad input: flags, files, fields
-inline constexpr int kExitInternal = 3; // a bug: please report
+inline constexpr int kExitFailure = 1;   // the job ran and its verdict is "no" (e.g. regression)
+inline constexpr int kExitUsage = 2;     // bad input: flags, files, fields
+inline constexpr int kExitInternal = 3;  // a bug: please report
 
 struct UserError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -44,5 +44,8 @@ std::vector<std::pair<std::string, RegisterFn>>& Registry();
 
 // "0.1,-0.2,0.3" -> {0.1,-0.2,0.3}; throws UserError naming `what` on bad input.
 std::vector<double> ParseDoubleList(const std::string& text, const std::string& what);
+
+// printf into a std::string (report lines; at most 511 characters).
+std::string Format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
 
 }  // namespace hndp::cli

@@ -2,7 +2,6 @@
 #include <algorithm>
 #include <cinttypes>
 #include <cmath>
-#include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -21,17 +20,8 @@
 
 namespace {
 
+using hndp::cli::Format;
 using hndp::cli::UserError;
-
-std::string Format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
-std::string Format(const char* fmt, ...) {
-  char buf[512];
-  va_list args;
-  va_start(args, fmt);
-  std::vsnprintf(buf, sizeof buf, fmt, args);
-  va_end(args);
-  return buf;
-}
 
 // ISO 8601 UTC; SOURCE_DATE_EPOCH (reproducible builds convention) overrides
 // the clock so that the same seed gives the same bytes.

@@ -13,7 +13,6 @@
 #include <chrono>
 #include <cinttypes>
 #include <cmath>
-#include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -32,6 +31,7 @@
 
 namespace {
 
+using hndp::cli::Format;
 using hndp::cli::UserError;
 
 struct ReplayOptions {
@@ -58,16 +58,6 @@ struct RunResult {
   int max_joint = 0, max_point = 0;
   double seconds = 0;
 };
-
-std::string Fmt(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
-std::string Fmt(const char* fmt, ...) {
-  char buf[512];
-  va_list ap;
-  va_start(ap, fmt);
-  std::vsnprintf(buf, sizeof buf, fmt, ap);
-  va_end(ap);
-  return buf;
-}
 
 std::string XmlEscape(const std::string& s) {
   std::string o;
@@ -102,17 +92,17 @@ void WriteJunit(const std::string& path, const std::string& model,
     total += r.seconds;
   }
   std::string x = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  x +=
-      Fmt("<testsuites name=\"hndp replay\" tests=\"%zu\" failures=\"%d\" skipped=\"%d\" "
-          "time=\"%.3f\">\n",
-          results.size(), failures, skipped, total);
-  x +=
-      Fmt("  <testsuite name=\"replay %s\" tests=\"%zu\" failures=\"%d\" errors=\"0\" "
-          "skipped=\"%d\" time=\"%.3f\">\n",
-          XmlEscape(model).c_str(), results.size(), failures, skipped, total);
+  x += Format(
+      "<testsuites name=\"hndp replay\" tests=\"%zu\" failures=\"%d\" skipped=\"%d\" "
+      "time=\"%.3f\">\n",
+      results.size(), failures, skipped, total);
+  x += Format(
+      "  <testsuite name=\"replay %s\" tests=\"%zu\" failures=\"%d\" errors=\"0\" "
+      "skipped=\"%d\" time=\"%.3f\">\n",
+      XmlEscape(model).c_str(), results.size(), failures, skipped, total);
   for (const RunResult& r : results) {
-    x += Fmt("    <testcase classname=\"%s\" name=\"%s\" time=\"%.3f\"",
-             XmlEscape(r.recording).c_str(), XmlEscape(r.id).c_str(), r.seconds);
+    x += Format("    <testcase classname=\"%s\" name=\"%s\" time=\"%.3f\"",
+                XmlEscape(r.recording).c_str(), XmlEscape(r.id).c_str(), r.seconds);
     std::string body;
     for (const std::string& d : r.details) body += d + "\n";
     if (r.verdict == "PASS") {
@@ -138,8 +128,8 @@ void Plot(const std::string& dir, const std::string& name, const hndp::RecordedR
           const hndp::TrajectoryView& now, const std::vector<std::string>& joints,
           double tolerance) {
   hndp::trainer::Figure fig;
-  fig.title =
-      name + ": recorded (blue) vs replayed (orange), tolerance " + Fmt("%.0e", tolerance) + " rad";
+  fig.title = name + ": recorded (blue) vs replayed (orange), tolerance " +
+              Format("%.0e", tolerance) + " rad";
   fig.columns = 4;
   fig.panel_width = 360;
   fig.panel_height = 240;
@@ -194,11 +184,11 @@ RunResult ReplayRun(const ReplayOptions& o, const std::shared_ptr<const hndp::Mo
   if (!hndp::deploy::LoadImageFile(rec.ImagePath(run), model->image().channels, &image, &error))
     throw UserError(error);
   if (image.width != run.image_width || image.height != run.image_height)
-    throw UserError(rec.ImagePath(run) + Fmt(": %dx%d, recording.json says %dx%d", image.width,
-                                             image.height, run.image_width, run.image_height));
+    throw UserError(rec.ImagePath(run) + Format(": %dx%d, recording.json says %dx%d", image.width,
+                                                image.height, run.image_width, run.image_height));
   if (run.model_hash != model->content_hash())
-    r.details.push_back(Fmt("recorded with model %016" PRIx64 " (%s), replayed with %016" PRIx64,
-                            run.model_hash, run.model_name.c_str(), model->content_hash()));
+    r.details.push_back(Format("recorded with model %016" PRIx64 " (%s), replayed with %016" PRIx64,
+                               run.model_hash, run.model_name.c_str(), model->content_hash()));
 
   hndp::JointState state;
   state.position = run.q.data();
@@ -218,8 +208,9 @@ RunResult ReplayRun(const ReplayOptions& o, const std::shared_ptr<const hndp::Mo
                         run.stream_state + ")");
   } else if (now.points != run.points || std::fabs(now.period - run.period) > 1e-12) {
     r.verdict = "FAIL";
-    r.reasons.push_back(Fmt("trajectory shape changed: %d points at %.4f s, recorded %d at %.4f s",
-                            now.points, now.period, run.points, run.period));
+    r.reasons.push_back(
+        Format("trajectory shape changed: %d points at %.4f s, recorded %d at %.4f s", now.points,
+               now.period, run.points, run.period));
   } else {
     compared = true;
     std::vector<JointDiff> diff(static_cast<size_t>(dof));
@@ -241,21 +232,21 @@ RunResult ReplayRun(const ReplayOptions& o, const std::shared_ptr<const hndp::Mo
       over += bad;
       if (bad)
         r.details.push_back(
-            Fmt("%-4s max |diff| %.3e rad at point %d (t = %.2f s): recorded %.6f, now %.6f",
-                joints[size_t(j)].c_str(), d.max_abs, d.point, (d.point + 1) * run.period,
-                double(d.recorded), double(d.now)));
+            Format("%-4s max |diff| %.3e rad at point %d (t = %.2f s): recorded %.6f, now %.6f",
+                   joints[size_t(j)].c_str(), d.max_abs, d.point, (d.point + 1) * run.period,
+                   double(d.recorded), double(d.now)));
     }
     if (over > 0)
-      r.reasons.push_back(Fmt("regression: %d joint%s over %.0e rad (max %.3e rad, %s point %d)",
-                              over, over == 1 ? "" : "s", o.tolerance, r.max_diff,
-                              joints[size_t(r.max_joint)].c_str(), r.max_point));
+      r.reasons.push_back(Format("regression: %d joint%s over %.0e rad (max %.3e rad, %s point %d)",
+                                 over, over == 1 ? "" : "s", o.tolerance, r.max_diff,
+                                 joints[size_t(r.max_joint)].c_str(), r.max_point));
   }
 
   // 2. Limits of the robot (the policy's safety check).
   if (!s.ok()) {
     const hndp::SafetyReport& rep = policy.safety_report();
-    r.reasons.push_back(Fmt("unsafe: %d limit violation%s", rep.violation_count,
-                            rep.violation_count == 1 ? "" : "s"));
+    r.reasons.push_back(Format("unsafe: %d limit violation%s", rep.violation_count,
+                               rep.violation_count == 1 ? "" : "s"));
     for (int i = 0; i < rep.reported && i < 5; ++i) {
       char line[200];
       hndp::FormatViolation(rep.violations[i], model->joint_name(rep.violations[i].joint), line,
@@ -279,8 +270,8 @@ RunResult ReplayRun(const ReplayOptions& o, const std::shared_ptr<const hndp::Mo
       if (!drives.Stream(now, &log)) {
         r.reasons.push_back("sim drives: " + log.fault);
       }
-      stream_note = Fmt("sim drives %s (%d cycles, tracking %.1e rad)", log.state.c_str(),
-                        log.cycles(), log.max_tracking_error);
+      stream_note = Format("sim drives %s (%d cycles, tracking %.1e rad)", log.state.c_str(),
+                           log.cycles(), log.max_tracking_error);
     }
   }
 
@@ -288,8 +279,8 @@ RunResult ReplayRun(const ReplayOptions& o, const std::shared_ptr<const hndp::Mo
     r.verdict = r.reasons.empty() ? "PASS" : "FAIL";
   else if (r.verdict == "SKIP" && r.reasons.size() > 1)
     r.verdict = "FAIL";  // unsafe/fault even if not compared
-  std::string summary = compared ? Fmt("max |diff| %.1e rad (%s, point %d)", r.max_diff,
-                                       joints[size_t(r.max_joint)].c_str(), r.max_point)
+  std::string summary = compared ? Format("max |diff| %.1e rad (%s, point %d)", r.max_diff,
+                                          joints[size_t(r.max_joint)].c_str(), r.max_point)
                                  : std::string("not compared");
   summary += std::string(", ") + (s.ok() ? "safe" : "UNSAFE") + ", " + stream_note;
   r.details.insert(r.details.begin(), summary);
