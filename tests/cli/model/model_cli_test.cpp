@@ -24,19 +24,10 @@
 namespace {
 
 using Result = hndp::test::CommandResult;
+using hndp::test::Contains;
+using hndp::test::ReadFile;
 
 Result Shell(const std::string& cmd) { return hndp::test::RunCommand(cmd); }
-
-bool Has(const std::string& s, const std::string& needle) {
-  return s.find(needle) != std::string::npos;
-}
-
-std::string Read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 void Write(const std::string& path, const std::string& bytes) {
   std::ofstream(path, std::ios::binary) << bytes;
@@ -72,7 +63,7 @@ std::string ModelCli::dir_;
 TEST_F(ModelCli, InitThenInspectShowsTheNetwork) {
   Result r = Hndp("model init --task scoop --seed 3 --out " + P("scoop.hndp"));
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_TRUE(Has(r.out, "wrote")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "wrote")) << r.out;
   hndp::Model m;
   ASSERT_TRUE(hndp::Model::Load(P("scoop.hndp").c_str(), &m).ok());
   EXPECT_EQ(m.provenance().seed, 3u);
@@ -82,33 +73,33 @@ TEST_F(ModelCli, InitThenInspectShowsTheNetwork) {
   ASSERT_EQ(r.code, 0) << r.out;
   char hash[32];
   std::snprintf(hash, sizeof hash, "%016" PRIx64, m.content_hash());
-  EXPECT_TRUE(Has(r.out, hash)) << r.out;
-  EXPECT_TRUE(Has(r.out, "schema v1")) << r.out;
-  EXPECT_TRUE(Has(r.out, "224x224x3 rgb8")) << r.out;
-  EXPECT_TRUE(Has(r.out, "conv2d 7x7/2 pad 0")) << r.out;
-  EXPECT_TRUE(Has(r.out, "109x109x64")) << r.out;
-  EXPECT_TRUE(Has(r.out, "101x101x32")) << r.out;
-  EXPECT_TRUE(Has(r.out, "NDP, 7 joints x (goal + 10 weights)")) << r.out;
-  EXPECT_TRUE(Has(r.out, "350 points every 0.02 s (7.00 s)")) << r.out;
-  EXPECT_TRUE(Has(r.out, "franka_panda")) << r.out;
-  EXPECT_TRUE(Has(r.out, "2.175")) << r.out;  // j1 velocity limit
-  EXPECT_TRUE(Has(r.out, "arena:")) << r.out;
-  EXPECT_TRUE(Has(r.out, std::to_string(m.arena_bytes()) + " bytes")) << r.out;
-  EXPECT_TRUE(Has(r.out, "seed 3")) << r.out;
+  EXPECT_TRUE(Contains(r.out, hash)) << r.out;
+  EXPECT_TRUE(Contains(r.out, "schema v1")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "224x224x3 rgb8")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "conv2d 7x7/2 pad 0")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "109x109x64")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "101x101x32")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "NDP, 7 joints x (goal + 10 weights)")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "350 points every 0.02 s (7.00 s)")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "franka_panda")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "2.175")) << r.out;  // j1 velocity limit
+  EXPECT_TRUE(Contains(r.out, "arena:")) << r.out;
+  EXPECT_TRUE(Contains(r.out, std::to_string(m.arena_bytes()) + " bytes")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "seed 3")) << r.out;
 }
 
 TEST_F(ModelCli, InitIsDeterministicPerSeed) {
   ASSERT_EQ(Hndp("model init --task pour --seed 9 --out " + P("a.hndp")).code, 0);
   ASSERT_EQ(Hndp("model init --task pour --seed 9 --out " + P("b.hndp")).code, 0);
   ASSERT_EQ(Hndp("model init --task pour --seed 10 --out " + P("c.hndp")).code, 0);
-  EXPECT_EQ(Read(P("a.hndp")), Read(P("b.hndp")));
-  EXPECT_NE(Read(P("a.hndp")), Read(P("c.hndp")));
+  EXPECT_EQ(ReadFile(P("a.hndp")), ReadFile(P("b.hndp")));
+  EXPECT_NE(ReadFile(P("a.hndp")), ReadFile(P("c.hndp")));
 }
 
 TEST_F(ModelCli, InitRejectsUnknownTask) {
   Result r = Hndp("model init --task juggle --out " + P("x.hndp"));
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(Has(r.out, "hndp: error: --task: 'juggle' is not one of scoop, pour, write"))
+  EXPECT_TRUE(Contains(r.out, "hndp: error: --task: 'juggle' is not one of scoop, pour, write"))
       << r.out;
   EXPECT_NE(access(P("x.hndp").c_str(), F_OK), 0);
 }
@@ -118,8 +109,8 @@ TEST_F(ModelCli, InferWritesASafeTrajectoryCsvAndPlot) {
   Result r = Hndp("infer --model " + P("s.hndp") + " --image " + P("scene.png") + " --joints " +
                   kHome + " --out " + P("traj.csv") + " --plot " + P("traj.png"));
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_TRUE(Has(r.out, "350 points x 7 joints over 7.00 s")) << r.out;
-  EXPECT_TRUE(Has(r.out, "safety: ok")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "350 points x 7 joints over 7.00 s")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "safety: ok")) << r.out;
 
   std::ifstream csv(P("traj.csv"));
   std::string line;
@@ -154,7 +145,7 @@ TEST_F(ModelCli, InferWritesASafeTrajectoryCsvAndPlot) {
 
 TEST_F(ModelCli, InferWriteModelConvertsColourImagesToGray) {
   ASSERT_EQ(Hndp("model init --task write --seed 2 --out " + P("w.hndp")).code, 0);
-  EXPECT_TRUE(Has(Hndp("inspect " + P("w.hndp")).out, "100x100x1 gray8"));
+  EXPECT_TRUE(Contains(Hndp("inspect " + P("w.hndp")).out, "100x100x1 gray8"));
   Result r = Hndp("infer --model " + P("w.hndp") + " --image " + P("scene.png") + " --joints " +
                   kHome + " --out " + P("w.csv"));
   EXPECT_EQ(r.code, 0) << r.out;
@@ -165,11 +156,11 @@ TEST_F(ModelCli, InferBadArguments) {
   Result r = Hndp("infer --model " + P("s2.hndp") + " --image " + P("scene.png") +
                   " --joints 0,0,0 --out " + P("x.csv"));
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(Has(r.out, "--joints: the model's robot has 7 joints, got 3 values")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "--joints: the model's robot has 7 joints, got 3 values")) << r.out;
   r = Hndp("infer --model " + P("s2.hndp") + " --image " + P("nope.png") + " --joints " + kHome +
            " --out " + P("x.csv"));
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(Has(r.out, "nope.png: cannot read the image")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "nope.png: cannot read the image")) << r.out;
   EXPECT_NE(access(P("x.csv").c_str(), F_OK), 0);
 }
 
@@ -181,14 +172,14 @@ TEST_F(ModelCli, UnsafeModelIsRefusedWithViolationsAndNothingWritten) {
   Result r = Hndp("infer --model " + P("unsafe.hndp") + " --image " + P("scene.png") +
                   " --joints " + kHome + " --out " + P("unsafe.csv"));
   EXPECT_EQ(r.code, 1) << r.out;
-  EXPECT_TRUE(Has(r.out, "hndp: unsafe:")) << r.out;
-  EXPECT_TRUE(Has(r.out, "joint ")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "hndp: unsafe:")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "joint ")) << r.out;
   EXPECT_NE(access(P("unsafe.csv").c_str(), F_OK), 0);
 }
 
 TEST_F(ModelCli, BadModelFilesAreNamedErrors) {
   ASSERT_EQ(Hndp("model init --task scoop --seed 4 --out " + P("g.hndp")).code, 0);
-  const std::string good = Read(P("g.hndp"));
+  const std::string good = ReadFile(P("g.hndp"));
   hndp::Model m;
   ASSERT_TRUE(hndp::Model::Load(P("g.hndp").c_str(), &m).ok());
   const size_t weight_at =
@@ -223,16 +214,16 @@ TEST_F(ModelCli, BadModelFilesAreNamedErrors) {
     Write(path, c.bytes);
     Result r = Hndp("inspect " + path);
     EXPECT_EQ(r.code, 2) << c.name << ": " << r.out;
-    EXPECT_TRUE(Has(r.out, "hndp: error: " + path)) << c.name << ": " << r.out;
-    EXPECT_TRUE(Has(r.out, "[" + c.expect + "]")) << c.name << ": " << r.out;
+    EXPECT_TRUE(Contains(r.out, "hndp: error: " + path)) << c.name << ": " << r.out;
+    EXPECT_TRUE(Contains(r.out, "[" + c.expect + "]")) << c.name << ": " << r.out;
     r = Hndp("infer --model " + path + " --image " + P("scene.png") + " --joints " + kHome +
              " --out " + P("bad.csv"));
     EXPECT_EQ(r.code, 2) << c.name << ": " << r.out;
-    EXPECT_TRUE(Has(r.out, "[" + c.expect + "]")) << c.name << ": " << r.out;
+    EXPECT_TRUE(Contains(r.out, "[" + c.expect + "]")) << c.name << ": " << r.out;
   }
   Result r = Hndp("inspect " + P("missing.hndp"));
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(Has(r.out, "missing.hndp: cannot open")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "missing.hndp: cannot open")) << r.out;
   EXPECT_NE(access(P("bad.csv").c_str(), F_OK), 0);
 }
 

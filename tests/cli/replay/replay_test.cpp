@@ -21,19 +21,10 @@
 namespace {
 
 using Result = hndp::test::CommandResult;
+using hndp::test::Contains;
+using hndp::test::ReadFile;
 
 Result Shell(const std::string& cmd) { return hndp::test::RunCommand(cmd); }
-
-bool Contains(const std::string& s, const std::string& needle) {
-  return s.find(needle) != std::string::npos;
-}
-
-std::string Read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 class Replay : public ::testing::Test {
  protected:
@@ -103,7 +94,7 @@ TEST_F(Replay, SameModelPasses) {
       << r.out;  // same model, same CPU: bit for bit
   EXPECT_TRUE(Contains(r.out, "sim drives done (125 cycles")) << r.out;
   EXPECT_TRUE(Contains(r.out, "summary: 2 runs: 2 passed, 0 failed, 0 skipped -> ok")) << r.out;
-  const std::string xml = Read(Path("same.xml"));
+  const std::string xml = ReadFile(Path("same.xml"));
   EXPECT_TRUE(Contains(xml, "tests=\"2\" failures=\"0\" skipped=\"0\"")) << xml;
   EXPECT_TRUE(Contains(xml, "<testcase classname=\"" + Path("rec") + "\" name=\"run-0001\""))
       << xml;
@@ -126,7 +117,7 @@ TEST_F(Replay, PerturbedModelFailsWithAReadableDiff) {
   EXPECT_TRUE(Contains(r.out, "recorded with model")) << r.out;
   EXPECT_TRUE(Contains(r.out, "summary: 2 runs: 0 passed, 2 failed, 0 skipped -> REGRESSION"))
       << r.out;
-  const std::string xml = Read(Path("perturbed.xml"));
+  const std::string xml = ReadFile(Path("perturbed.xml"));
   EXPECT_TRUE(Contains(xml, "tests=\"2\" failures=\"2\"")) << xml;
   EXPECT_TRUE(Contains(xml, "<failure message=\"regression: 1 joint over 1e-03 rad")) << xml;
   struct stat st;

@@ -24,14 +24,12 @@ namespace {
 using namespace hndp::bridge;
 
 using Result = hndp::test::CommandResult;
+using hndp::test::Contains;
 
 Result Hndp(const std::string& args) {
   return hndp::test::RunCommand(std::string(HNDP_EXE) + " " + args);
 }
 
-bool Has(const std::string& s, const std::string& needle) {
-  return s.find(needle) != std::string::npos;
-}
 std::string P(const std::string& name) { return std::string(HNDP_TEST_TMP) + "/" + name; }
 
 const double kGoal[7] = {0.4, -0.3, 0.2, -1.9, 0.1, 1.9, 0.5};
@@ -63,14 +61,14 @@ TEST(StreamCli, StreamsACsvOntoSimulatedDrivesAndLogsEveryFrame) {
   const Result r = Hndp("stream --trajectory " + P("traj.csv") +
                         " --bus sim --virtual-time --hold 0.5 --log " + P("out.log"));
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_TRUE(Has(r.out, "bus:        sim, 7 nodes, 1000 kbit/s, 50 Hz: estimated load 8.8%"))
+  EXPECT_TRUE(Contains(r.out, "bus:        sim, 7 nodes, 1000 kbit/s, 50 Hz: estimated load 8.8%"))
       << r.out;
-  EXPECT_TRUE(Has(r.out, "joint state: j1=0.0000 j2=-0.7854 j3=0.0000 j4=-2.3562")) << r.out;
-  EXPECT_TRUE(Has(r.out, "trajectory: 350 points x 7 joints at 50 Hz")) << r.out;
-  EXPECT_TRUE(Has(r.out, "safety:     ok")) << r.out;
-  EXPECT_TRUE(Has(r.out, "streamed:   375 cycles (7.50 s at 50 Hz")) << r.out;
-  EXPECT_TRUE(Has(r.out, "final:      all 7 drives at the last point")) << r.out;
-  EXPECT_TRUE(Has(r.out, "jitter:     wake-up lateness min 0.0 us")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "joint state: j1=0.0000 j2=-0.7854 j3=0.0000 j4=-2.3562")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "trajectory: 350 points x 7 joints at 50 Hz")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "safety:     ok")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "streamed:   375 cycles (7.50 s at 50 Hz")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "final:      all 7 drives at the last point")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "jitter:     wake-up lateness min 0.0 us")) << r.out;
 
   std::vector<CandumpRecord> log;
   std::string err;
@@ -123,10 +121,10 @@ TEST(StreamCli, RealTimeRunPrintsJitter) {
   const Result r =
       Hndp("stream --trajectory " + P("short.csv") + " --bus sim --hold 0.1 --rate 100");
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_TRUE(
-      Has(r.out, "streamed:   110 cycles (1.10 s at 100 Hz, cubic Hermite between 50 Hz points)"))
+  EXPECT_TRUE(Contains(
+      r.out, "streamed:   110 cycles (1.10 s at 100 Hz, cubic Hermite between 50 Hz points)"))
       << r.out;
-  EXPECT_TRUE(Has(r.out, "(SCHED_OTHER)") || Has(r.out, "(SCHED_FIFO")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "(SCHED_OTHER)") || Contains(r.out, "(SCHED_FIFO")) << r.out;
 }
 
 TEST(StreamCli, StreamsAModelsTrajectoryInferredFromAnImage) {
@@ -137,8 +135,8 @@ TEST(StreamCli, StreamsAModelsTrajectoryInferredFromAnImage) {
   const Result r = Hndp("stream --model " + P("s.hndp") + " --image " + P("scene.png") +
                         " --bus sim --virtual-time --hold 0.2 --log " + P("model.log"));
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_TRUE(Has(r.out, "(infer on ")) << r.out;
-  EXPECT_TRUE(Has(r.out, "final:      all 7 drives at the last point")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "(infer on ")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "final:      all 7 drives at the last point")) << r.out;
 }
 
 // A fault injected from the command line: the log shows the EMCY and, within
@@ -148,11 +146,11 @@ TEST(StreamCli, InjectedEmcyEndsInQuickStopInTheLog) {
   const Result r = Hndp("stream --trajectory " + P("f.csv") +
                         " --bus sim --virtual-time --sim-fault emcy:3:2.0 --log " + P("fault.log"));
   EXPECT_EQ(r.code, 1) << r.out;
-  EXPECT_TRUE(Has(r.out, "injected:   emcy at t = 2.0")) << r.out;
-  EXPECT_TRUE(
-      Has(r.out,
-          "hndp: stream stopped at cycle 100: node 3 (j3): EMCY 0x2310 continuous over current "
-          "(error register 0x03) [EMCY]; quick stop sent to all nodes, then disable voltage"))
+  EXPECT_TRUE(Contains(r.out, "injected:   emcy at t = 2.0")) << r.out;
+  EXPECT_TRUE(Contains(
+      r.out,
+      "hndp: stream stopped at cycle 100: node 3 (j3): EMCY 0x2310 continuous over current "
+      "(error register 0x03) [EMCY]; quick stop sent to all nodes, then disable voltage"))
       << r.out;
   std::vector<CandumpRecord> log;
   std::string err;
@@ -183,7 +181,7 @@ TEST(StreamCli, InjectedEmcyEndsInQuickStopInTheLog) {
   const Result bad = Hndp("stream --trajectory " + P("f.csv") + " --bus sim --sim-fault emcy:9:1");
   EXPECT_EQ(bad.code, 2);
   EXPECT_TRUE(
-      Has(bad.out, "hndp: error: --sim-fault 'emcy:9:1': node '9' is not in the bus config"))
+      Contains(bad.out, "hndp: error: --sim-fault 'emcy:9:1': node '9' is not in the bus config"))
       << bad.out;
 }
 
@@ -196,7 +194,7 @@ TEST(StreamCli, SigintQuickStopsEveryDrive) {
       hndp::test::RunCommand("timeout -s INT 2 " + std::string(HNDP_EXE) + " stream --trajectory " +
                              P("sigint.csv") + " --bus sim --log " + P("sigint.log"));
   EXPECT_EQ(r.code, 124) << r.out;  // timeout's code: the signal was delivered
-  EXPECT_TRUE(Has(r.out, "[operator stop]; quick stop sent to all nodes")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "[operator stop]; quick stop sent to all nodes")) << r.out;
   std::vector<CandumpRecord> log;
   std::string err;
   ASSERT_TRUE(ReadCandumpLog(P("sigint.log"), &log, &err)) << err;
@@ -222,7 +220,7 @@ TEST(StreamCli, BadInputIsANamedOneLineError) {
   Result r = Hndp("stream --trajectory " + P("bad.csv") + " --bus sim --virtual-time");
   EXPECT_EQ(r.code, 2);
   EXPECT_TRUE(
-      Has(r.out, "hndp: error: " + P("bad.csv") + ":3: column 3 'j2' is not a number ('abc')"))
+      Contains(r.out, "hndp: error: " + P("bad.csv") + ":3: column 3 'j2' is not a number ('abc')"))
       << r.out;
   {
     std::ofstream f(P("six.csv"));
@@ -230,23 +228,23 @@ TEST(StreamCli, BadInputIsANamedOneLineError) {
   }
   r = Hndp("stream --trajectory " + P("six.csv") + " --bus sim");
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(Has(r.out, ":1: 6 joint columns, the bus config has 7 joints")) << r.out;
+  EXPECT_TRUE(Contains(r.out, ":1: 6 joint columns, the bus config has 7 joints")) << r.out;
   WriteCsv(P("ok.csv"), 50, nullptr);
   r = Hndp("stream --trajectory " + P("ok.csv") + " --bus sim --virtual-time --rate 1000");
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(Has(r.out, "hndp: error: bring-up: estimated bus load 167.0%")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "hndp: error: bring-up: estimated bus load 167.0%")) << r.out;
   r = Hndp("stream --trajectory " + P("ok.csv") + " --bus socketcan:can0");
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(Has(r.out, "hndp: error: --bus socketcan:can0: can0: ")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "hndp: error: --bus socketcan:can0: can0: ")) << r.out;
   // Same --bus forms as hndp-run: a bare interface name is SocketCAN too.
   r = Hndp("stream --trajectory " + P("ok.csv") + " --bus can0");
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(Has(r.out, "hndp: error: --bus can0: can0: ")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "hndp: error: --bus can0: can0: ")) << r.out;
   r = Hndp("stream --trajectory " + P("ok.csv") + " --bus ethercat:eth0");
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(Has(r.out,
-                  "hndp: error: --bus ethercat:eth0: unknown bus scheme 'ethercat'; "
-                  "expected 'sim', 'socketcan:<interface>' or an interface name"))
+  EXPECT_TRUE(Contains(r.out,
+                       "hndp: error: --bus ethercat:eth0: unknown bus scheme 'ethercat'; "
+                       "expected 'sim', 'socketcan:<interface>' or an interface name"))
       << r.out;
 }
 
@@ -257,9 +255,9 @@ TEST(StreamCli, RefusesAnUnsafeTrajectoryBeforeEnablingTheDrives) {
       Hndp("stream --trajectory " + P("jump.csv") + " --bus sim --virtual-time --log " +
            P("jump.log") + " --sim-start 0.3,-0.785398163,0,-2.35619449,0,1.570796327,0.785398163");
   EXPECT_EQ(r.code, 1) << r.out;
-  EXPECT_TRUE(Has(r.out, "hndp: unsafe trajectory:")) << r.out;
-  EXPECT_TRUE(Has(r.out, "j1")) << r.out;
-  EXPECT_FALSE(Has(r.out, "streamed:")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "hndp: unsafe trajectory:")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "j1")) << r.out;
+  EXPECT_FALSE(Contains(r.out, "streamed:")) << r.out;
 }
 
 }  // namespace
