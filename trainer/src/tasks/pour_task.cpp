@@ -57,18 +57,8 @@ class PourTask final : public TabletopTask {
  public:
   PourTask() : TabletopTask("pour", PourTrainLocations(), TableTestLocations(), CupRobot()) {}
 
-  static RobotModel CupRobot() {
-    RobotModel r = PandaRobot();
-    // TCP = the cup's lip on the pouring side, orientation of Franka's EE frame.
-    const double c = std::cos(-kPi / 4), s = std::sin(-kPi / 4);
-    r.tool.rotation[0] = c, r.tool.rotation[1] = -s, r.tool.rotation[3] = s, r.tool.rotation[4] = c;
-    // In the flange frame: rotate the EE-frame offset (x forward) by -45 deg.
-    const double x = kCupOffset + kCupTopRadius;
-    r.tool.position[0] = c * x;
-    r.tool.position[1] = s * x;
-    r.tool.position[2] = kMouthZ;
-    return r;
-  }
+  // TCP = the cup's lip on the pouring side, orientation of Franka's EE frame.
+  static RobotModel CupRobot() { return PandaHoldingTool(kCupOffset + kCupTopRadius, kMouthZ); }
 
   JointTrajectory ExpertDemo(const Scene& scene) const override {
     const Vessel target = TargetAt(scene.object);

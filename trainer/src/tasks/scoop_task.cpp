@@ -58,15 +58,8 @@ class ScoopTask final : public TabletopTask {
  public:
   ScoopTask() : TabletopTask("scoop", ScoopTrainLocations(), TableTestLocations(), SpoonRobot()) {}
 
-  static RobotModel SpoonRobot() {
-    RobotModel r = PandaRobot();
-    // Tool frame = Franka's end-effector orientation (flange rotated -45 deg
-    // about z, x forward at home) shifted along z to the spoon tip.
-    const double c = std::cos(-kPi / 4), s = std::sin(-kPi / 4);
-    r.tool.rotation[0] = c, r.tool.rotation[1] = -s, r.tool.rotation[3] = s, r.tool.rotation[4] = c;
-    r.tool.position[2] = kSpoonLength;
-    return r;
-  }
+  // Tool frame = Franka's end-effector orientation shifted along z to the spoon tip.
+  static RobotModel SpoonRobot() { return PandaHoldingTool(0.0, kSpoonLength); }
 
   JointTrajectory ExpertDemo(const Scene& scene) const override {
     const Eigen::Vector2d c(scene.object.x, scene.object.y);

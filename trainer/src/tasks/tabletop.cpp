@@ -155,6 +155,18 @@ Eigen::Quaterniond ToolOrientation(double yaw, double pitch) {
                             Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitX()));
 }
 
+RobotModel PandaHoldingTool(double forward, double up) {
+  RobotModel r = PandaRobot();
+  const double c = std::cos(-kPi / 4), s = std::sin(-kPi / 4);
+  r.tool.rotation[0] = c, r.tool.rotation[1] = -s, r.tool.rotation[3] = s, r.tool.rotation[4] = c;
+  if (forward != 0) {  // (else +0.0 stays, not sin * 0 = -0.0: model bytes would change)
+    r.tool.position[0] = c * forward;
+    r.tool.position[1] = s * forward;
+  }
+  r.tool.position[2] = up;
+  return r;
+}
+
 Eigen::Isometry3d FlangePose(const RobotModel& robot, const double* q) {
   Pose flange;
   ForwardKinematics(robot, q, nullptr, &flange);

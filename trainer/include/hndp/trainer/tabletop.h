@@ -77,6 +77,11 @@ Eigen::Isometry3d FlangePose(const RobotModel& robot, const double* q);
 // about the turned y axis. The spoon and the cup share this parametrisation.
 Eigen::Quaterniond ToolOrientation(double yaw, double pitch);
 
+// The Panda holding a tool in Franka's end-effector frame (the flange turned
+// -45 deg about z, x forward at home): TCP with that orientation, `forward`
+// along the EE frame's x and `up` along the flange z. Spoon and cup share it.
+RobotModel PandaHoldingTool(double forward, double up);
+
 // Base for scooping and pouring: regions are table locations of one object.
 class TabletopTask : public Task {
  public:
