@@ -3,3 +3,5 @@ hndp_add_gtest(NAME trainer_driver_test
                LIBS hndp::trainer LABELS trainer)
 hndp_add_gtest(NAME trainer_table1_test SOURCES table1_test.cpp
                LIBS hndp::trainer LABELS trainer)
+hndp_add_gtest(NAME trainer_writing_loop_test SOURCES writing_loop_test.cpp
+               LIBS hndp::trainer LABELS trainer)

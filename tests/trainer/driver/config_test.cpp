@@ -64,6 +64,19 @@ TEST(TrainConfig, DistillLearningRateIsACosinePerRound) {
   EXPECT_DOUBLE_EQ(DistillLearningRate(c, 2, 10), 5e-4);
 }
 
+TEST(TrainConfig, WritingHasItsOwnRateUnlessLrIsGiven) {
+  const TrainConfig small = BudgetPreset("small");
+  EXPECT_DOUBLE_EQ(EffectiveLearningRate(small, "scoop"), 3e-4);
+  EXPECT_DOUBLE_EQ(EffectiveLearningRate(small, "pour"), 3e-4);
+  EXPECT_DOUBLE_EQ(EffectiveLearningRate(small, "write"), 3e-5);
+  EXPECT_EQ(small.writer_obs, 20);
+  const TrainConfig given = ParseTrainConfig(nlohmann::json::parse(R"({"lr":1e-4})"), "c");
+  EXPECT_DOUBLE_EQ(EffectiveLearningRate(given, "write"), 1e-4);
+  EXPECT_DOUBLE_EQ(EffectiveLearningRate(given, "scoop"), 1e-4);
+  EXPECT_EQ(Error(R"({"writer_obs":-1})"),
+            "cfg.json: field 'writer_obs': expected an integer >= 0, got -1");
+}
+
 TEST(Table1, MethodsKeepTheBudget) {
   const TrainConfig base = BudgetPreset("small");
   const auto methods = Table1Methods();

@@ -143,6 +143,44 @@ TEST(Network, WithHeadKeepsTheTrunk) {
   EXPECT_THROW(pre.WithHead(other, 2), std::invalid_argument);
 }
 
+TEST(Network, UnitScaleLastHiddenLayerGivesUnitRmsFeaturesAndKeepsTheirShape) {
+  Network<double> net(SmallSpec(HeadType::kDigitClass));
+  net.Initialize(4);
+  const int pixels = 15 * 17;
+  std::mt19937_64 rng(20);
+  std::vector<std::vector<double>> images;
+  for (int k = 0; k < 12; ++k) images.push_back(RandomVector(pixels, rng));
+  const std::vector<double> q = Home();
+  std::vector<SampleInput<double>> inputs;
+  for (const auto& img : images) inputs.push_back({img.data(), q.data(), nullptr});
+  const int layer = net.dense_count() - 2, units = net.dense(layer).out();
+  auto features = [&](const Network<double>& n) {
+    std::vector<std::vector<double>> f;
+    auto ws = n.MakeWorkspace();
+    for (const auto& x : inputs) {
+      n.Forward(x, ws);
+      f.push_back(ws.dense_out[layer]);
+    }
+    return f;
+  };
+  const auto before = features(net);
+  net.UnitScaleLastHiddenLayer(inputs);
+  const auto after = features(net);
+  int live = 0;
+  for (int j = 0; j < units; ++j) {
+    double sq = 0, sq_before = 0;
+    for (size_t k = 0; k < inputs.size(); ++k)
+      sq += after[k][j] * after[k][j], sq_before += before[k][j] * before[k][j];
+    if (sq_before == 0) continue;  // dead on these inputs: left alone
+    ++live;
+    EXPECT_NEAR(std::sqrt(sq / double(inputs.size())), 1.0, 1e-9) << "unit " << j;
+    const double factor = std::sqrt(sq_before / double(inputs.size()));
+    for (size_t k = 0; k < inputs.size(); ++k)
+      EXPECT_NEAR(after[k][j] * factor, before[k][j], 1e-9) << "unit " << j << " sample " << k;
+  }
+  EXPECT_GT(live, 0);
+}
+
 TEST(NetworkSpec, JsonRoundTripAndErrors) {
   NetworkSpec s = SmallSpec(HeadType::kVanilla, 3);
   s.mean = {0.4f, 0.5f, 0.6f};

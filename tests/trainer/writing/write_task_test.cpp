@@ -232,6 +232,19 @@ TEST_F(WriteTaskTest, ObservationsAreDeterministicDigitImages) {
   EXPECT_GT(cv::mean(diff)[0], 10.0);
 }
 
+TEST_F(WriteTaskTest, EveryHeldOutSceneIsAnotherWriter) {
+  // Test trials judge new handwriting each time; training scenes are always
+  // the demonstrator's template (only the photo nuisance changes).
+  const Scene nominal = task_->NominalScene(Split::kTest, 3);
+  const Scene a = task_->SampleScene(Split::kTest, 3, 0, 1), b = task_->SampleScene(Split::kTest, 3, 0, 2);
+  EXPECT_NE(a.extra["handwriting_seed"], b.extra["handwriting_seed"]);
+  EXPECT_NE(a.extra["handwriting_seed"], nominal.extra["handwriting_seed"]);
+  cv::Mat diff;
+  cv::absdiff(task_->RenderObservation(a), task_->RenderObservation(b), diff);
+  EXPECT_GT(cv::mean(diff)[0], 10.0);
+  EXPECT_FALSE(task_->SampleScene(Split::kTrain, 3, 0, 1).extra.contains("handwriting_seed"));
+}
+
 TEST_F(WriteTaskTest, RegionsAreTheTenDigits) {
   EXPECT_EQ(task_->RegionCount(Split::kTrain), 10);
   EXPECT_EQ(task_->RegionCount(Split::kTest), 10);

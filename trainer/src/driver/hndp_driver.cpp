@@ -22,6 +22,7 @@
 #include "hndp/trainer/nn/losses.h"
 #include "hndp/trainer/nn/minibatch.h"
 #include "hndp/trainer/nn/parallel.h"
+#include "hndp/trainer/writing/handwriting.h"
 
 namespace hndp::trainer::driver {
 
@@ -41,7 +42,9 @@ uint64_t Mix(uint64_t a, uint64_t b, uint64_t c = 0, uint64_t d = 0) {
   return x;
 }
 
-constexpr int kPretrainRound = 1000;  // scene stream of the pretraining images
+// Round of the scenes of the pretraining stream: the object anywhere over the
+// training area; writing: the digit in other people's handwriting.
+constexpr int kPretrainRound = 1000;
 
 std::vector<float> ToFloat(const std::vector<double>& v) { return {v.begin(), v.end()}; }
 
@@ -208,6 +211,9 @@ cv::Mat SimImageSource::Load(const Observation& o) const {
     scene.object.x = o.object[0];  // pretraining: objects anywhere on the table area
     scene.object.y = o.object[1];
   }
+  if (o.round >= kPretrainRound && task_.Name() == "write")  // someone else's digit
+    scene.extra["handwriting_seed"] =
+        writing::StreamSeed(writing::HandwritingStream::kPolicyPretrain, o.seed);
   return task_.RenderObservation(scene);
 }
 
@@ -235,6 +241,7 @@ TrainingInputs InputsFromTask(const Task& task, const TrainConfig& config, uint6
   TrainingInputs in;
   TrainingState& s = in.state;
   s.config = config;
+  s.config.lr = EffectiveLearningRate(config, task.Name());
   s.seed = seed;
   s.task = task.Name();
   s.points = kDemoPoints;
@@ -276,12 +283,27 @@ TrainingInputs InputsFromTask(const Task& task, const TrainConfig& config, uint6
       o.label = scene.label;
       s.observations.push_back(std::move(o));
     }
+    // Writing: the digit in other people's handwriting, learning the same
+    // expert (the operator's labelled digits; the paper pretrains on them).
+    for (int k = 0; s.task == "write" && k < config.writer_obs; ++k) {
+      Observation o;
+      o.region = i;
+      o.round = kPretrainRound;
+      o.seed = Mix(seed, 0x4817, i, k);
+      const Scene scene = task.SampleScene(Split::kTrain, i, o.round, o.seed);
+      o.expert = i * d;
+      o.q.assign(scene.start_q.begin(), scene.start_q.begin() + dof);
+      o.label = scene.label;
+      s.observations.push_back(std::move(o));
+    }
   }
   // Pretraining scenes: the object anywhere over the training area (+3 cm),
   // like the paper's 150-250 extra locations; writing: handwritten digits.
   std::mt19937_64 rng(Mix(seed, 0x9E7));
   auto uniform = [&](double a, double b) { return a + (b - a) * double(rng() >> 11) * 0x1.0p-53; };
-  for (int k = 0; k < config.pretrain_scenes; ++k) {
+  // One more tenth of them, never trained on, scores the pretraining.
+  const int checks = config.pretrain_scenes / 10;
+  for (int k = 0; k < config.pretrain_scenes + checks; ++k) {
     Observation o;
     o.region = k % m;
     o.round = kPretrainRound;
@@ -293,7 +315,7 @@ TrainingInputs InputsFromTask(const Task& task, const TrainConfig& config, uint6
     o.object[2] = scene.object.z;
     o.label = scene.label;
     o.q.assign(scene.start_q.begin(), scene.start_q.begin() + dof);
-    in.pretrain.push_back(std::move(o));
+    (k < config.pretrain_scenes ? in.pretrain : in.pretrain_check).push_back(std::move(o));
   }
   return in;
 }
@@ -303,6 +325,7 @@ TrainingInputs InputsFromDataset(const Dataset& ds, const TrainConfig& config, u
   TrainingState& s = in.state;
   s.config = config;
   s.config.demos_per_region = 1;
+  s.config.lr = EffectiveLearningRate(config, ds.task_name);
   s.seed = seed;
   s.task = ds.task_name;
   s.points = ds.trajectory_points;
@@ -671,14 +694,51 @@ void HndpTrainer::Pretrain(const RunOptions& o, int* budget) {
     --*budget;
     bar.Update(s.epoch, s.epoch, "pretrain", loss / double(data.size()));
     if (o.log && s.epoch == c.pretrain_epochs) {
-      char b[160];
-      std::snprintf(b, sizeof b, "pretrain: %zu images, %d epochs, %s loss %.4f", data.size(),
-                    c.pretrain_epochs, digits ? "cross-entropy" : "position MSE (normalised)",
-                    loss / double(data.size()));
+      char b[256];
+      int n = std::snprintf(b, sizeof b, "pretrain: %zu images, %d epochs, %s loss %.4f",
+                            data.size(), c.pretrain_epochs,
+                            digits ? "cross-entropy" : "position MSE (normalised)",
+                            loss / double(data.size()));
+      // Held-out score: can the trunk see what the policy needs?
+      int checked = 0, right = 0;
+      double se = 0;
+      auto ws = net_->MakeWorkspace();
+      for (const Observation& x : inputs_.pretrain_check) {
+        if (digits ? x.label < 0 : !x.has_object) continue;
+        const std::vector<float> img = PrepareFor(images_->Load(x), ps), q = ToFloat(x.q);
+        net_->Forward(nn::SampleInput<float>{img.data(), q.data(), nullptr}, ws);
+        const float* out = ws.head_output().data();
+        ++checked;
+        if (digits) {
+          right += int(std::max_element(out, out + ps.classes) - out) == x.label;
+        } else {
+          for (int i = 0; i < 2; ++i)  // on the table: x, y
+            se += std::pow(out[i] * std::max(0.01, std::sqrt(sd[i])) + mean[i] - x.object[i], 2);
+        }
+      }
+      if (checked > 0 && n > 0 && n < int(sizeof b)) {
+        if (digits)
+          std::snprintf(b + n, sizeof b - n, "; %d held-out digits: %.1f%% classified right",
+                        checked, 100.0 * right / checked);
+        else
+          std::snprintf(b + n, sizeof b - n, "; %d held-out scenes: object x, y RMS error %.1f mm",
+                        checked, 1000 * std::sqrt(se / (2.0 * checked)));
+      }
       bar.Newline();
       o.log(b);
     }
     if (s.epoch < c.pretrain_epochs) Save(o);
+  }
+  // Pretraining leaves the features at whatever scale its head liked (RMS ~5
+  // after digit classification); unit scale makes the policy head's steps the
+  // same in every task. With the lower rates of the presets it took held-out
+  // writing 3/10 -> 9/10, scooping 22/30 -> 28/30, pouring 14/30 -> 21/30
+  // (docs/HNDP.md, "What the presets are tuned for").
+  {
+    std::vector<nn::SampleInput<float>> inputs;
+    for (size_t k = 0; k < data.size(); ++k)
+      inputs.push_back({pretrain_prepared_[k].data(), qs[k].data(), nullptr});
+    net_->UnitScaleLastHiddenLayer(inputs);
   }
   net_ = std::make_unique<nn::Network<float>>(net_->WithHead(policy, Mix(s.seed, 0x4EAD)));
   StartHeadAtMeanExpert(*net_, s);

@@ -18,7 +18,9 @@ TrainConfig BudgetPreset(const std::string& budget) {
     c.epochs = 3;
     c.batch = 8;
     c.lr = 3e-3;
+    c.lr_write = 5e-5;
     c.obs_per_region = 1;
+    c.writer_obs = 2;
     c.regions = 6;
     c.image = 32;
     c.n_basis = 20;
@@ -34,9 +36,11 @@ TrainConfig BudgetPreset(const std::string& budget) {
     c.rounds = 5;
     c.epochs = 60;
     c.batch = 16;
-    c.lr = 2e-3;
+    c.lr = 3e-4;
+    c.lr_write = 3e-5;
     c.refine_lr = 0.25;
     c.obs_per_region = 4;
+    c.writer_obs = 20;
     c.regions = 0;
     c.image = 64;
     c.n_basis = 30;
@@ -50,9 +54,11 @@ TrainConfig BudgetPreset(const std::string& budget) {
     c.rounds = 5;
     c.epochs = 100;
     c.batch = 32;
-    c.lr = 1e-3;
+    c.lr = 1.5e-4;  // the small budget's rates halved, not tuned at this budget
+    c.lr_write = 1.5e-5;
     c.refine_lr = 0.25;
     c.obs_per_region = 5;
+    c.writer_obs = 20;
     c.regions = 0;
     c.image = 0;
     c.n_basis = 30;
@@ -129,7 +135,12 @@ TrainConfig ParseTrainConfig(const json& j, const std::string& source) {
   r.Int("rounds", &c.rounds, 1);
   r.Int("epochs", &c.epochs, 0);
   r.Int("batch", &c.batch, 1);
-  r.Num("lr", &c.lr, 0, true);
+  if (const json* v = r.Get("lr")) {
+    if (!v->is_number() || v->get<double>() <= 0)
+      r.Fail("lr", "expected a number > 0, got " + v->dump());
+    c.lr = v->get<double>();
+    c.lr_write = c.lr;  // one rate for every task when given
+  }
   if (const json* v = r.Get("alpha")) {
     if (!v->is_number() || v->get<double>() < 0)
       r.Fail("alpha", "expected a number >= 0, got " + v->dump());
@@ -137,6 +148,7 @@ TrainConfig ParseTrainConfig(const json& j, const std::string& source) {
   }
   r.Num("beta", &c.beta, 0, false);
   r.Int("obs_per_region", &c.obs_per_region, 1);
+  r.Int("writer_obs", &c.writer_obs, 0);
   r.Int("regions", &c.regions, 0);
   r.Int("demos_per_region", &c.demos_per_region, 1);
   r.Bool("local_to_global", &c.local_to_global);
@@ -209,6 +221,7 @@ json TrainConfigToJson(const TrainConfig& c) {
             {"alpha", c.alpha},
             {"beta", c.beta},
             {"obs_per_region", c.obs_per_region},
+            {"writer_obs", c.writer_obs},
             {"regions", c.regions},
             {"demos_per_region", c.demos_per_region},
             {"local_to_global", c.local_to_global},
@@ -241,5 +254,9 @@ double DistillLearningRate(const TrainConfig& c, int round, int epoch) {
 }
 
 double DefaultAlpha(const std::string& task) { return task == "write" ? 1.0 : 0.5; }
+
+double EffectiveLearningRate(const TrainConfig& c, const std::string& task) {
+  return task == "write" ? c.lr_write : c.lr;
+}
 
 }  // namespace hndp::trainer::driver

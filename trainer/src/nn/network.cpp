@@ -109,6 +109,28 @@ Network<S> Network<S>::WithHead(const NetworkSpec& spec, uint64_t seed, double h
 }
 
 template <typename S>
+void Network<S>::UnitScaleLastHiddenLayer(const std::vector<SampleInput<S>>& inputs) {
+  if (dense_.size() < 2 || inputs.empty()) return;
+  const int layer = int(dense_.size()) - 2;
+  const int units = dense_[layer].out(), in = dense_[layer].in();
+  std::vector<double> sum_sq(size_t(units), 0.0);
+  Workspace ws = MakeWorkspace();
+  for (const SampleInput<S>& x : inputs) {
+    Forward(x, ws);
+    for (int j = 0; j < units; ++j)
+      sum_sq[size_t(j)] += double(ws.dense_out[layer][j]) * double(ws.dense_out[layer][j]);
+  }
+  S* w = params_.data() + dense_offset_[layer];
+  S* bias = w + size_t(units) * in;
+  for (int j = 0; j < units; ++j) {
+    const double rms = std::sqrt(sum_sq[size_t(j)] / double(inputs.size()));
+    if (rms < 1e-6) continue;
+    for (int i = 0; i < in; ++i) w[size_t(j) * in + i] = S(double(w[size_t(j) * in + i]) / rms);
+    bias[j] = S(double(bias[j]) / rms);
+  }
+}
+
+template <typename S>
 void Network<S>::Workspace::ZeroOutputGradients() {
   std::fill(d_position.begin(), d_position.end(), S(0));
   std::fill(d_velocity.begin(), d_velocity.end(), S(0));

@@ -39,6 +39,8 @@ constexpr double kMinMargin = 0.20;
 constexpr double kMaxNovelty = 3.0;
 constexpr double kMinArmClearance = 0.04;  // [m] arm above the table
 constexpr double kPi = 3.14159265358979323846;
+// StreamSeed(kTaskTest, i) for i < kTestWriters: the nominal held-out images.
+constexpr std::uint64_t kTestWriters = 10;
 
 std::string Format(const char* fmt, double a, double b = 0, double c = 0) {
   char buf[256];
@@ -140,6 +142,10 @@ class WriteTask final : public Task {
     s.seed = seed;
     Rng rng(MixSeed("write", split, index, round, seed));
     s.extra["image"] = SampleImageNuisance(rng);
+    // Every held-out scene is another writer's digit, so N test trials judge
+    // N writers, not the 10 nominal images N/10 times.
+    if (split == Split::kTest)
+      s.extra["handwriting_seed"] = StreamSeed(HandwritingStream::kTaskTest, kTestWriters + rng.Next());
     s.perturbation.light_gain = s.extra["image"]["gain"].get<double>();
     s.perturbation.noise_sigma = s.extra["image"]["noise_sigma"].get<double>();
     return s;

@@ -159,7 +159,8 @@ class FileImageSource : public ImageSource {
 // The starting point of a run: from a built-in task or a dataset folder.
 struct TrainingInputs {
   TrainingState state;                // experts with demos, round-0 observations
-  std::vector<Observation> pretrain;  // observations with object pose / label
+  std::vector<Observation> pretrain;        // observations with object pose / label
+  std::vector<Observation> pretrain_check;  // same kind, never trained on: pretraining's score
   RobotModel robot;
   int native_width = 0, native_height = 0, channels = 0;
   std::string dataset_id;  // the dataset folder's name (model provenance); "" for --task

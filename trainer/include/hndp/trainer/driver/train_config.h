@@ -25,9 +25,17 @@ struct TrainConfig {
   int epochs = 5;            // distillation epochs per round
   int batch = 16;            // minibatch size
   double lr = 1e-3;          // Adam learning rate (distillation)
+  // The preset's rate for writing, whose trunk is pretrained to classify
+  // handwriting: at the tabletop rate fine-tuning on the demonstrator's 10
+  // digits forgets the other writers (docs/HNDP.md). "lr" in the JSON sets
+  // both. Resolved into `lr` by the inputs of a run.
+  double lr_write = 1e-3;
   double alpha = -1;         // weight of L_g; < 0: task default (1 writing, 0.5 otherwise)
   double beta = 0.1;         // coupling weight of the local fits (a_i * beta)
   int obs_per_region = 2;    // new observations rendered / recorded per region and round
+  // Writing: images of each digit in other people's handwriting (the
+  // pretraining stream) that learn its region's expert from round 0.
+  int writer_obs = 0;
   int regions = 0;           // use the first N training regions (0 = all)
   int demos_per_region = 1;  // 5 = the "5x demos" baselines
   bool local_to_global =
@@ -70,6 +78,8 @@ nlohmann::json TrainConfigToJson(const TrainConfig& c);
 double DistillLearningRate(const TrainConfig& c, int round, int epoch);
 
 double DefaultAlpha(const std::string& task);  // 1 for "write", 0.5 otherwise
+// lr_write for "write", lr otherwise.
+double EffectiveLearningRate(const TrainConfig& c, const std::string& task);
 inline double EffectiveAlpha(const TrainConfig& c, const std::string& task) {
   return c.alpha >= 0 ? c.alpha : DefaultAlpha(task);
 }

@@ -65,6 +65,13 @@ class Network {
   Network WithHead(const NetworkSpec& spec_with_new_head, uint64_t seed,
                    double head_gain = 0.1) const;
 
+  // Scales each unit of the last hidden layer (its weights and bias) so that
+  // its RMS activation over `inputs` is 1; dead units stay as they are. Exact
+  // for ReLU: the features change by a per-unit factor only. For a new head
+  // on a pretrained trunk: it sets the head's step size in feature units.
+  // No-op without hidden layers or inputs.
+  void UnitScaleLastHiddenLayer(const std::vector<SampleInput<S>>& inputs);
+
   // Activations and gradients of one sample; one per thread, reused.
   struct Workspace {
     std::vector<std::vector<S>> conv_out;   // after ReLU, per conv layer

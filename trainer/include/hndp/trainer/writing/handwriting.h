@@ -64,6 +64,7 @@ enum class HandwritingStream : std::uint64_t {
   kRecogniserTrain = 1,
   kRecogniserValidation = 2,
   kTaskTest = 3,
+  kPolicyPretrain = 4,  // the global policy's trunk pretraining and extra observations
 };
 std::uint64_t StreamSeed(HandwritingStream stream, std::uint64_t index);
 

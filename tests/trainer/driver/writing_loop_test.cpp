@@ -1,0 +1,92 @@
+// Writing through the H-NDP loop: the global policy must write digits in
+// handwriting it never saw. Its pretraining and extra observations are other
+// people's digits (not the demonstrator's templates), and a small run must
+// generalise to held-out writers.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <opencv2/core.hpp>
+#include <string>
+
+#include "hndp/trainer/driver/evaluate.h"
+#include "hndp/trainer/driver/hndp_driver.h"
+#include "hndp/trainer/task.h"
+
+namespace hndp::trainer::driver {
+namespace {
+
+double MeanAbsDiff(const cv::Mat& a, const cv::Mat& b) {
+  cv::Mat d;
+  cv::absdiff(a, b, d);
+  return cv::mean(d)[0];
+}
+
+TEST(WritingInputs, PretrainingAndWriterObservationsAreOtherPeoplesDigits) {
+  const std::unique_ptr<Task> task = MakeTask("write");
+  const SimImageSource images(*task);
+  TrainConfig c = BudgetPreset("small");
+  c.obs_per_region = 1;
+  c.writer_obs = 3;
+  c.pretrain_scenes = 20;
+  const TrainingInputs in = InputsFromTask(*task, c, 1);
+  EXPECT_DOUBLE_EQ(in.state.config.lr, 3e-5);  // the writing rate, resolved for the run
+  ASSERT_EQ(in.state.observations.size(), 10u * (1 + 3));
+  for (int digit = 0; digit < 10; ++digit) {
+    std::vector<const Observation*> own, others;
+    for (const Observation& o : in.state.observations)
+      if (o.region == digit) (o.round == 0 ? own : others).push_back(&o);
+    ASSERT_EQ(own.size(), 1u);
+    ASSERT_EQ(others.size(), 3u);
+    const cv::Mat demonstrator = images.Load(*own[0]);
+    for (const Observation* o : others) {
+      EXPECT_EQ(o->expert, own[0]->expert);  // learns the digit's own expert
+      EXPECT_EQ(o->label, digit);
+      EXPECT_GT(MeanAbsDiff(images.Load(*o), demonstrator), 10.0) << "digit " << digit;
+    }
+    EXPECT_GT(MeanAbsDiff(images.Load(*others[0]), images.Load(*others[1])), 3.0);  // two writers
+  }
+  ASSERT_EQ(in.pretrain.size(), 20u);
+  ASSERT_EQ(in.pretrain_check.size(), 2u);  // one tenth more, never trained on
+  for (const Observation& o : in.pretrain) {
+    ASSERT_GE(o.label, 0);
+    const Observation* own = nullptr;
+    for (const Observation& x : in.state.observations)
+      if (x.region == o.label && x.round == 0) own = &x;
+    ASSERT_NE(own, nullptr);
+    EXPECT_GT(MeanAbsDiff(images.Load(o), images.Load(*own)), 10.0);
+  }
+  // Tabletop tasks have no writers: writer_obs adds nothing, the rate is lr.
+  const std::unique_ptr<Task> scoop = MakeTask("scoop");
+  const TrainingInputs s = InputsFromTask(*scoop, c, 1);
+  EXPECT_EQ(s.state.observations.size(), size_t(scoop->RegionCount(Split::kTrain)));
+  EXPECT_DOUBLE_EQ(s.state.config.lr, 3e-4);
+}
+
+// Two rounds of the small budget (about a minute on 2 cores). With the
+// trunk pretrained on the demonstrator's own 10 digits this wrote 0-1 of 10
+// held-out digits; what it must show is that other writers' digits are read.
+TEST(WritingLoop, SmallBudgetWritesDigitsOfWritersItNeverSaw) {
+  const std::unique_ptr<Task> task = MakeTask("write");
+  const SimImageSource images(*task);
+  SimExecutor sim(*task);
+  TrainConfig c = BudgetPreset("small");
+  c.rounds = 2;
+  HndpTrainer trainer(InputsFromTask(*task, c, 1), &images);
+  std::vector<std::string> lines;
+  RunOptions o;
+  o.log = [&](const std::string& l) { lines.push_back(l); };
+  ASSERT_TRUE(trainer.Run([&](int) -> RoundExecutor* { return &sim; }, o));
+  ASSERT_FALSE(lines.empty());
+  double classified = -1;
+  const size_t at = lines[0].find("held-out digits: ");
+  ASSERT_NE(at, std::string::npos) << lines[0];
+  ASSERT_EQ(std::sscanf(lines[0].c_str() + at, "held-out digits: %lf%%", &classified), 1);
+  EXPECT_GE(classified, 90.0) << lines[0];
+  const EvalResult held_out =
+      EvaluateModel(*task, trainer.ModelBytes(), Split::kTest, 20, kHeldOutSeed);
+  std::printf("held-out writers: %d/20 written\n", held_out.successes);
+  EXPECT_GE(held_out.successes, 10) << "held-out writers: " << held_out.successes << "/20";
+}
+
+}  // namespace
+}  // namespace hndp::trainer::driver
