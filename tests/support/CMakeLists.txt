@@ -15,3 +15,7 @@ hndp_add_gtest(NAME alloc_counter_test SOURCES alloc_counter_test.cpp
 # RunCommand() for the end-to-end CLI tests.
 add_library(hndp_test_command INTERFACE)
 target_include_directories(hndp_test_command INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+
+# MeanAbsDiff() for tests that compare renderings.
+add_library(hndp_test_images INTERFACE)
+target_include_directories(hndp_test_images INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -11,15 +11,12 @@
 #include "hndp/trainer/driver/evaluate.h"
 #include "hndp/trainer/driver/hndp_driver.h"
 #include "hndp/trainer/task.h"
+#include "image_compare.h"
 
 namespace hndp::trainer::driver {
 namespace {
 
-double MeanAbsDiff(const cv::Mat& a, const cv::Mat& b) {
-  cv::Mat d;
-  cv::absdiff(a, b, d);
-  return cv::mean(d)[0];
-}
+using hndp::test::MeanAbsDiff;
 
 TEST(WritingInputs, PretrainingAndWriterObservationsAreOtherPeoplesDigits) {
   const std::unique_ptr<Task> task = MakeTask("write");

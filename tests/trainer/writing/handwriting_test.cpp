@@ -1,5 +1,6 @@
 #include "hndp/trainer/writing/handwriting.h"
 #include "hndp/trainer/writing/digit_image.h"
+#include "image_compare.h"
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -10,11 +11,7 @@
 namespace hndp::trainer::writing {
 namespace {
 
-double MeanAbsDiff(const cv::Mat& a, const cv::Mat& b) {
-  cv::Mat d;
-  cv::absdiff(a, b, d);
-  return cv::mean(d)[0];
-}
+using hndp::test::MeanAbsDiff;
 
 TEST(Handwriting, SameSeedGivesBitIdenticalImages) {
   for (int d = 0; d < kDigitCount; ++d) {
