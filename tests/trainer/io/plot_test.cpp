@@ -1,6 +1,7 @@
 // The plotting module: ticks, that series land where they should, PNG output.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 
@@ -47,6 +48,40 @@ TEST(Plot, DrawsEachSeriesInItsColourInsideItsPanel) {
   EXPECT_GT(CountColour(left, kPlotRed), 200);
   EXPECT_EQ(CountColour(right, kPlotRed), 0);
   EXPECT_GT(CountColour(right, kPlotGreen), 200);
+}
+
+// Pixels within an anti-aliasing blend of the colour (on white).
+int CountNear(const cv::Mat& img, PlotColor c) {
+  int n = 0;
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) {
+      const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+      n += std::abs(p[0] - c.b) + std::abs(p[1] - c.g) + std::abs(p[2] - c.r) < 120;
+    }
+  return n;
+}
+
+// Fig. 6 draws its test curves dashed through 5 points: every segment must
+// show dashes, not be drawn whole or dropped whole.
+TEST(Plot, DashedSeriesIsDashedAlongEverySegment) {
+  auto render = [](bool dashed) {
+    Figure fig;
+    fig.columns = 1;
+    Panel& p = fig.panels.emplace_back();
+    p.series.push_back({"", {1, 2, 3, 4, 5}, {0.6, 0.7, 0.6, 0.8, 0.65}, kPlotOrange, 2, dashed});
+    p.series.push_back({"", {1, 5}, {0, 1}, kPlotGray, 1, false, true});  // fixes the axes
+    return RenderFigure(fig);
+  };
+  const cv::Mat solid = render(false), dashed = render(true);
+  const int w = solid.cols / 4;
+  for (int k = 0; k < 4; ++k) {  // one column band per segment
+    const cv::Rect band(k * w, 0, w, solid.rows);
+    const int full = CountNear(solid(band), kPlotOrange);
+    const int part = CountNear(dashed(band), kPlotOrange);
+    EXPECT_GT(full, 50) << "segment " << k;
+    EXPECT_GT(part, full / 4) << "segment " << k;
+    EXPECT_LT(part, full * 4 / 5) << "segment " << k;
+  }
 }
 
 TEST(Plot, SavesAReadablePng) {

@@ -141,8 +141,23 @@ void DrawPanel(cv::Mat& img, const Panel& p, cv::Rect box) {
         cv::circle(area, q, 2 * 16, c, cv::FILLED, cv::LINE_AA, 4);
       } else if (have) {
         const double len = std::hypot(q.x - prev.x, q.y - prev.y) / 16;
-        const bool on = !s.dashed || std::fmod(dash, 14.0) < 8.0;
-        if (on) cv::line(area, prev, q, c, s.thickness, cv::LINE_AA, 4);
+        if (!s.dashed) {
+          cv::line(area, prev, q, c, s.thickness, cv::LINE_AA, 4);
+        } else {
+          // 8 px on, 6 px off along the polyline, cut inside each segment
+          // (a segment is often longer than the whole pattern).
+          auto at = [&](double t) {
+            const double f = len > 0 ? t / len : 0;
+            return cv::Point(static_cast<int>(std::lround(prev.x + f * (q.x - prev.x))),
+                             static_cast<int>(std::lround(prev.y + f * (q.y - prev.y))));
+          };
+          for (double t = 0; t < len;) {
+            const double phase = std::fmod(dash + t, 14.0);
+            const double step = phase < 8.0 ? std::min(8.0 - phase, len - t) : 14.0 - phase;
+            if (phase < 8.0) cv::line(area, at(t), at(t + step), c, s.thickness, cv::LINE_AA, 4);
+            t += step;
+          }
+        }
         dash += len;
       }
       prev = q;
