@@ -236,7 +236,8 @@ TEST_F(WriteTaskTest, EveryHeldOutSceneIsAnotherWriter) {
   // Test trials judge new handwriting each time; training scenes are always
   // the demonstrator's template (only the photo nuisance changes).
   const Scene nominal = task_->NominalScene(Split::kTest, 3);
-  const Scene a = task_->SampleScene(Split::kTest, 3, 0, 1), b = task_->SampleScene(Split::kTest, 3, 0, 2);
+  const Scene a = task_->SampleScene(Split::kTest, 3, 0, 1),
+              b = task_->SampleScene(Split::kTest, 3, 0, 2);
   EXPECT_NE(a.extra["handwriting_seed"], b.extra["handwriting_seed"]);
   EXPECT_NE(a.extra["handwriting_seed"], nominal.extra["handwriting_seed"]);
   cv::Mat diff;

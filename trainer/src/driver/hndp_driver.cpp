@@ -695,10 +695,10 @@ void HndpTrainer::Pretrain(const RunOptions& o, int* budget) {
     bar.Update(s.epoch, s.epoch, "pretrain", loss / double(data.size()));
     if (o.log && s.epoch == c.pretrain_epochs) {
       char b[256];
-      int n = std::snprintf(b, sizeof b, "pretrain: %zu images, %d epochs, %s loss %.4f",
-                            data.size(), c.pretrain_epochs,
-                            digits ? "cross-entropy" : "position MSE (normalised)",
-                            loss / double(data.size()));
+      int n =
+          std::snprintf(b, sizeof b, "pretrain: %zu images, %d epochs, %s loss %.4f", data.size(),
+                        c.pretrain_epochs, digits ? "cross-entropy" : "position MSE (normalised)",
+                        loss / double(data.size()));
       // Held-out score: can the trunk see what the policy needs?
       int checked = 0, right = 0;
       double se = 0;

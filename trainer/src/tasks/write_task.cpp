@@ -145,7 +145,8 @@ class WriteTask final : public Task {
     // Every held-out scene is another writer's digit, so N test trials judge
     // N writers, not the 10 nominal images N/10 times.
     if (split == Split::kTest)
-      s.extra["handwriting_seed"] = StreamSeed(HandwritingStream::kTaskTest, kTestWriters + rng.Next());
+      s.extra["handwriting_seed"] =
+          StreamSeed(HandwritingStream::kTaskTest, kTestWriters + rng.Next());
     s.perturbation.light_gain = s.extra["image"]["gain"].get<double>();
     s.perturbation.noise_sigma = s.extra["image"]["noise_sigma"].get<double>();
     return s;

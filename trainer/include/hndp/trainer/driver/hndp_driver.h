@@ -158,7 +158,7 @@ class FileImageSource : public ImageSource {
 
 // The starting point of a run: from a built-in task or a dataset folder.
 struct TrainingInputs {
-  TrainingState state;                // experts with demos, round-0 observations
+  TrainingState state;                      // experts with demos, round-0 observations
   std::vector<Observation> pretrain;        // observations with object pose / label
   std::vector<Observation> pretrain_check;  // same kind, never trained on: pretraining's score
   RobotModel robot;

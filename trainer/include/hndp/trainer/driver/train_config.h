@@ -21,18 +21,18 @@ struct ConfigError : std::runtime_error {
 struct TrainConfig {
   std::string budget = "small";
   // Algorithm 1
-  int rounds = 5;            // K: distillations (round 0 from the demos, then K-1 refinements)
-  int epochs = 5;            // distillation epochs per round
-  int batch = 16;            // minibatch size
-  double lr = 1e-3;          // Adam learning rate (distillation)
+  int rounds = 5;    // K: distillations (round 0 from the demos, then K-1 refinements)
+  int epochs = 5;    // distillation epochs per round
+  int batch = 16;    // minibatch size
+  double lr = 1e-3;  // Adam learning rate (distillation)
   // The preset's rate for writing, whose trunk is pretrained to classify
   // handwriting: at the tabletop rate fine-tuning on the demonstrator's 10
   // digits forgets the other writers (docs/HNDP.md). "lr" in the JSON sets
   // both. Resolved into `lr` by the inputs of a run.
   double lr_write = 1e-3;
-  double alpha = -1;         // weight of L_g; < 0: task default (1 writing, 0.5 otherwise)
-  double beta = 0.1;         // coupling weight of the local fits (a_i * beta)
-  int obs_per_region = 2;    // new observations rendered / recorded per region and round
+  double alpha = -1;       // weight of L_g; < 0: task default (1 writing, 0.5 otherwise)
+  double beta = 0.1;       // coupling weight of the local fits (a_i * beta)
+  int obs_per_region = 2;  // new observations rendered / recorded per region and round
   // Writing: images of each digit in other people's handwriting (the
   // pretraining stream) that learn its region's expert from round 0.
   int writer_obs = 0;
