@@ -207,13 +207,15 @@ TrainingState StateFromJson(const json& j) {
 
 cv::Mat SimImageSource::Load(const Observation& o) const {
   Scene scene = task_.SampleScene(Split::kTrain, o.region, o.round, o.seed);
-  if (o.round >= kPretrainRound && task_.Name() != "write") {
-    scene.object.x = o.object[0];  // pretraining: objects anywhere on the table area
-    scene.object.y = o.object[1];
+  if (o.round >= kPretrainRound) {  // the pretraining stream
+    if (task_.Name() == "write") {  // someone else's digit
+      scene.extra["handwriting_seed"] =
+          writing::StreamSeed(writing::HandwritingStream::kPolicyPretrain, o.seed);
+    } else {  // the object anywhere on the table area
+      scene.object.x = o.object[0];
+      scene.object.y = o.object[1];
+    }
   }
-  if (o.round >= kPretrainRound && task_.Name() == "write")  // someone else's digit
-    scene.extra["handwriting_seed"] =
-        writing::StreamSeed(writing::HandwritingStream::kPolicyPretrain, o.seed);
   return task_.RenderObservation(scene);
 }
 
@@ -255,6 +257,20 @@ TrainingInputs InputsFromTask(const Task& task, const TrainConfig& config, uint6
   if (config.regions > 0) m = std::min(m, config.regions);
   const int d = config.demos_per_region;
   double lo[2] = {1e9, 1e9}, hi[2] = {-1e9, -1e9};
+  // An observation of region i in the scene (round, seed), learning `expert`.
+  auto observe = [&](int i, int round, uint64_t obs_seed, int expert) {
+    Observation o;
+    o.region = i;
+    o.round = round;
+    o.seed = obs_seed;
+    const Scene scene = task.SampleScene(Split::kTrain, i, round, obs_seed);
+    o.expert = expert;
+    o.q.assign(scene.start_q.begin(), scene.start_q.begin() + dof);
+    o.has_object = true;
+    o.object[0] = scene.object.x, o.object[1] = scene.object.y, o.object[2] = scene.object.z;
+    o.label = scene.label;
+    s.observations.push_back(std::move(o));
+  };
   for (int i = 0; i < m; ++i) {
     const Region r = task.GetRegion(Split::kTrain, i);
     s.region_names.push_back(r.name);
@@ -270,32 +286,12 @@ TrainingInputs InputsFromTask(const Task& task, const TrainConfig& config, uint6
       e.demo = demo.q;
       s.experts.push_back(std::move(e));
     }
-    for (int k = 0; k < config.obs_per_region; ++k) {
-      Observation o;
-      o.region = i;
-      o.round = 0;
-      o.seed = Mix(seed, 0, i, k);
-      const Scene scene = task.SampleScene(Split::kTrain, i, 0, o.seed);
-      o.expert = i * d + k % d;
-      o.q.assign(scene.start_q.begin(), scene.start_q.begin() + dof);
-      o.has_object = true;
-      o.object[0] = scene.object.x, o.object[1] = scene.object.y, o.object[2] = scene.object.z;
-      o.label = scene.label;
-      s.observations.push_back(std::move(o));
-    }
+    for (int k = 0; k < config.obs_per_region; ++k)
+      observe(i, 0, Mix(seed, 0, i, k), i * d + k % d);
     // Writing: the digit in other people's handwriting, learning the same
     // expert (the operator's labelled digits; the paper pretrains on them).
-    for (int k = 0; s.task == "write" && k < config.writer_obs; ++k) {
-      Observation o;
-      o.region = i;
-      o.round = kPretrainRound;
-      o.seed = Mix(seed, 0x4817, i, k);
-      const Scene scene = task.SampleScene(Split::kTrain, i, o.round, o.seed);
-      o.expert = i * d;
-      o.q.assign(scene.start_q.begin(), scene.start_q.begin() + dof);
-      o.label = scene.label;
-      s.observations.push_back(std::move(o));
-    }
+    for (int k = 0; s.task == "write" && k < config.writer_obs; ++k)
+      observe(i, kPretrainRound, Mix(seed, 0x4817, i, k), i * d);
   }
   // Pretraining scenes: the object anywhere over the training area (+3 cm),
   // like the paper's 150-250 extra locations; writing: handwritten digits.
@@ -332,10 +328,9 @@ TrainingInputs InputsFromDataset(const Dataset& ds, const TrainConfig& config, u
   s.alpha = EffectiveAlpha(config, s.task);
   s.joint_names = ds.joint_names;
   in.robot = ds.robot;
-  in.dataset_id = std::filesystem::path(ds.dir).lexically_normal().filename().string();
-  if (in.dataset_id.empty())  // "data/scoop/"
-    in.dataset_id =
-        std::filesystem::path(ds.dir).lexically_normal().parent_path().filename().string();
+  std::filesystem::path folder = std::filesystem::path(ds.dir).lexically_normal();
+  if (!folder.has_filename()) folder = folder.parent_path();  // "data/scoop/"
+  in.dataset_id = folder.filename().string();
   in.native_width = ds.image.width, in.native_height = ds.image.height;
   in.channels = ds.image.channels;
   const int dof = ds.robot.dof;
@@ -643,17 +638,18 @@ void HndpTrainer::Pretrain(const RunOptions& o, int* budget) {
       pretrain_prepared_.push_back(PrepareFor(images_->Load(*x), ps));
   }
   // Object position targets normalised over the set (the head is discarded).
-  double mean[3] = {0, 0, 0}, sd[3] = {0, 0, 0};
+  double mean[3] = {0, 0, 0}, scale[3] = {0, 0, 0};
   for (const Observation* x : data)
     for (int i = 0; i < 3; ++i) mean[i] += x->object[i] / double(data.size());
   for (const Observation* x : data)
-    for (int i = 0; i < 3; ++i) sd[i] += std::pow(x->object[i] - mean[i], 2) / double(data.size());
+    for (int i = 0; i < 3; ++i)
+      scale[i] += std::pow(x->object[i] - mean[i], 2) / double(data.size());
+  for (int i = 0; i < 3; ++i) scale[i] = std::max(0.01, std::sqrt(scale[i]));  // SD, >= 1 cm
   std::vector<std::array<float, 3>> targets;
   std::vector<std::vector<float>> qs;
   for (const Observation* x : data) {
     std::array<float, 3> t{};
-    for (int i = 0; i < 3; ++i)
-      t[i] = float((x->object[i] - mean[i]) / std::max(0.01, std::sqrt(sd[i])));
+    for (int i = 0; i < 3; ++i) t[i] = float((x->object[i] - mean[i]) / scale[i]);
     targets.push_back(t);
     qs.push_back(ToFloat(x->q));
   }
@@ -694,38 +690,12 @@ void HndpTrainer::Pretrain(const RunOptions& o, int* budget) {
     --*budget;
     bar.Update(s.epoch, s.epoch, "pretrain", loss / double(data.size()));
     if (o.log && s.epoch == c.pretrain_epochs) {
-      char b[256];
-      int n =
-          std::snprintf(b, sizeof b, "pretrain: %zu images, %d epochs, %s loss %.4f", data.size(),
-                        c.pretrain_epochs, digits ? "cross-entropy" : "position MSE (normalised)",
-                        loss / double(data.size()));
-      // Held-out score: can the trunk see what the policy needs?
-      int checked = 0, right = 0;
-      double se = 0;
-      auto ws = net_->MakeWorkspace();
-      for (const Observation& x : inputs_.pretrain_check) {
-        if (digits ? x.label < 0 : !x.has_object) continue;
-        const std::vector<float> img = PrepareFor(images_->Load(x), ps), q = ToFloat(x.q);
-        net_->Forward(nn::SampleInput<float>{img.data(), q.data(), nullptr}, ws);
-        const float* out = ws.head_output().data();
-        ++checked;
-        if (digits) {
-          right += int(std::max_element(out, out + ps.classes) - out) == x.label;
-        } else {
-          for (int i = 0; i < 2; ++i)  // on the table: x, y
-            se += std::pow(out[i] * std::max(0.01, std::sqrt(sd[i])) + mean[i] - x.object[i], 2);
-        }
-      }
-      if (checked > 0 && n > 0 && n < int(sizeof b)) {
-        if (digits)
-          std::snprintf(b + n, sizeof b - n, "; %d held-out digits: %.1f%% classified right",
-                        checked, 100.0 * right / checked);
-        else
-          std::snprintf(b + n, sizeof b - n, "; %d held-out scenes: object x, y RMS error %.1f mm",
-                        checked, 1000 * std::sqrt(se / (2.0 * checked)));
-      }
+      char b[160];
+      std::snprintf(b, sizeof b, "pretrain: %zu images, %d epochs, %s loss %.4f", data.size(),
+                    c.pretrain_epochs, digits ? "cross-entropy" : "position MSE (normalised)",
+                    loss / double(data.size()));
       bar.Newline();
-      o.log(b);
+      o.log(b + PretrainScore(ps, digits, mean, scale));
     }
     if (s.epoch < c.pretrain_epochs) Save(o);
   }
@@ -748,6 +718,36 @@ void HndpTrainer::Pretrain(const RunOptions& o, int* budget) {
   s.phase = "distill";
   s.epoch = 0;
   Save(o);
+}
+
+// Held-out score of the pretrained trunk on inputs_.pretrain_check: can it
+// see what the policy needs? "" without checks.
+std::string HndpTrainer::PretrainScore(const nn::NetworkSpec& ps, bool digits, const double* mean,
+                                       const double* scale) const {
+  int checked = 0, right = 0;
+  double se = 0;
+  auto ws = net_->MakeWorkspace();
+  for (const Observation& x : inputs_.pretrain_check) {
+    if (digits ? x.label < 0 : !x.has_object) continue;
+    const std::vector<float> img = PrepareFor(images_->Load(x), ps), q = ToFloat(x.q);
+    net_->Forward(nn::SampleInput<float>{img.data(), q.data(), nullptr}, ws);
+    const float* out = ws.head_output().data();
+    ++checked;
+    if (digits)
+      right += int(std::max_element(out, out + ps.classes) - out) == x.label;
+    else
+      for (int i = 0; i < 2; ++i)  // on the table: x, y
+        se += std::pow(out[i] * scale[i] + mean[i] - x.object[i], 2);
+  }
+  if (checked == 0) return "";
+  char b[96];
+  if (digits)
+    std::snprintf(b, sizeof b, "; %d held-out digits: %.1f%% classified right", checked,
+                  100.0 * right / checked);
+  else
+    std::snprintf(b, sizeof b, "; %d held-out scenes: object x, y RMS error %.1f mm", checked,
+                  1000 * std::sqrt(se / (2.0 * checked)));
+  return b;
 }
 
 void HndpTrainer::Distill(const RunOptions& o, int* budget) {

@@ -201,6 +201,8 @@ class HndpTrainer {
  private:
   void FitExperts(const std::vector<std::vector<double>>* couple);
   void Pretrain(const RunOptions& o, int* budget);
+  std::string PretrainScore(const nn::NetworkSpec& pretrain_spec, bool digits, const double* mean,
+                            const double* scale) const;
   void Distill(const RunOptions& o, int* budget);
   void Save(const RunOptions& o) const;
   nn::NetworkSpec PolicySpec() const;
