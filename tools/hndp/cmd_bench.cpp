@@ -1,8 +1,11 @@
 // `hndp bench table1`: the paper's Table I on the built-in simulated tasks
 // (docs/HNDP.md). Trains every method at the chosen budget, evaluates on
 // held-out scenes, prints the table, writes PNGs (Fig. 4, Fig. 6) and JSON.
+// Finished cells are kept in DIR/cells and reused; an interrupted cell
+// continues from its checkpoint when the same command runs again.
 //   hndp bench table1 [--tasks write,scoop,pour] [--trials N] [--budget tiny|small|paper]
-//                     [--out DIR] [--seed S] [--progress]
+//                     [--config cfg.json] [--methods hndp-1x-k,...] [--out DIR] [--seed S]
+//                     [--max-epochs N] [--progress]
 #include <unistd.h>
 
 #include <cstdio>
@@ -23,8 +26,10 @@ struct BenchOptions {
   std::string tasks = "write,scoop,pour";
   int trials = 10;
   std::string budget = "small";
+  std::string config, methods;
   std::string out = "build/table1";
   uint64_t seed = 1;
+  int max_epochs = 0;
   bool progress = false;
 };
 
@@ -49,13 +54,30 @@ void RunTable1Cmd(const BenchOptions& o) {
   } catch (const ConfigError& e) {
     throw hndp::cli::UserError(std::string("--budget: ") + e.what());
   }
+  TrainConfig cfg;
+  if (!o.config.empty()) {
+    try {
+      cfg = ReadTrainConfig(o.config);
+    } catch (const ConfigError& e) {
+      throw hndp::cli::UserError(e.what());
+    }
+    t.config = &cfg;
+  }
+  std::stringstream ms(o.methods);
+  while (std::getline(ms, name, ',')) t.methods.push_back(name);
   t.trials = o.trials;
-  t.budget = o.budget;
+  t.budget = o.config.empty() ? o.budget : cfg.budget;
   t.seed = o.seed;
+  t.max_epochs = o.max_epochs;
   t.out_dir = o.out;
   t.progress = o.progress || isatty(STDERR_FILENO);
   t.log = [](const std::string& l) { std::fprintf(stderr, "%s\n", l.c_str()); };
-  const Table1Result r = RunTable1(t);
+  Table1Result r;
+  try {
+    r = RunTable1(t);
+  } catch (const Table1Error& e) {
+    throw hndp::cli::UserError(e.what());
+  }
   std::printf("%s", FormatTable1(r, o.trials).c_str());
   if (!o.out.empty())
     std::printf(
@@ -72,9 +94,16 @@ hndp::cli::Registrar reg("bench", [](CLI::App& app) {
   t->add_option("--trials", o->trials, "held-out trials per method and task")
       ->capture_default_str();
   t->add_option("--budget", o->budget, "tiny | small | paper")->capture_default_str();
-  t->add_option("--out", o->out, "folder for table1.md/json and the PNGs (\"\" = none)")
+  t->add_option("--config", o->config, "base training config JSON instead of --budget's preset");
+  t->add_option("--methods", o->methods,
+                "comma-separated keys to train (default all): ndp-1x, vanilla-1x, ndp-5x, "
+                "vanilla-5x, gps-5x, hndp-5x, gps-1x-k, hndp-1x-k");
+  t->add_option("--out", o->out,
+                "folder for table1.md/json, the PNGs and the kept cells (\"\" = none)")
       ->capture_default_str();
   t->add_option("--seed", o->seed, "seed")->capture_default_str();
+  t->add_option("--max-epochs", o->max_epochs,
+                "stop a cell after N epochs of this call (the same command continues it)");
   t->add_flag("--progress", o->progress, "progress bars on stderr");
   t->callback([o] { RunTable1Cmd(*o); });
 });

@@ -1,10 +1,14 @@
-// `hndp bench table1` at the tiny budget on one task: it runs every method and
-// the table has the paper's layout. (Numbers at this budget mean little.)
+// `hndp bench table1` at the tiny budget on one task: it runs every method,
+// the table has the paper's layout, and finished cells are kept and reused
+// while an interrupted one continues to the uninterrupted result. (Success
+// numbers at this budget mean little.)
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "hndp/trainer/driver/table1.h"
@@ -12,16 +16,31 @@
 namespace hndp::trainer::driver {
 namespace {
 
+namespace fs = std::filesystem;
+
+std::string FreshDir(const std::string& name) {
+  const std::string d = (fs::path(testing::TempDir()) / name).string();
+  fs::remove_all(d);
+  return d;
+}
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), {});
+}
+
 TEST(Table1, TinyBudgetRunsAndTheTableIsWellFormed) {
   Table1Options o;
   o.tasks = {"scoop"};
   o.trials = 3;
   o.budget = "tiny";
-  o.out_dir = (std::filesystem::path(testing::TempDir()) / "hndp_table1_tiny").string();
-  std::filesystem::remove_all(o.out_dir);
+  o.out_dir = FreshDir("hndp_table1_tiny");
   const Table1Result r = RunTable1(o);
   ASSERT_EQ(r.cells.size(), 8u);
+  EXPECT_TRUE(r.complete);
   for (const auto& c : r.cells) {
+    EXPECT_TRUE(c.done);
+    EXPECT_FALSE(c.reused);
     EXPECT_EQ(c.test.trials, 3);
     EXPECT_GE(c.test.successes, 0);
     EXPECT_TRUE(std::isfinite(c.test.rms_jerk));
@@ -44,10 +63,124 @@ TEST(Table1, TinyBudgetRunsAndTheTableIsWellFormed) {
   EXPECT_EQ(method_rows, 16);  // 8 methods, success and jerk tables
   EXPECT_NE(table.find("| **H-NDP (ours)** | 1x | K |"), std::string::npos) << table;
   EXPECT_NE(table.find("| *No local-to-global structure:* |"), std::string::npos);
+  EXPECT_EQ(table.find(" - |"), std::string::npos) << table;
   for (const char* f :
        {"table1.md", "table1.json", "fig6_success_vs_round.png", "fig4_scoop_joints.png"})
-    EXPECT_TRUE(std::filesystem::exists(o.out_dir + "/" + f)) << f;
-  std::filesystem::remove_all(o.out_dir);
+    EXPECT_TRUE(fs::exists(o.out_dir + "/" + f)) << f;
+  for (const Table1Method& m : Table1Methods()) {
+    EXPECT_TRUE(fs::exists(o.out_dir + "/cells/scoop-" + m.key + ".json")) << m.key;
+    EXPECT_TRUE(fs::exists(o.out_dir + "/cells/scoop-" + m.key + ".hndp")) << m.key;
+    EXPECT_FALSE(fs::exists(o.out_dir + "/cells/scoop-" + m.key + ".work")) << m.key;
+  }
+  fs::remove_all(o.out_dir);
+}
+
+TEST(Table1, KeptCellsAreReusedAndCellsNotRunPrintAsDash) {
+  Table1Options o;
+  o.tasks = {"scoop"};
+  o.trials = 3;
+  o.budget = "tiny";
+  o.methods = {"ndp-1x"};
+  o.out_dir = FreshDir("hndp_table1_kept");
+  std::vector<std::string> log;
+  o.log = [&](const std::string& l) { log.push_back(l); };
+  const Table1Result first = RunTable1(o);
+  EXPECT_FALSE(first.complete);
+  ASSERT_TRUE(first.Cell(0, 0)->done);
+  for (int m = 1; m < 8; ++m) EXPECT_FALSE(first.Cell(m, 0)->done) << m;
+  const std::string table = FormatTable1(first, 3);
+  std::stringstream ss(table);
+  for (std::string line; std::getline(ss, line);)
+    if (line.rfind("|", 0) == 0) {
+      EXPECT_EQ(std::count(line.begin(), line.end(), '|'), 5) << line;
+    }
+  EXPECT_NE(table.find("| NDP | 1x | 1 | 0."), std::string::npos) << table;
+  EXPECT_NE(table.find("| **H-NDP (ours)** | 1x | K | - |"), std::string::npos) << table;
+  EXPECT_NE(table.find("- = not run"), std::string::npos) << table;
+
+  // Nothing asked for that is not kept: nothing trains, the numbers are the kept ones.
+  log.clear();
+  const Table1Result again = RunTable1(o);
+  ASSERT_EQ(log.size(), 1u);
+  EXPECT_EQ(log[0], "kept ndp-1x scoop from " + o.out_dir + "/cells/scoop-ndp-1x.json");
+  EXPECT_TRUE(again.Cell(0, 0)->reused);
+  EXPECT_EQ(again.Cell(0, 0)->test.successes, first.Cell(0, 0)->test.successes);
+  EXPECT_EQ(again.Cell(0, 0)->test.rms_jerk, first.Cell(0, 0)->test.rms_jerk);
+  EXPECT_EQ(FormatTable1(again, 3), table);
+
+  // A kept cell of another experiment is never mixed into the table.
+  o.trials = 4;
+  try {
+    RunTable1(o);
+    ADD_FAILURE() << "a cell judged on 3 trials was reused for 4";
+  } catch (const Table1Error& e) {
+    const std::string w = e.what();
+    EXPECT_EQ(w, o.out_dir +
+                     "/cells/scoop-ndp-1x.json: kept cell is another experiment (trials 3, this "
+                     "run 4); use another --out, or delete the file to train this cell again");
+  }
+  o.trials = 3;
+  TrainConfig other = BudgetPreset("tiny");
+  other.lr *= 2;
+  o.config = &other;
+  try {
+    RunTable1(o);
+    ADD_FAILURE() << "a cell trained at another rate was reused";
+  } catch (const Table1Error& e) {
+    EXPECT_NE(std::string(e.what()).find("(config.lr 0.003, this run 0.006)"), std::string::npos)
+        << e.what();
+  }
+  o.config = nullptr;
+  o.methods = {"hndp-1x-q"};
+  EXPECT_THROW(RunTable1(o), Table1Error);
+  fs::remove_all(o.out_dir);
+}
+
+TEST(Table1, StoppedCellContinuesToTheUninterruptedModel) {
+  Table1Options o;
+  o.tasks = {"scoop"};
+  o.trials = 2;
+  o.budget = "tiny";
+  o.methods = {"hndp-1x-k"};
+  o.out_dir = FreshDir("hndp_table1_whole");
+  const Table1Result whole = RunTable1(o);
+  const std::string whole_model = ReadAll(o.out_dir + "/cells/scoop-hndp-1x-k.hndp");
+  ASSERT_FALSE(whole_model.empty());
+
+  // Stop in the second round (round 0's model is on disk), then twice more.
+  o.out_dir = FreshDir("hndp_table1_parts");
+  const TrainConfig tiny = BudgetPreset("tiny");
+  o.max_epochs = tiny.pretrain_epochs + tiny.epochs + 1;
+  const Table1Result part = RunTable1(o);
+  EXPECT_TRUE(part.stopped);
+  EXPECT_FALSE(part.Cell(7, 0)->done);
+  EXPECT_TRUE(fs::exists(o.out_dir + "/cells/scoop-hndp-1x-k.work/train.ckpt"));
+  EXPECT_TRUE(fs::exists(o.out_dir + "/cells/scoop-hndp-1x-k.work/model-0.hndp"));
+  EXPECT_FALSE(fs::exists(o.out_dir + "/cells/scoop-hndp-1x-k.json"));
+  std::vector<std::string> log;
+  o.log = [&](const std::string& l) { log.push_back(l); };
+  o.max_epochs = 1;
+  EXPECT_TRUE(RunTable1(o).stopped);
+  const std::string ckpt = o.out_dir + "/cells/scoop-hndp-1x-k.work/train.ckpt";
+  ASSERT_FALSE(log.empty());
+  EXPECT_EQ(log[0], "continuing hndp-1x-k scoop from " + ckpt + " (round 2, distill epoch 1)");
+  log.clear();
+  o.max_epochs = 0;
+  const Table1Result rest = RunTable1(o);
+  ASSERT_FALSE(log.empty());
+  EXPECT_EQ(log[0], "continuing hndp-1x-k scoop from " + ckpt + " (round 2, distill epoch 2)");
+  EXPECT_FALSE(rest.stopped);
+  const Table1Cell* a = whole.Cell(7, 0);
+  const Table1Cell* b = rest.Cell(7, 0);
+  ASSERT_TRUE(b->done);
+  EXPECT_EQ(ReadAll(o.out_dir + "/cells/scoop-hndp-1x-k.hndp"), whole_model);
+  EXPECT_EQ(b->train_success, a->train_success);
+  EXPECT_EQ(b->test_success, a->test_success);
+  EXPECT_EQ(b->test.successes, a->test.successes);
+  EXPECT_EQ(b->test.rms_jerk, a->test.rms_jerk);
+  EXPECT_FALSE(fs::exists(o.out_dir + "/cells/scoop-hndp-1x-k.work"));
+  fs::remove_all(o.out_dir);
+  fs::remove_all((fs::path(testing::TempDir()) / "hndp_table1_whole").string());
 }
 
 }  // namespace

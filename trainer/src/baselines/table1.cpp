@@ -1,10 +1,12 @@
 #include "hndp/trainer/driver/table1.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -12,6 +14,7 @@
 #include "hndp/trainer/driver/hndp_driver.h"
 #include "hndp/trainer/plot.h"
 #include "hndp/trainer/task.h"
+#include "hndp/version.h"
 
 namespace hndp::trainer::driver {
 
@@ -20,10 +23,14 @@ std::vector<Table1Method> Table1Methods() {
                     b = "No local-to-global structure with 5x Demos",
                     c = "Local-to-global but no iterative refinement",
                     d = "Both local-to-global and iterative refinement";
-  return {{a, "NDP", "ndp", false, 1, false},    {a, "Vanilla NN", "vanilla", false, 1, false},
-          {b, "NDP", "ndp", false, 5, false},    {b, "Vanilla NN", "vanilla", false, 5, false},
-          {c, "GPS", "vanilla", true, 5, false}, {c, "H-NDP (ours)", "ndp", true, 5, false},
-          {d, "GPS", "vanilla", true, 1, true},  {"", "H-NDP (ours)", "ndp", true, 1, true}};
+  return {{"ndp-1x", a, "NDP", "ndp", false, 1, false},
+          {"vanilla-1x", a, "Vanilla NN", "vanilla", false, 1, false},
+          {"ndp-5x", b, "NDP", "ndp", false, 5, false},
+          {"vanilla-5x", b, "Vanilla NN", "vanilla", false, 5, false},
+          {"gps-5x", c, "GPS", "vanilla", true, 5, false},
+          {"hndp-5x", c, "H-NDP (ours)", "ndp", true, 5, false},
+          {"gps-1x-k", d, "GPS", "vanilla", true, 1, true},
+          {"hndp-1x-k", "", "H-NDP (ours)", "ndp", true, 1, true}};
 }
 
 TrainConfig MethodConfig(const Table1Method& m, const TrainConfig& base) {
@@ -80,86 +87,246 @@ void Fig4(const Task& task, const HndpTrainer& tr, const std::vector<uint8_t>& b
 
 }  // namespace
 
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<uint8_t> ReadBytes(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw Table1Error(path + ": cannot open");
+  return std::vector<uint8_t>(std::istreambuf_iterator<char>(f), {});
+}
+
+// What makes a kept cell the same experiment as the one asked for.
+nlohmann::json CellSignature(const Table1Options& o, const TrainConfig& cfg) {
+  return {{"budget", o.budget},
+          {"seed", o.seed},
+          {"trials", o.trials},
+          {"trainer", HNDP_VERSION_STRING},
+          {"config", TrainConfigToJson(cfg)}};
+}
+
+// First field where `kept` and `want` differ, as "trials 3, this run 4"
+// ("" if none).
+std::string FirstDifference(const nlohmann::json& kept, const nlohmann::json& want,
+                            const std::string& prefix = "") {
+  for (auto it = want.begin(); it != want.end(); ++it) {
+    const std::string name = prefix + it.key();
+    const nlohmann::json k = kept.contains(it.key()) ? kept.at(it.key()) : nlohmann::json();
+    if (it->is_object() && k.is_object()) {
+      const std::string d = FirstDifference(k, *it, name + ".");
+      if (!d.empty()) return d;
+    } else if (k != *it) {
+      return name + " " + (k.is_null() ? "missing" : k.dump()) + ", this run " + it->dump();
+    }
+  }
+  return "";
+}
+
+nlohmann::json CellToJson(const Table1Cell& c, const nlohmann::json& signature) {
+  return {{"signature", signature},
+          {"task", c.task},
+          {"method", c.method},
+          {"successes", c.test.successes},
+          {"trials", c.test.trials},
+          {"rms_jerk", c.test.rms_jerk},
+          {"train_success_per_round", c.train_success},
+          {"test_success_per_round", c.test_success},
+          {"seconds", c.seconds}};
+}
+
+// The kept cell at `path`, or a cell with done = false if there is none.
+Table1Cell LoadCell(const std::string& path, const nlohmann::json& signature) {
+  Table1Cell c;
+  if (!fs::exists(path)) return c;
+  nlohmann::json j;
+  try {
+    std::ifstream f(path);
+    j = nlohmann::json::parse(f);
+    const std::string diff = FirstDifference(j.at("signature"), signature);
+    if (!diff.empty())
+      throw Table1Error(path + ": kept cell is another experiment (" + diff +
+                        "); use another --out, or delete the file to train this cell again");
+    c.task = j.at("task").get<std::string>();
+    c.method = j.at("method").get<std::string>();
+    c.test.successes = j.at("successes").get<int>();
+    c.test.trials = j.at("trials").get<int>();
+    c.test.rms_jerk = j.at("rms_jerk").get<double>();
+    c.train_success = j.at("train_success_per_round").get<std::vector<double>>();
+    c.test_success = j.at("test_success_per_round").get<std::vector<double>>();
+    c.seconds = j.at("seconds").get<double>();
+  } catch (const nlohmann::json::exception& e) {
+    throw Table1Error(path + ": " + e.what());
+  }
+  c.done = c.reused = true;
+  return c;
+}
+
+// Trains one method on one task (continuing from `work`/train.ckpt if it is
+// there), evaluates it and keeps its model in `stem`.hndp. done = false when
+// max_epochs stopped it.
+Table1Cell TrainCell(const Table1Method& m, const std::string& tn, const TrainConfig& base,
+                     const Table1Options& o, const std::string& stem,
+                     const std::string& fig4_path) {
+  Table1Cell cell;
+  cell.task = tn;
+  cell.method = m.name;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::unique_ptr<Task> task = MakeTask(tn);
+  TrainingInputs in = InputsFromTask(*task, MethodConfig(m, base), o.seed);
+  SimImageSource images(*task);
+  const std::string work = stem.empty() ? "" : stem + ".work";
+  const std::string ckpt = work.empty() ? "" : work + "/train.ckpt";
+  // Wall time of earlier, interrupted calls up to their last finished round.
+  double seconds_before = 0;
+  std::unique_ptr<HndpTrainer> tr;
+  if (!ckpt.empty() && fs::exists(ckpt)) {
+    tr = HndpTrainer::Resume(ckpt, std::move(in), &images);
+    std::ifstream(work + "/seconds") >> seconds_before;
+    if (o.log)
+      o.log("continuing " + m.key + " " + tn + " from " + ckpt + " (round " +
+            std::to_string(tr->state().round + 1) + ", " + tr->state().phase + " epoch " +
+            std::to_string(tr->state().epoch) + ")");
+  } else {
+    if (!work.empty()) fs::create_directories(work);
+    tr = std::make_unique<HndpTrainer>(std::move(in), &images);
+  }
+  auto elapsed = [&] {
+    return seconds_before +
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  SimExecutor sim(*task);
+  RunOptions ro;
+  ro.progress = o.progress;
+  ro.checkpoint_path = ckpt;
+  ro.max_epochs = o.max_epochs;
+  // Every round's model (Fig. 6's test curve): on disk when the cell may be
+  // continued by a later call, else in memory.
+  std::vector<std::vector<uint8_t>> models;
+  ro.on_model = [&](int round, const std::vector<uint8_t>& bytes) {
+    if (work.empty()) {
+      models.push_back(bytes);
+      return;
+    }
+    WriteFileAtomically(work + "/model-" + std::to_string(round) + ".hndp",
+                        std::string(bytes.begin(), bytes.end()));
+    WriteFileAtomically(work + "/seconds", std::to_string(elapsed()) + "\n");
+  };
+  if (!tr->Run([&](int) -> RoundExecutor* { return &sim; }, ro)) return cell;
+  for (const RoundSummary& h : tr->state().history)
+    cell.train_success.push_back(h.judged ? double(h.successes) / h.judged : 0.0);
+  if (!work.empty())
+    for (size_t r = 0; r < tr->state().history.size(); ++r)
+      models.push_back(ReadBytes(work + "/model-" + std::to_string(r) + ".hndp"));
+  if (m.iterative)
+    for (const auto& bytes : models)
+      cell.test_success.push_back(
+          EvaluateModel(*task, bytes, Split::kTest, o.trials, kHeldOutSeed).rate());
+  const std::vector<uint8_t> bytes = tr->ModelBytes();
+  cell.test = EvaluateModel(*task, bytes, Split::kTest, o.trials, kHeldOutSeed);
+  if (!fig4_path.empty()) Fig4(*task, *tr, bytes, fig4_path);
+  if (!stem.empty()) WriteFileAtomically(stem + ".hndp", std::string(bytes.begin(), bytes.end()));
+  cell.seconds = elapsed();
+  cell.done = true;
+  return cell;
+}
+
+void Fig6(const Table1Result& res, const std::string& path) {
+  Figure fig;
+  fig.title = "success vs round (1x demos)";  // fits a one-task figure
+  fig.columns = int(std::min<size_t>(3, res.tasks.size()));
+  for (size_t ti = 0; ti < res.tasks.size(); ++ti) {
+    Panel& p = fig.panels.emplace_back();
+    p.title = TaskTitle(res.tasks[ti]);
+    p.x_label = "round";
+    p.y_label = "success rate";
+    int color = 0;
+    for (size_t mi = 0; mi < res.methods.size(); ++mi) {
+      if (!res.methods[mi].iterative) continue;
+      const Table1Cell* c = res.Cell(int(mi), int(ti));
+      Series tr{res.methods[mi].name + " train", {}, {}, PlotCycleColor(color)};
+      Series te{res.methods[mi].name + " test", {}, {}, PlotCycleColor(color)};
+      te.dashed = true;
+      for (size_t r = 0; r < c->train_success.size(); ++r)
+        tr.x.push_back(double(r + 1)), tr.y.push_back(c->train_success[r]);
+      for (size_t r = 0; r < c->test_success.size(); ++r)
+        te.x.push_back(double(r + 1)), te.y.push_back(c->test_success[r]);
+      p.series.push_back(tr);
+      p.series.push_back(te);
+      ++color;
+    }
+  }
+  SaveFigurePng(fig, path);
+}
+
+}  // namespace
+
 Table1Result RunTable1(const Table1Options& o) {
   Table1Result res;
   res.methods = Table1Methods();
   res.tasks = o.tasks;
-  const TrainConfig base = BudgetPreset(o.budget);
-  if (!o.out_dir.empty()) std::filesystem::create_directories(o.out_dir);
-  for (size_t mi = 0; mi < res.methods.size(); ++mi) {
+  for (const std::string& k : o.methods) {
+    bool known = false;
+    std::string keys;
+    for (const Table1Method& m : res.methods) known |= m.key == k, keys += " " + m.key;
+    if (!known) throw Table1Error("unknown method '" + k + "' (known:" + keys + ")");
+  }
+  const TrainConfig base = o.config ? *o.config : BudgetPreset(o.budget);
+  const std::string cells_dir = o.out_dir.empty() ? "" : o.out_dir + "/cells";
+  if (!cells_dir.empty()) fs::create_directories(cells_dir);
+  res.complete = true;
+  for (const Table1Method& m : res.methods) {
+    const bool wanted = o.methods.empty() ||
+                        std::find(o.methods.begin(), o.methods.end(), m.key) != o.methods.end();
     for (const std::string& tn : o.tasks) {
-      const Table1Method& m = res.methods[mi];
-      const auto t0 = std::chrono::steady_clock::now();
-      std::unique_ptr<Task> task = MakeTask(tn);
-      const TrainConfig cfg = MethodConfig(m, base);
-      TrainingInputs in = InputsFromTask(*task, cfg, o.seed);
-      SimImageSource images(*task);
-      HndpTrainer tr(std::move(in), &images);
-      SimExecutor sim(*task);
+      const std::string stem = cells_dir.empty() ? "" : cells_dir + "/" + tn + "-" + m.key;
+      const nlohmann::json signature = CellSignature(o, MethodConfig(m, base));
       Table1Cell cell;
+      if (!stem.empty()) cell = LoadCell(stem + ".json", signature);
+      if (cell.done) {
+        if (o.log) o.log("kept " + m.key + " " + tn + " from " + stem + ".json");
+      } else if (wanted) {
+        const bool ours = m.iterative && m.head == "ndp";
+        const std::string fig4 =
+            ours && !o.out_dir.empty() ? o.out_dir + "/fig4_" + tn + "_joints.png" : "";
+        if (!res.stopped) cell = TrainCell(m, tn, base, o, stem, fig4);
+        if (!cell.done) {
+          if (!res.stopped && o.log)
+            o.log("stopped " + m.key + " " + tn + " after " + std::to_string(o.max_epochs) +
+                  " epochs; the same command continues it");
+          res.stopped = true;
+          res.complete = false;
+        } else if (!stem.empty()) {
+          WriteFileAtomically(stem + ".json", CellToJson(cell, signature).dump(1) + "\n");
+          fs::remove_all(stem + ".work");
+        }
+        if (cell.done && o.log) {
+          char b[200];
+          std::snprintf(b, sizeof b, "%-13s %s %s %-6s test %d/%d  RMS jerk %.1f rad/s^3  %.0f s",
+                        m.name.c_str(), m.demos == 1 ? "1x" : "5x", m.iterative ? "K" : "1",
+                        tn.c_str(), cell.test.successes, cell.test.trials, cell.test.rms_jerk,
+                        cell.seconds);
+          o.log(b);
+        }
+      } else {
+        res.complete = false;
+      }
       cell.task = tn;
       cell.method = m.name;
-      RunOptions ro;
-      ro.progress = o.progress;
-      const uint64_t eval_seed = kHeldOutSeed;
-      if (m.iterative)
-        ro.on_model = [&](int, const std::vector<uint8_t>& bytes) {
-          const EvalResult e = EvaluateModel(*task, bytes, Split::kTest, o.trials, eval_seed);
-          cell.test_success.push_back(e.rate());
-        };
-      tr.Run([&](int) -> RoundExecutor* { return &sim; }, ro);
-      for (const RoundSummary& h : tr.state().history)
-        cell.train_success.push_back(h.judged ? double(h.successes) / h.judged : 0.0);
-      const std::vector<uint8_t> bytes = tr.ModelBytes();
-      cell.test = EvaluateModel(*task, bytes, Split::kTest, o.trials, eval_seed);
-      cell.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      if (!o.out_dir.empty() && m.iterative && m.head == "ndp")
-        Fig4(*task, tr, bytes, o.out_dir + "/fig4_" + tn + "_joints.png");
-      if (o.log) {
-        char b[200];
-        std::snprintf(b, sizeof b, "%-13s %s %s %-6s test %d/%d  RMS jerk %.1f rad/s^3  %.0f s",
-                      m.name.c_str(), m.demos == 1 ? "1x" : "5x", m.iterative ? "K" : "1",
-                      tn.c_str(), cell.test.successes, cell.test.trials, cell.test.rms_jerk,
-                      cell.seconds);
-        o.log(b);
-      }
       res.cells.push_back(std::move(cell));
     }
   }
-  // Put cells in methods x tasks order (they were produced in that order).
   if (!o.out_dir.empty()) {
-    Figure fig;
-    fig.title = "success vs round (1x demos)";  // fits a one-task figure
-    fig.columns = int(std::min<size_t>(3, o.tasks.size()));
-    for (size_t ti = 0; ti < o.tasks.size(); ++ti) {
-      Panel& p = fig.panels.emplace_back();
-      p.title = TaskTitle(o.tasks[ti]);
-      p.x_label = "round";
-      p.y_label = "success rate";
-      int color = 0;
-      for (size_t mi = 0; mi < res.methods.size(); ++mi) {
-        if (!res.methods[mi].iterative) continue;
-        const Table1Cell* c = res.Cell(int(mi), int(ti));
-        Series tr{res.methods[mi].name + " train", {}, {}, PlotCycleColor(color)};
-        Series te{res.methods[mi].name + " test", {}, {}, PlotCycleColor(color)};
-        te.dashed = true;
-        for (size_t r = 0; r < c->train_success.size(); ++r)
-          tr.x.push_back(double(r + 1)), tr.y.push_back(c->train_success[r]);
-        for (size_t r = 0; r < c->test_success.size(); ++r)
-          te.x.push_back(double(r + 1)), te.y.push_back(c->test_success[r]);
-        p.series.push_back(tr);
-        p.series.push_back(te);
-        ++color;
-      }
-    }
-    SaveFigurePng(fig, o.out_dir + "/fig6_success_vs_round.png");
+    Fig6(res, o.out_dir + "/fig6_success_vs_round.png");
     nlohmann::json j = nlohmann::json::array();
     for (size_t mi = 0; mi < res.methods.size(); ++mi)
       for (size_t ti = 0; ti < o.tasks.size(); ++ti) {
         const Table1Cell* c = res.Cell(int(mi), int(ti));
+        if (!c->done) continue;
         double lo, hi;
         WilsonInterval(c->test.successes, c->test.trials, &lo, &hi);
         j.push_back({{"method", res.methods[mi].name},
+                     {"key", res.methods[mi].key},
                      {"demos", res.methods[mi].demos},
                      {"iterative", res.methods[mi].iterative},
                      {"task", c->task},
@@ -204,7 +371,9 @@ std::string FormatTable1(const Table1Result& r, int trials) {
              (m.demos == 1 ? "1x" : "5x") + " | " + (m.iterative ? "K" : "1") + " |";
       for (size_t ti = 0; ti < r.tasks.size(); ++ti) {
         const Table1Cell* c = r.Cell(int(mi), int(ti));
-        if (pass == 0) {
+        if (!c->done) {
+          std::snprintf(b, sizeof b, " - |");
+        } else if (pass == 0) {
           double lo, hi;
           WilsonInterval(c->test.successes, c->test.trials, &lo, &hi);
           std::snprintf(b, sizeof b, " %.2f [%.2f, %.2f] |", c->test.rate(), lo, hi);
@@ -217,7 +386,8 @@ std::string FormatTable1(const Table1Result& r, int trials) {
     }
     out += "\n";
   }
-  std::snprintf(b, sizeof b, "%d held-out trials per cell; K = rounds of the budget.\n", trials);
+  std::snprintf(b, sizeof b, "%d held-out trials per cell; K = rounds of the budget.%s\n", trials,
+                r.complete ? "" : " - = not run (`--methods`).");
   out += b;
   return out;
 }

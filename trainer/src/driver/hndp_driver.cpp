@@ -828,8 +828,10 @@ void HndpTrainer::Distill(const RunOptions& o, int* budget) {
   adam_v_.clear();
   s.phase = "judge";
   s.epoch = 0;
-  Save(o);
+  // Before the checkpoint: a run killed in between redoes the last epoch and
+  // hands the model out again; after it, the model would be lost.
   if (o.on_model) o.on_model(s.round, ModelBytes());
+  Save(o);
 }
 
 std::vector<uint8_t> HndpTrainer::ModelBytes() const {

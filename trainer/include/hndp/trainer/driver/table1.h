@@ -14,9 +14,16 @@
 //
 // Budget parity: a 1-iteration method sees K x obs_per_region observations
 // per region in its one round and trains K x epochs epochs.
+//
+// Resumable (a paper-budget table takes a day): with an out_dir every finished
+// cell is kept in out_dir/cells/<task>-<method key>.json (+ its .hndp model)
+// and reused by the next run with the same budget, seed and trials; a cell
+// being trained checkpoints every epoch in out_dir/cells/<task>-<key>.work/
+// and continues from there, giving the bytes of an uninterrupted run.
 #pragma once
 
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -26,6 +33,7 @@
 namespace hndp::trainer::driver {
 
 struct Table1Method {
+  std::string key;    // "hndp-1x-k", "ndp-5x", ... (`--methods`)
   std::string group;  // the paper's section row, e.g. "No local-to-global structure"
   std::string name;   // "NDP", "Vanilla NN", "GPS", "H-NDP"
   std::string head;   // "ndp" | "vanilla"
@@ -38,6 +46,8 @@ std::vector<Table1Method> Table1Methods();
 TrainConfig MethodConfig(const Table1Method& m, const TrainConfig& base);
 
 struct Table1Cell {
+  bool done = false;    // false: not run (filtered out by `methods`, or stopped)
+  bool reused = false;  // read from out_dir/cells instead of trained by this run
   std::string task, method;
   EvalResult test;
   std::vector<double> train_success, test_success;  // per round (iterative methods)
@@ -48,6 +58,13 @@ struct Table1Options {
   std::vector<std::string> tasks{"write", "scoop", "pour"};
   int trials = 10;
   std::string budget = "small";  // tiny | small | paper
+  // Base config instead of the budget's preset (`--config`); its "budget"
+  // field names the preset it started from.
+  const TrainConfig* config = nullptr;
+  std::vector<std::string> methods;  // keys to run (empty = all); others print as "-"
+  // A cell that trains this many epochs in this call stops there, and so does
+  // the table (0 = no limit); the next call continues it from its checkpoint.
+  int max_epochs = 0;
   uint64_t seed = 1;
   std::string out_dir;  // PNGs + table1.md + table1.json ("" = none)
   bool progress = false;
@@ -58,11 +75,18 @@ struct Table1Result {
   std::vector<Table1Method> methods;
   std::vector<std::string> tasks;
   std::vector<Table1Cell> cells;  // methods x tasks, row-major
+  bool complete = false;          // every cell is done
+  bool stopped = false;           // a cell reached max_epochs (continue with another call)
   const Table1Cell* Cell(int method, int task) const {
     return &cells[size_t(method) * tasks.size() + task];
   }
 };
 
+// Throws Table1Error for an unknown method key or a kept cell made with
+// another budget, config, seed or trials (naming the file and the field).
+struct Table1Error : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 Table1Result RunTable1(const Table1Options& options);
 // Markdown in the paper's layout: success rate with 95% CI per task, then the
 // same layout for the RMS jerk [rad/s^3].
