@@ -11,6 +11,12 @@
 //     test-03-0.csv; t,j1..j7, 350 points at 50 Hz, optional t = 0 row); trial t
 //     is the scene SampleScene(split, region, round 0, seed t). Exit 1 if any
 //     scene fails.
+//   hndp eval --task write --model m.hndp --images DIR [--plots DIR]
+//     runs the model on a folder of digit images from outside the simulator
+//     (DIR/<digit>/*.png or DIR/<digit>_*.png; photos, scans, MNIST PNGs),
+//     each converted as docs/WRITING.md "Outside images" says, and judges
+//     that the robot wrote that digit. Exit 0: the rate is the result.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -26,6 +32,7 @@
 #include "hndp/trainer/driver/evaluate.h"
 #include "hndp/trainer/plot.h"
 #include "hndp/trainer/task.h"
+#include "hndp/trainer/writing/digit_photo.h"
 
 namespace {
 
@@ -38,6 +45,7 @@ struct EvalOptions {
   std::string model;
   std::string trajectories;
   std::string plots;
+  std::string images;
   int trials = 1;
 };
 
@@ -93,25 +101,27 @@ void PlotAgainstExpert(const Task& task, const Scene& scene, const JointTrajecto
   SaveFigurePng(fig, path);
 }
 
-void EvalModel(const EvalOptions& o, const Task& task, Split split) {
-  std::ifstream in(o.model, std::ios::binary);
-  if (!in) throw hndp::cli::UserError(o.model + ": cannot open");
-  const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)),
-                                   std::istreambuf_iterator<char>());
-  const int regions = task.RegionCount(split);
-  driver::EvalResult result;
-  try {
-    result = driver::EvaluateModel(task, bytes, split, o.trials * regions, driver::kHeldOutSeed);
-  } catch (const std::runtime_error& e) {
-    throw hndp::cli::UserError(o.model + ": " + e.what());
-  }
+std::vector<uint8_t> ReadModel(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw hndp::cli::UserError(path + ": cannot open");
+  return std::vector<uint8_t>((std::istreambuf_iterator<char>(in)),
+                              std::istreambuf_iterator<char>());
+}
+
+// Per trial a line, the plots, then the rate with its interval and the
+// failure reasons grouped. `names[t]` names trial t in lines and plot files.
+void Report(const EvalOptions& o, const Task& task, const std::string& what,
+            const driver::EvalResult& result, const std::vector<std::string>& names) {
   if (!o.plots.empty()) fs::create_directories(o.plots);
   std::map<std::string, int> reasons;
   for (size_t t = 0; t < result.details.size(); ++t) {
     const driver::EvalTrial& trial = result.details[t];
-    char name[64];
-    std::snprintf(name, sizeof name, "%s-%02d-%zu", SplitName(split), trial.scene.region,
-                  t / regions);
+    const std::string& label = names[t];
+    std::string file = label;
+    std::replace(file.begin(), file.end(), '/', '_');
+    const size_t dot = file.rfind('.');
+    if (dot != std::string::npos && dot > 0) file.resize(dot);
+    const char* name = label.c_str();
     std::printf("%s: %s%s%s (RMS jerk %.1f rad/s^3)\n", name,
                 trial.verdict.success ? "success" : "FAILURE", trial.verdict.success ? "" : " - ",
                 trial.verdict.success || trial.verdict.reasons.empty()
@@ -121,20 +131,63 @@ void EvalModel(const EvalOptions& o, const Task& task, Split split) {
     if (!trial.verdict.success) reasons[ReasonKey(trial.verdict)]++;
     if (!o.plots.empty()) {
       PlotAgainstExpert(task, trial.scene, trial.executed,
-                        (fs::path(o.plots) / (std::string(name) + "_joints.png")).string());
+                        (fs::path(o.plots) / (file + "_joints.png")).string());
       cv::Mat pic = task.RenderOutcome(trial.scene, trial.executed);
       if (!pic.empty())
-        WriteImageAtomically((fs::path(o.plots) / (std::string(name) + "_outcome.png")).string(),
-                             pic);
+        WriteImageAtomically((fs::path(o.plots) / (file + "_outcome.png")).string(), pic);
     }
   }
   double lo = 0, hi = 1;
   driver::WilsonInterval(result.successes, result.trials, &lo, &hi);
   std::printf(
       "%s %s: %d/%d succeeded = %.0f%% (95%% CI %.0f-%.0f%%, Wilson), mean RMS jerk %.1f rad/s^3\n",
-      task.Name().c_str(), SplitName(split), result.successes, result.trials, 100.0 * result.rate(),
+      task.Name().c_str(), what.c_str(), result.successes, result.trials, 100.0 * result.rate(),
       100 * lo, 100 * hi, result.rms_jerk);
   for (const auto& [text, count] : reasons) std::printf("  %3d x %s...\n", count, text.c_str());
+}
+
+void EvalModel(const EvalOptions& o, const Task& task, Split split) {
+  const std::vector<uint8_t> bytes = ReadModel(o.model);
+  const int regions = task.RegionCount(split);
+  driver::EvalResult result;
+  try {
+    result = driver::EvaluateModel(task, bytes, split, o.trials * regions, driver::kHeldOutSeed);
+  } catch (const std::runtime_error& e) {
+    throw hndp::cli::UserError(o.model + ": " + e.what());
+  }
+  std::vector<std::string> names;
+  for (size_t t = 0; t < result.details.size(); ++t) {
+    char name[64];
+    std::snprintf(name, sizeof name, "%s-%02d-%zu", SplitName(split),
+                  result.details[t].scene.region, t / regions);
+    names.push_back(name);
+  }
+  Report(o, task, SplitName(split), result, names);
+}
+
+// The model on a folder of outside digit images (writing).
+void EvalImages(const EvalOptions& o, const Task& task) {
+  std::vector<hndp::trainer::writing::DigitImageFile> files;
+  std::vector<Scene> scenes;
+  std::vector<std::string> names;
+  try {
+    files = hndp::trainer::writing::ListDigitImages(o.images);
+    for (const auto& f : files) {
+      scenes.push_back(task.SceneFromImage(f.path, f.digit));
+      (void)task.RenderObservation(scenes.back());  // unreadable or blank: say so before running
+      names.push_back(f.relative);
+    }
+  } catch (const std::exception& e) {
+    throw hndp::cli::UserError(std::string("--images: ") + e.what());
+  }
+  const std::vector<uint8_t> bytes = ReadModel(o.model);
+  driver::EvalResult result;
+  try {
+    result = driver::EvaluateScenes(task, bytes, scenes);
+  } catch (const std::runtime_error& e) {
+    throw hndp::cli::UserError(o.model + ": " + e.what());
+  }
+  Report(o, task, "images", result, names);
 }
 
 void RunEval(const EvalOptions& o) {
@@ -153,6 +206,12 @@ void RunEval(const EvalOptions& o) {
   if (o.trials < 1) throw hndp::cli::UserError("--trials must be >= 1");
   if (!o.model.empty() && !o.trajectories.empty())
     throw hndp::cli::UserError("give either --model or --trajectories, not both");
+  if (!o.images.empty()) {
+    if (o.model.empty()) throw hndp::cli::UserError("--images needs --model FILE");
+    if (!o.trajectories.empty())
+      throw hndp::cli::UserError("--images runs a model; it does not take --trajectories");
+    return EvalImages(o, *task);
+  }
   if (!o.model.empty()) return EvalModel(o, *task, split);
   if (o.trajectories.empty())
     throw hndp::cli::UserError("--model FILE or --trajectories DIR is required");
@@ -203,6 +262,8 @@ hndp::cli::Registrar reg("eval", [](CLI::App& app) {
   s->add_option("--model", o->model, "model file (.hndp) to run through the runtime");
   s->add_option("--trajectories", o->trajectories, "folder of <split>-<region>-<trial>.csv");
   s->add_option("--trials", o->trials, "trials (scene seeds) per region")->capture_default_str();
+  s->add_option("--images", o->images,
+                "write: folder of digit images DIR/<digit>/*.png or DIR/<digit>_*.png");
   s->add_option("--plots", o->plots, "write the tool path over each scene as PNG here");
   s->callback([o] { RunEval(*o); });
 });

@@ -50,6 +50,55 @@ TEST(EvalCli, BrokenModelIsANamedError) {
   EXPECT_NE(r.out.find("hndp: error: " + model + ": model: "), std::string::npos) << r.out;
 }
 
+// A folder of outside digit images: each is run and judged against the digit
+// its name gives; unlabelled files and other tasks are named errors.
+TEST(EvalCli, ImagesFolderIsJudgedPerImage) {
+  const fs::path dir = fs::path(HNDP_BINARY_DIR) / "tests" / "eval_cli_images";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "images" / "4");
+  const std::string model = (dir / "w.hndp").string();
+  ASSERT_EQ(RunHndp("model init --task write --seed 3 --out " + model).code, 0);
+  // A digit-like blob is enough: a bring-up model holds still whatever it sees.
+  std::string img = "P2\n12 12\n255\n";
+  for (int r = 0; r < 12; ++r)
+    for (int c = 0; c < 12; ++c) img += (r > 2 && r < 9 && c > 4 && c < 7) ? "20 " : "220 ";
+  std::ofstream(dir / "images" / "4" / "board.pgm") << img;
+  std::ofstream(dir / "images" / "7_scan.pgm") << img;
+  const std::string images = (dir / "images").string();
+
+  const Result r = RunHndp("eval --task write --model " + model + " --images " + images +
+                           " --plots " + (dir / "plots").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("4/board.pgm: FAILURE - "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("7_scan.pgm: FAILURE - "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("write images: 0/2 succeeded = 0% (95% CI 0-66%, Wilson)"),
+            std::string::npos)
+      << r.out;
+  EXPECT_TRUE(fs::exists(dir / "plots" / "4_board_outcome.png"));
+  EXPECT_TRUE(fs::exists(dir / "plots" / "7_scan_joints.png"));
+
+  std::ofstream(dir / "images" / "scan.pgm") << img;
+  const Result bad = RunHndp("eval --task write --model " + model + " --images " + images);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("hndp: error: --images: " + images +
+                         "/scan.pgm: cannot tell which digit it shows"),
+            std::string::npos)
+      << bad.out;
+  fs::remove(dir / "images" / "scan.pgm");
+  std::string blank_img = "P2\n12 12\n255\n";
+  for (int i = 0; i < 144; ++i) blank_img += "200 ";
+  std::ofstream(dir / "images" / "5_blank.pgm") << blank_img;
+  const Result blank = RunHndp("eval --task write --model " + model + " --images " + images);
+  EXPECT_EQ(blank.code, 2);
+  EXPECT_NE(blank.out.find("--images: " + images + "/5_blank.pgm: no digit in the image"),
+            std::string::npos)
+      << blank.out;
+  const Result scoop = RunHndp("eval --task scoop --model " + model + " --images " + images);
+  EXPECT_EQ(scoop.code, 2);
+  EXPECT_NE(scoop.out.find("scoop: scenes from outside images need"), std::string::npos)
+      << scoop.out;
+}
+
 TEST(EvalCli, ModelAndTrajectoriesAreExclusive) {
   const Result r = RunHndp("eval --task scoop --model a.hndp --trajectories d");
   EXPECT_EQ(r.code, 2);

@@ -64,16 +64,14 @@ void WilsonInterval(int k, int n, double* lo, double* hi) {
   *hi = std::min(1.0, c + h);
 }
 
-EvalResult EvaluateModel(const Task& task, const std::vector<uint8_t>& bytes, Split split,
-                         int trials, uint64_t seed, int round, int regions) {
+EvalResult EvaluateScenes(const Task& task, const std::vector<uint8_t>& bytes,
+                          const std::vector<Scene>& scenes) {
   RuntimePolicy policy(bytes);
   EvalResult r;
-  int count = task.RegionCount(split);
-  if (regions > 0 && regions < count) count = regions;
   double jerk = 0;
-  for (int t = 0; t < trials; ++t) {
+  for (const Scene& scene : scenes) {
     EvalTrial trial;
-    trial.scene = task.SampleScene(split, t % count, round, seed * 7919u + uint64_t(t));
+    trial.scene = scene;
     const cv::Mat img = task.RenderObservation(trial.scene);
     trial.executed = policy.Run(img, trial.scene.start_q.data());
     trial.verdict = task.Judge(trial.scene, trial.executed);
@@ -85,6 +83,16 @@ EvalResult EvaluateModel(const Task& task, const std::vector<uint8_t>& bytes, Sp
   }
   r.rms_jerk = r.trials ? jerk / r.trials : 0;
   return r;
+}
+
+EvalResult EvaluateModel(const Task& task, const std::vector<uint8_t>& bytes, Split split,
+                         int trials, uint64_t seed, int round, int regions) {
+  int count = task.RegionCount(split);
+  if (regions > 0 && regions < count) count = regions;
+  std::vector<Scene> scenes;
+  for (int t = 0; t < trials; ++t)
+    scenes.push_back(task.SampleScene(split, t % count, round, seed * 7919u + uint64_t(t)));
+  return EvaluateScenes(task, bytes, scenes);
 }
 
 }  // namespace hndp::trainer::driver

@@ -16,6 +16,7 @@
 #include "hndp/trainer/task.h"
 #include "hndp/trainer/trajectory_check.h"
 #include "hndp/trainer/writing/digit_image.h"
+#include "hndp/trainer/writing/digit_photo.h"
 #include "hndp/trainer/writing/digit_recogniser.h"
 #include "hndp/trainer/writing/digit_strokes.h"
 #include "hndp/trainer/writing/handwriting.h"
@@ -152,6 +153,16 @@ class WriteTask final : public Task {
     return s;
   }
 
+  Scene SceneFromImage(const std::string& image_file, int label) const override {
+    if (label < 0 || label >= kDigitCount)
+      throw std::invalid_argument("write: digit " + std::to_string(label) + " is not 0..9");
+    Scene s = NominalScene(Split::kTest, label);
+    s.extra.erase("handwriting_seed");
+    s.extra.erase("image");  // the photo is used as it is
+    s.extra["image_file"] = image_file;
+    return s;
+  }
+
   JointTrajectory ExpertDemo(const Scene& scene) const override {
     const int digit = SceneDigit(scene);
     return WritingDemo(robot_, WritingBoard::FromPose(scene.object), DigitTemplate(digit),
@@ -160,6 +171,8 @@ class WriteTask final : public Task {
 
   cv::Mat RenderObservation(const Scene& scene) const override {
     const int digit = SceneDigit(scene);
+    if (scene.extra.contains("image_file"))
+      return LoadDigitObservation(scene.extra["image_file"].get<std::string>());
     cv::Mat clean;
     if (scene.extra.contains("handwriting_seed")) {
       const auto& hs = scene.extra["handwriting_seed"];

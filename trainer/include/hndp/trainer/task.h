@@ -24,6 +24,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -143,6 +144,17 @@ class Task {
   // A picture of what the execution did, for eval plots: scoop/pour draw the
   // tool path over the scene image, writing draws the digit beside the input.
   virtual cv::Mat RenderOutcome(const Scene& scene, const JointTrajectory& executed) const = 0;
+
+  // A test scene whose observation is an outside image file, judged against
+  // `label`: a photo of a digit for the writing task. Tasks whose success
+  // does not follow from a label (where is the bowl?) keep the default, which
+  // throws std::invalid_argument. RenderObservation then reads the file and
+  // throws std::runtime_error naming it if it cannot.
+  virtual Scene SceneFromImage(const std::string& image_file, int label) const {
+    (void)image_file, (void)label;
+    throw std::invalid_argument(Name() + ": scenes from outside images need a task whose " +
+                                "label is in the image (write)");
+  }
 
   // Task description stored in dataset.json ("task" object): geometry, tool,
   // success thresholds. Must be JSON-serialisable and deterministic.

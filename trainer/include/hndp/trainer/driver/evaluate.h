@@ -60,5 +60,8 @@ inline constexpr uint64_t kHeldOutSeed = 0;
 // count, scene seed from `seed` and t, round `round`). Deterministic.
 EvalResult EvaluateModel(const Task& task, const std::vector<uint8_t>& model_bytes, Split split,
                          int trials, uint64_t seed, int round = 0, int regions = 0);
+// The model on the given scenes (e.g. Task::SceneFromImage of a user's photos).
+EvalResult EvaluateScenes(const Task& task, const std::vector<uint8_t>& model_bytes,
+                          const std::vector<Scene>& scenes);
 
 }  // namespace hndp::trainer::driver
