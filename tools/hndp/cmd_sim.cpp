@@ -3,7 +3,11 @@
 //   hndp sim render  --task scoop --split test --region 2 [--round R --seed S] --out scene.png
 //   hndp sim judge   --task scoop --split test --region 2 --trajectory run.csv
 //   hndp sim dataset --task scoop --split train --obs-per-region K --round R --seed S --out DIR
+//   hndp sim digit-photos --out DIR [--per-style N] [--seed S]
+//     photographed digits in fonts no model learns from, DIR/<digit>/<style>-<k>.png,
+//     for `hndp eval --task write --images DIR` (docs/WRITING.md)
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -14,6 +18,7 @@
 #include "hndp/trainer/dataset.h"
 #include "hndp/trainer/demo_csv.h"
 #include "hndp/trainer/task.h"
+#include "hndp/trainer/writing/font_digits.h"
 
 namespace {
 
@@ -28,6 +33,7 @@ struct SimOptions {
   bool nominal = false;
   std::string out;
   std::string trajectory;
+  int per_style = 1;
   int obs_per_region = 1;
 };
 
@@ -117,6 +123,26 @@ void RunDataset(const SimOptions& o) {
               task->Name().c_str(), o.split.c_str(), s.regions, s.observations, s.demos);
 }
 
+void RunDigitPhotos(const SimOptions& o) {
+  if (o.per_style < 1) throw hndp::cli::UserError("--per-style must be >= 1");
+  namespace fs = std::filesystem;
+  int n = 0;
+  for (int d = 0; d < 10; ++d) {
+    const fs::path dir = fs::path(o.out) / std::to_string(d);
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) throw hndp::cli::UserError(dir.string() + ": " + ec.message());
+    for (int s = 0; s < hndp::trainer::writing::kFontStyles; ++s)
+      for (int k = 0; k < o.per_style; ++k, ++n)
+        WriteImageAtomically((dir / (hndp::trainer::writing::FontStyleName(s) + "-" +
+                                     std::to_string(k) + ".png"))
+                                 .string(),
+                             hndp::trainer::writing::FontDigitPhoto(d, s, o.seed * 1000 + k));
+  }
+  std::printf("%s: %d digit photos (10 digits x %d font styles x %d)\n", o.out.c_str(), n,
+              hndp::trainer::writing::kFontStyles, o.per_style);
+}
+
 hndp::cli::Registrar reg("sim", [](CLI::App& app) {
   auto* sim =
       app.add_subcommand("sim", "built-in simulated tasks: demos, images, judges, datasets");
@@ -144,6 +170,13 @@ hndp::cli::Registrar reg("sim", [](CLI::App& app) {
   ds->add_option("--seed", o->seed, "seed")->capture_default_str();
   ds->add_option("--out", o->out, "output folder")->required();
   ds->callback([o] { RunDataset(*o); });
+  auto* photos = sim->add_subcommand(
+      "digit-photos", "photographed digits in fonts no model learns from (for eval --images)");
+  photos->add_option("--per-style", o->per_style, "photos per digit and font style")
+      ->capture_default_str();
+  photos->add_option("--seed", o->seed, "seed")->capture_default_str();
+  photos->add_option("--out", o->out, "output folder")->required();
+  photos->callback([o] { RunDigitPhotos(*o); });
 });
 
 }  // namespace

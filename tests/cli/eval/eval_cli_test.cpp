@@ -99,6 +99,24 @@ TEST(EvalCli, ImagesFolderIsJudgedPerImage) {
       << scoop.out;
 }
 
+// `hndp sim digit-photos` writes the labelled folder `eval --images` reads.
+TEST(EvalCli, DigitPhotosFeedEvalImages) {
+  const fs::path dir = fs::path(HNDP_BINARY_DIR) / "tests" / "eval_cli_photos";
+  fs::remove_all(dir);
+  const Result sim = RunHndp("sim digit-photos --out " + (dir / "photos").string());
+  ASSERT_EQ(sim.code, 0) << sim.out;
+  EXPECT_NE(sim.out.find("160 digit photos (10 digits x 16 font styles x 1)"), std::string::npos)
+      << sim.out;
+  EXPECT_TRUE(fs::exists(dir / "photos" / "9" / "script-complex-it-0.png"));
+  const std::string model = (dir / "w.hndp").string();
+  ASSERT_EQ(RunHndp("model init --task write --seed 3 --out " + model).code, 0);
+  const Result r =
+      RunHndp("eval --task write --model " + model + " --images " + (dir / "photos").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("9/script-complex-it-0.png: FAILURE - "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("write images: 0/160 succeeded"), std::string::npos) << r.out;
+}
+
 TEST(EvalCli, ModelAndTrajectoriesAreExclusive) {
   const Result r = RunHndp("eval --task scoop --model a.hndp --trajectories d");
   EXPECT_EQ(r.code, 2);

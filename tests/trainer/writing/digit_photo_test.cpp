@@ -13,6 +13,7 @@
 #include "hndp/trainer/task.h"
 #include "hndp/trainer/writing/digit_recogniser.h"
 #include "hndp/trainer/writing/digit_strokes.h"
+#include "hndp/trainer/writing/font_digits.h"
 #include "image_compare.h"
 
 namespace hndp::trainer::writing {
@@ -163,6 +164,31 @@ TEST(DigitImages, WriteSceneFromAnImageShowsItAndJudgesItsDigit) {
   EXPECT_THROW(task->SceneFromImage(path, 10), std::invalid_argument);
   EXPECT_THROW(MakeTask("scoop")->SceneFromImage(path, 5), std::invalid_argument);
   fs::remove(path);
+}
+
+}  // namespace
+}  // namespace hndp::trainer::writing
+
+namespace hndp::trainer::writing {
+namespace {
+
+TEST(FontDigits, PhotosAreDeterministicAndEveryOneIsADigitToSee) {
+  EXPECT_EQ(FontStyleName(0), "simplex");
+  EXPECT_EQ(FontStyleName(kFontStyles - 1), "script-complex-it");
+  EXPECT_THROW(FontStyleName(kFontStyles), std::invalid_argument);
+  EXPECT_THROW(FontDigitPhoto(10, 0, 1), std::invalid_argument);
+  for (int d = 0; d < 10; ++d)
+    for (int s = 0; s < kFontStyles; ++s) {
+      const cv::Mat photo = FontDigitPhoto(d, s, 5);
+      ASSERT_EQ(photo.type(), CV_8UC1);
+      ASSERT_EQ(photo.size(), cv::Size(320, 240));
+      EXPECT_EQ(cv::countNonZero(photo != FontDigitPhoto(d, s, 5)), 0);
+      // Grey paper with dark ink: the converter finds the digit in every one.
+      const cv::Mat obs = DigitObservationFromImage(photo);
+      EXPECT_GT(cv::countNonZero(obs > 127), 300) << d << " " << FontStyleName(s);
+    }
+  EXPECT_GT(hndp::test::MeanAbsDiff(FontDigitPhoto(9, 0, 5), FontDigitPhoto(9, 6, 5)), 1.0);
+  EXPECT_GT(hndp::test::MeanAbsDiff(FontDigitPhoto(9, 0, 5), FontDigitPhoto(9, 0, 6)), 1.0);
 }
 
 }  // namespace

@@ -11,32 +11,52 @@
 namespace hndp::trainer::writing {
 namespace {
 
-TEST(DigitTemplate, EveryDigitIsInsideTheUnitBoxWithUniformSpacing) {
-  for (int d = 0; d < kDigitCount; ++d) {
-    const DigitStrokes& strokes = DigitTemplate(d);
-    ASSERT_FALSE(strokes.empty()) << d;
-    Eigen::Vector2d lo, hi;
-    StrokeBounds(strokes, &lo, &hi);
-    EXPECT_GE(lo.minCoeff(), -0.05) << d;
-    EXPECT_LE(hi.maxCoeff(), 1.05) << d;
-    // Digits are taller than wide and fill most of the height.
-    EXPECT_GT(hi.y() - lo.y(), 0.85) << d;
-    EXPECT_LT(hi.x() - lo.x(), 0.75) << d;
-    for (const Stroke& s : strokes) {
-      ASSERT_GE(s.points.size(), 20u) << d;
-      for (size_t i = 1; i < s.points.size(); ++i) {
-        const double step = (s.points[i] - s.points[i - 1]).norm();
-        EXPECT_GT(step, 0.001) << "digit " << d << " point " << i;
-        EXPECT_LT(step, 0.0075) << "digit " << d << " point " << i;
-      }
-      size_t previous = 0;
-      for (size_t stop : s.stops) {
-        EXPECT_GT(stop, previous);
-        EXPECT_LT(stop + 1, s.points.size());
-        previous = stop;
+TEST(DigitTemplate, EveryDigitAndFormIsInsideTheUnitBoxWithUniformSpacing) {
+  for (int d = 0; d < kDigitCount; ++d)
+    for (int form = 0; form < DigitVariantCount(d); ++form) {
+      SCOPED_TRACE("form " + std::to_string(form));
+      const DigitStrokes& strokes = DigitVariant(d, form);
+      ASSERT_FALSE(strokes.empty()) << d;
+      Eigen::Vector2d lo, hi;
+      StrokeBounds(strokes, &lo, &hi);
+      EXPECT_GE(lo.minCoeff(), -0.05) << d;
+      EXPECT_LE(hi.maxCoeff(), 1.05) << d;
+      // Digits are taller than wide and fill most of the height.
+      EXPECT_GT(hi.y() - lo.y(), 0.85) << d;
+      EXPECT_LT(hi.x() - lo.x(), 0.75) << d;
+      for (const Stroke& s : strokes) {
+        ASSERT_GE(s.points.size(), 20u) << d;
+        for (size_t i = 1; i < s.points.size(); ++i) {
+          const double step = (s.points[i] - s.points[i - 1]).norm();
+          EXPECT_GT(step, 0.001) << "digit " << d << " point " << i;
+          EXPECT_LT(step, 0.0075) << "digit " << d << " point " << i;
+        }
+        size_t previous = 0;
+        for (size_t stop : s.stops) {
+          EXPECT_GT(stop, previous);
+          EXPECT_LT(stop + 1, s.points.size());
+          previous = stop;
+        }
       }
     }
+}
+
+TEST(DigitTemplate, OtherFormsAreOtherShapes) {
+  // 1: bare stem, flag and foot; 2: wave; 3: flat top; 4: closed; 6: straight
+  // back; 7: crossed, curved; 8: two loops; 9: curled tail.
+  const int forms[kDigitCount] = {1, 3, 2, 2, 2, 1, 2, 3, 2, 2};
+  for (int d = 0; d < kDigitCount; ++d) {
+    ASSERT_EQ(DigitVariantCount(d), forms[d]) << d;
+    EXPECT_EQ(&DigitVariant(d, 0), &DigitTemplate(d));
+    const cv::Mat base = RenderDigitImage(DigitTemplate(d));
+    for (int f = 1; f < forms[d]; ++f) {
+      cv::Mat diff;
+      cv::absdiff(RenderDigitImage(DigitVariant(d, f)), base, diff);
+      EXPECT_GT(cv::mean(diff)[0], 8.0) << d << " form " << f << " looks like the template";
+    }
+    EXPECT_THROW(DigitVariant(d, forms[d]), std::invalid_argument);
   }
+  EXPECT_EQ(DigitVariant(8, 1).size(), 2u);  // two loops, two strokes
 }
 
 TEST(DigitTemplate, StrokeCountsMatchHowPeopleWrite) {

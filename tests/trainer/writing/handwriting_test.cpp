@@ -36,6 +36,21 @@ TEST(Handwriting, NoVariationReproducesTheTemplateImage) {
   }
 }
 
+TEST(Handwriting, OtherFormsAreDrawnAsOftenAsAsked) {
+  // The 9's tail ends bottom right in the template, bottom left curled.
+  auto curled = [](std::uint64_t seed, const HandwritingParams& p) {
+    return HandwrittenStrokes(9, seed, p).back().points.back().x() < 0.46;
+  };
+  int with = 0, without = 0;
+  for (std::uint64_t i = 0; i < 60; ++i) {
+    with += curled(StreamSeed(HandwritingStream::kPolicyPretrain, i), PolicyPretrainHandwriting());
+    without += curled(StreamSeed(HandwritingStream::kTaskTest, i), HandwritingParams{});
+  }
+  EXPECT_EQ(without, 0);  // the held-out writers write the demonstrator's forms
+  EXPECT_GT(with, 18);    // half of 60, +- 4 standard deviations
+  EXPECT_LT(with, 42);
+}
+
 TEST(Handwriting, VariationStaysADigitSizedCentredShape) {
   for (int d = 0; d < kDigitCount; ++d)
     for (std::uint64_t i = 0; i < 20; ++i) {

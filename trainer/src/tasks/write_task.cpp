@@ -179,7 +179,15 @@ class WriteTask final : public Task {
       if (!hs.is_number_unsigned())
         throw std::invalid_argument(
             "write scene: extra.handwriting_seed must be an unsigned integer");
-      clean = GenerateHandwrittenDigit(digit, hs.get<std::uint64_t>());
+      HandwritingParams hand;
+      if (scene.extra.contains("handwriting_forms")) {  // chance of another form of the digit
+        const auto& f = scene.extra["handwriting_forms"];
+        if (!f.is_number() || !(f.get<double>() >= 0 && f.get<double>() <= 1))
+          throw std::invalid_argument(
+              "write scene: extra.handwriting_forms must be a probability in [0, 1]");
+        hand.variant_probability = f.get<double>();
+      }
+      clean = GenerateHandwrittenDigit(digit, hs.get<std::uint64_t>(), hand);
     } else {
       clean = RenderDigitImage(DigitTemplate(digit));
     }

@@ -174,7 +174,93 @@ DigitStrokes Nine() {
               .Build()};
 }
 
+// Other common forms of the digits (print and handwriting), for the
+// generator's variant styles: what a writer who does not write like the
+// demonstrator puts on the page.
+std::vector<DigitStrokes> Variants(int digit) {
+  switch (digit) {
+    case 1:
+      return {// a bare stem; a flag and a foot (print)
+              {StrokeBuilder(P(0.52, 0.98)).Line(P(0.50, 0.02)).Build()},
+              {StrokeBuilder(P(0.30, 0.80)).Line(P(0.54, 0.98)).Stop().Line(P(0.54, 0.02)).Build(),
+               StrokeBuilder(P(0.30, 0.02)).Line(P(0.78, 0.02)).Build()}};
+    case 2:
+      return {// a round-bottomed 2 that ends in a wave
+              {StrokeBuilder(P(0.22, 0.76))
+                   .Cubic(P(0.26, 1.04), P(0.82, 1.04), P(0.76, 0.66))
+                   .Cubic(P(0.70, 0.38), P(0.20, 0.20), P(0.22, 0.06))
+                   .Cubic(P(0.40, 0.12), P(0.60, -0.04), P(0.84, 0.10))
+                   .Build()}};
+    case 3:
+      return {// flat-topped 3
+              {StrokeBuilder(P(0.22, 0.97))
+                   .Line(P(0.78, 0.97))
+                   .Stop()
+                   .Line(P(0.44, 0.58))
+                   .Stop()
+                   .Cubic(P(0.96, 0.62), P(0.90, -0.04), P(0.46, 0.02))
+                   .Cubic(P(0.36, 0.03), P(0.26, 0.07), P(0.20, 0.14))
+                   .Build()}};
+    case 4:
+      return {// closed 4: the diagonal starts at the top of the stem
+              {StrokeBuilder(P(0.64, 0.98)).Line(P(0.14, 0.32)).Stop().Line(P(0.86, 0.32)).Build(),
+               StrokeBuilder(P(0.64, 0.98)).Line(P(0.64, 0.00)).Build()}};
+    case 6:
+      return {// a straight-backed 6 with a round bowl
+              {StrokeBuilder(P(0.66, 0.98))
+                   .Line(P(0.28, 0.36))
+                   .Cubic(P(0.16, 0.00), P(0.78, -0.06), P(0.76, 0.26))
+                   .Cubic(P(0.74, 0.56), P(0.30, 0.56), P(0.28, 0.36))
+                   .Build()}};
+    case 7:
+      return {// crossed 7; a 7 with a curved stem
+              {StrokeBuilder(P(0.20, 0.97)).Line(P(0.80, 0.97)).Stop().Line(P(0.42, 0.02)).Build(),
+               StrokeBuilder(P(0.38, 0.50)).Line(P(0.76, 0.50)).Build()},
+              {StrokeBuilder(P(0.18, 0.96))
+                   .Line(P(0.82, 0.97))
+                   .Stop()
+                   .Cubic(P(0.60, 0.70), P(0.44, 0.36), P(0.44, 0.02))
+                   .Build()}};
+    case 8:
+      return {// two stacked loops
+              {StrokeBuilder(P(0.50, 0.56)).Arc(P(0.50, 0.77), 0.20, 0.21, -90, 270).Build(),
+               StrokeBuilder(P(0.50, 0.56)).Arc(P(0.50, 0.29), 0.25, 0.27, 90, 450).Build()}};
+    case 9:
+      return {// a 9 whose tail curls to the left (print, most fonts)
+              {StrokeBuilder(P(0.76, 0.86))
+                   .Cubic(P(0.66, 1.02), P(0.24, 0.98), P(0.26, 0.74))
+                   .Cubic(P(0.28, 0.50), P(0.70, 0.50), P(0.76, 0.72))
+                   .Line(P(0.76, 0.86))
+                   .Stop()
+                   .Cubic(P(0.78, 0.40), P(0.70, 0.02), P(0.40, 0.02))
+                   .Cubic(P(0.32, 0.02), P(0.26, 0.06), P(0.22, 0.12))
+                   .Build()}};
+    default:
+      return {};
+  }
+}
+
 }  // namespace
+
+const std::vector<DigitStrokes>& OtherForms(int digit) {
+  static const std::array<std::vector<DigitStrokes>, kDigitCount> kVariants = {
+      Variants(0), Variants(1), Variants(2), Variants(3), Variants(4),
+      Variants(5), Variants(6), Variants(7), Variants(8), Variants(9)};
+  if (digit < 0 || digit >= kDigitCount)
+    throw std::invalid_argument("digit " + std::to_string(digit) + " is not in 0..9");
+  return kVariants[static_cast<std::size_t>(digit)];
+}
+
+int DigitVariantCount(int digit) { return 1 + int(OtherForms(digit).size()); }
+
+const DigitStrokes& DigitVariant(int digit, int variant) {
+  if (variant == 0) return DigitTemplate(digit);
+  const std::vector<DigitStrokes>& v = OtherForms(digit);
+  if (variant < 0 || variant > int(v.size()))
+    throw std::invalid_argument("digit " + std::to_string(digit) + " has no form " +
+                                std::to_string(variant));
+  return v[size_t(variant - 1)];
+}
 
 const DigitStrokes& DigitTemplate(int digit) {
   static const std::array<DigitStrokes, kDigitCount> kTemplates = {

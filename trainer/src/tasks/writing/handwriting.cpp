@@ -26,7 +26,8 @@ void CheckDigit(int digit) {
     throw std::invalid_argument("digit " + std::to_string(digit) + " is not in 0..9");
 }
 
-// Stroke-space variation; consumes a fixed number of draws from `rng` so the
+// Stroke-space variation; consumes a fixed number of draws from `rng` (for
+// given params) so the
 // image-space draws that follow do not depend on the stroke geometry.
 DigitStrokes VaryStrokes(int digit, Rng& rng, const HandwritingParams& p) {
   struct Mode {
@@ -50,7 +51,13 @@ DigitStrokes VaryStrokes(int digit, Rng& rng, const HandwritingParams& p) {
   const Eigen::Matrix2d affine = rot * shear_scale;
   const Eigen::Vector2d centre(0.5, 0.5);
 
-  DigitStrokes strokes = DigitTemplate(digit);
+  // After the fixed draws above, only when asked: streams without variants
+  // keep the images they had.
+  int form = 0;
+  if (p.variant_probability > 0 && rng.Uniform() < p.variant_probability &&
+      DigitVariantCount(digit) > 1)
+    form = 1 + int(rng.Next() % std::uint64_t(DigitVariantCount(digit) - 1));
+  DigitStrokes strokes = DigitVariant(digit, form);
   for (Stroke& s : strokes)
     for (Eigen::Vector2d& q : s.points) {
       Eigen::Vector2d d = Eigen::Vector2d::Zero();
@@ -63,6 +70,12 @@ DigitStrokes VaryStrokes(int digit, Rng& rng, const HandwritingParams& p) {
 }
 
 }  // namespace
+
+HandwritingParams PolicyPretrainHandwriting() {
+  HandwritingParams p;
+  p.variant_probability = 0.5;
+  return p;
+}
 
 HandwritingParams HandwritingParams::None() {
   HandwritingParams p;

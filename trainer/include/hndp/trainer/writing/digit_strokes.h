@@ -32,6 +32,14 @@ using DigitStrokes = std::vector<Stroke>;
 // Point spacing is about 0.005 of the box. The same object on every call.
 const DigitStrokes& DigitTemplate(int digit);
 
+// Other common forms of a digit, which the demonstrator does not write (a
+// closed 4, a crossed 7, a two-loop 8, a 9 with a curled tail, a 1 with flag
+// and foot...): form 0 is DigitTemplate, 1..DigitVariantCount-1 the others.
+// The generator draws them for writers unlike the demonstrator
+// (HandwritingParams::variant_probability). Throws std::invalid_argument.
+int DigitVariantCount(int digit);
+const DigitStrokes& DigitVariant(int digit, int variant);
+
 // Total pen-down length [box units] and the axis-aligned bounds of all points.
 double PenDownLength(const DigitStrokes& strokes);
 void StrokeBounds(const DigitStrokes& strokes, Eigen::Vector2d* lo, Eigen::Vector2d* hi);

@@ -42,6 +42,10 @@ struct HandwritingParams {
   double blur_sigma_max = 1.0;               // [px] uniform in [0, max]; 0 disables
   double noise_sigma_max = 12.0;             // [grey levels] uniform in [0, max]
   int size = 100;
+  // Chance that the writer uses another common form of the digit
+  // (DigitVariant) instead of the demonstrator's; 0 draws nothing, so
+  // streams without it keep their images.
+  double variant_probability = 0;
 
   // All variation off: the template rendered as-is.
   static HandwritingParams None();
@@ -56,6 +60,11 @@ DigitStrokes HandwrittenStrokes(int digit, std::uint64_t seed,
 // Same (digit, seed, params) -> bit-identical image.
 cv::Mat GenerateHandwrittenDigit(int digit, std::uint64_t seed,
                                  const HandwritingParams& params = {});
+
+// The hands the global policy's trunk is pretrained on (kPolicyPretrain):
+// the default variation, and half the writers use another form of the digit.
+// The held-out test writers and the judge's recogniser keep the defaults.
+HandwritingParams PolicyPretrainHandwriting();
 
 // Seeds of the generator's disjoint streams: the recogniser trains on
 // kTrainStream, its accuracy is measured on kValidationStream, the task's
