@@ -69,7 +69,7 @@ TEST(TrainConfig, WritingHasItsOwnRateUnlessLrIsGiven) {
   EXPECT_DOUBLE_EQ(EffectiveLearningRate(small, "scoop"), 3e-4);
   EXPECT_DOUBLE_EQ(EffectiveLearningRate(small, "pour"), 3e-4);
   EXPECT_DOUBLE_EQ(EffectiveLearningRate(small, "write"), 3e-5);
-  EXPECT_EQ(small.writer_obs, 20);
+  EXPECT_EQ(small.writer_obs, 60);
   const TrainConfig given = ParseTrainConfig(nlohmann::json::parse(R"({"lr":1e-4})"), "c");
   EXPECT_DOUBLE_EQ(EffectiveLearningRate(given, "write"), 1e-4);
   EXPECT_DOUBLE_EQ(EffectiveLearningRate(given, "scoop"), 1e-4);

@@ -24,17 +24,24 @@ std::string FreshDir(const std::string& name) {
   return d;
 }
 
+// Table I at the tiny budget on scooping only, into a fresh folder.
+Table1Options TinyScoop(int trials, std::vector<std::string> methods, const std::string& dir) {
+  Table1Options o;
+  o.tasks = {"scoop"};
+  o.trials = trials;
+  o.budget = "tiny";
+  o.methods = std::move(methods);
+  o.out_dir = FreshDir(dir);
+  return o;
+}
+
 std::string ReadAll(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(f), {});
 }
 
 TEST(Table1, TinyBudgetRunsAndTheTableIsWellFormed) {
-  Table1Options o;
-  o.tasks = {"scoop"};
-  o.trials = 3;
-  o.budget = "tiny";
-  o.out_dir = FreshDir("hndp_table1_tiny");
+  Table1Options o = TinyScoop(3, {}, "hndp_table1_tiny");
   const Table1Result r = RunTable1(o);
   ASSERT_EQ(r.cells.size(), 8u);
   EXPECT_TRUE(r.complete);
@@ -76,12 +83,7 @@ TEST(Table1, TinyBudgetRunsAndTheTableIsWellFormed) {
 }
 
 TEST(Table1, KeptCellsAreReusedAndCellsNotRunPrintAsDash) {
-  Table1Options o;
-  o.tasks = {"scoop"};
-  o.trials = 3;
-  o.budget = "tiny";
-  o.methods = {"ndp-1x"};
-  o.out_dir = FreshDir("hndp_table1_kept");
+  Table1Options o = TinyScoop(3, {"ndp-1x"}, "hndp_table1_kept");
   std::vector<std::string> log;
   o.log = [&](const std::string& l) { log.push_back(l); };
   const Table1Result first = RunTable1(o);
@@ -137,12 +139,7 @@ TEST(Table1, KeptCellsAreReusedAndCellsNotRunPrintAsDash) {
 }
 
 TEST(Table1, StoppedCellContinuesToTheUninterruptedModel) {
-  Table1Options o;
-  o.tasks = {"scoop"};
-  o.trials = 2;
-  o.budget = "tiny";
-  o.methods = {"hndp-1x-k"};
-  o.out_dir = FreshDir("hndp_table1_whole");
+  Table1Options o = TinyScoop(2, {"hndp-1x-k"}, "hndp_table1_whole");
   const Table1Result whole = RunTable1(o);
   const std::string whole_model = ReadAll(o.out_dir + "/cells/scoop-hndp-1x-k.hndp");
   ASSERT_FALSE(whole_model.empty());

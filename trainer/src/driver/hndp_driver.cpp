@@ -211,8 +211,8 @@ cv::Mat SimImageSource::Load(const Observation& o) const {
     if (task_.Name() == "write") {  // someone else's digit
       scene.extra["handwriting_seed"] =
           writing::StreamSeed(writing::HandwritingStream::kPolicyPretrain, o.seed);
-      scene.extra["handwriting_forms"] = writing::PolicyPretrainHandwriting().variant_probability;
-    } else {  // the object anywhere on the table area
+      scene.extra["hands"] = "pretrain";  // writing::PolicyPretrainHandwriting()
+    } else {                              // the object anywhere on the table area
       scene.object.x = o.object[0];
       scene.object.y = o.object[1];
     }

@@ -179,13 +179,12 @@ class WriteTask final : public Task {
       if (!hs.is_number_unsigned())
         throw std::invalid_argument(
             "write scene: extra.handwriting_seed must be an unsigned integer");
-      HandwritingParams hand;
-      if (scene.extra.contains("handwriting_forms")) {  // chance of another form of the digit
-        const auto& f = scene.extra["handwriting_forms"];
-        if (!f.is_number() || !(f.get<double>() >= 0 && f.get<double>() <= 1))
-          throw std::invalid_argument(
-              "write scene: extra.handwriting_forms must be a probability in [0, 1]");
-        hand.variant_probability = f.get<double>();
+      HandwritingParams hand;  // the held-out writers' hands
+      if (scene.extra.contains("hands")) {
+        const auto& h = scene.extra["hands"];
+        if (h != "pretrain")
+          throw std::invalid_argument("write scene: extra.hands must be \"pretrain\" or absent");
+        hand = PolicyPretrainHandwriting();
       }
       clean = GenerateHandwrittenDigit(digit, hs.get<std::uint64_t>(), hand);
     } else {

@@ -74,6 +74,12 @@ DigitStrokes VaryStrokes(int digit, Rng& rng, const HandwritingParams& p) {
 HandwritingParams PolicyPretrainHandwriting() {
   HandwritingParams p;
   p.variant_probability = 0.5;
+  // Wider and heavier hands than the demonstrator's narrow digits: printed
+  // and round handwriting is up to 1.5x as wide.
+  p.scale_x_min = 0.75;
+  p.scale_x_max = 1.5;
+  p.stroke_width_min = 5;
+  p.stroke_width_max = 14;
   return p;
 }
 

@@ -62,8 +62,10 @@ cv::Mat GenerateHandwrittenDigit(int digit, std::uint64_t seed,
                                  const HandwritingParams& params = {});
 
 // The hands the global policy's trunk is pretrained on (kPolicyPretrain):
-// the default variation, and half the writers use another form of the digit.
-// The held-out test writers and the judge's recogniser keep the defaults.
+// the default variation, digits up to 1.5x as wide and pens of 5-14 px, and
+// half the writers use another form of the digit. The held-out test writers
+// and the judge's recogniser keep the defaults (scene extra.hands =
+// "pretrain" asks the writing task for these).
 HandwritingParams PolicyPretrainHandwriting();
 
 // Seeds of the generator's disjoint streams: the recogniser trains on
