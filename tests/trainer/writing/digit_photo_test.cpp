@@ -76,6 +76,13 @@ TEST(DigitPhoto, MnistStyleImageComesBackAsCloseAsUpsamplingAllows) {
     cv::Mat bgr;  // colour files (BGR from imread) and 16-bit ones too
     cv::cvtColor(mnist, bgr, cv::COLOR_GRAY2BGR);
     EXPECT_LT(hndp::test::MeanAbsDiff(DigitObservationFromImage(bgr), obs), 1.0) << d;
+    // A black digit on a transparent canvas (an editor's PNG) is ink on paper.
+    cv::Mat bgra(mnist.size(), CV_8UC4, cv::Scalar(0, 0, 0, 0));
+    std::vector<cv::Mat> ch;
+    cv::split(bgra, ch);
+    ch[3] = mnist.clone();
+    cv::merge(ch, bgra);
+    EXPECT_LT(hndp::test::MeanAbsDiff(DigitObservationFromImage(bgra), obs), 1.0) << d;
     cv::Mat wide;
     mnist.convertTo(wide, CV_16U, 257);
     EXPECT_LT(hndp::test::MeanAbsDiff(DigitObservationFromImage(wide), obs), 1.0) << d;

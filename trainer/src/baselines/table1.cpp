@@ -85,10 +85,6 @@ void Fig4(const Task& task, const HndpTrainer& tr, const std::vector<uint8_t>& b
   SaveFigurePng(fig, path);
 }
 
-}  // namespace
-
-namespace {
-
 namespace fs = std::filesystem;
 
 std::vector<uint8_t> ReadBytes(const std::string& path) {

@@ -23,7 +23,17 @@ cv::Mat ToGrey8(const cv::Mat& image) {
   } else if (image.channels() == 3) {
     cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
   } else if (image.channels() == 4) {
-    cv::cvtColor(image, grey, cv::COLOR_BGRA2GRAY);
+    // A transparent background (a PNG drawn in an editor) is paper: white.
+    std::vector<cv::Mat> c;
+    cv::split(image, c);
+    cv::Mat rgb, alpha;
+    cv::merge(std::vector<cv::Mat>{c[0], c[1], c[2]}, rgb);
+    cv::cvtColor(rgb, grey, cv::COLOR_BGR2GRAY);
+    const double full = image.depth() == CV_16U ? 65535.0 : 255.0;
+    grey.convertTo(grey, CV_32F);
+    c[3].convertTo(alpha, CV_32F, 1.0 / full);
+    grey = grey.mul(alpha) + (1.0 - alpha) * full;
+    grey.convertTo(grey, image.depth());
   } else {
     throw std::invalid_argument("expected 1, 3 or 4 channels, got " +
                                 std::to_string(image.channels()));

@@ -20,7 +20,7 @@
 namespace hndp::trainer::writing {
 
 // `image`: CV_8U or CV_16U, 1 (grey), 3 (BGR, as cv::imread gives) or 4
-// (BGRA) channels, at least 8 x 8. Returns CV_8UC1 size x size. Throws
+// (BGRA; transparent counts as white paper) channels, at least 8 x 8. Returns CV_8UC1 size x size. Throws
 // std::invalid_argument saying why when there is no digit to see (blank or
 // flat image).
 cv::Mat DigitObservationFromImage(const cv::Mat& image, int size = kDigitImageSize);
