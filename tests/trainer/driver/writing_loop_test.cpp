@@ -59,7 +59,7 @@ TEST(WritingInputs, PretrainingAndWriterObservationsAreOtherPeoplesDigits) {
   EXPECT_DOUBLE_EQ(s.state.config.lr, 3e-4);
 }
 
-// Two rounds of the small budget (about a minute on 2 cores). With the
+// Two rounds of the small budget (under two minutes on 2 cores). With the
 // trunk pretrained on the demonstrator's own 10 digits this wrote 0-1 of 10
 // held-out digits; what it must show is that other writers' digits are read.
 TEST(WritingLoop, SmallBudgetWritesDigitsOfWritersItNeverSaw) {

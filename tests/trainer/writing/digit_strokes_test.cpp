@@ -43,8 +43,8 @@ TEST(DigitTemplate, EveryDigitAndFormIsInsideTheUnitBoxWithUniformSpacing) {
 
 TEST(DigitTemplate, OtherFormsAreOtherShapes) {
   // 1: bare stem, flag and foot; 2: wave; 3: flat top; 4: closed; 6: straight
-  // back; 7: crossed, curved; 8: two loops; 9: curled tail.
-  const int forms[kDigitCount] = {1, 3, 2, 2, 2, 1, 2, 3, 2, 2};
+  // back; 7: crossed, curved; 8: two loops; 9: curled tail, big loop.
+  const int forms[kDigitCount] = {1, 3, 2, 2, 2, 1, 2, 3, 2, 3};
   for (int d = 0; d < kDigitCount; ++d) {
     ASSERT_EQ(DigitVariantCount(d), forms[d]) << d;
     EXPECT_EQ(&DigitVariant(d, 0), &DigitTemplate(d));

@@ -40,7 +40,7 @@ TrainConfig BudgetPreset(const std::string& budget) {
     c.lr_write = 3e-5;
     c.refine_lr = 0.25;
     c.obs_per_region = 4;
-    c.writer_obs = 60;  // 20: 36/50 held-out writers, 60: 40-42/50 (docs/HNDP.md)
+    c.writer_obs = 60;  // 20: 36/50 held-out writers, 60: 40-43/50 (docs/HNDP.md)
     c.regions = 0;
     c.image = 64;
     c.n_basis = 30;

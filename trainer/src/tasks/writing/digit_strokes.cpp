@@ -234,6 +234,13 @@ std::vector<DigitStrokes> Variants(int digit) {
                    .Stop()
                    .Cubic(P(0.78, 0.40), P(0.70, 0.02), P(0.40, 0.02))
                    .Cubic(P(0.32, 0.02), P(0.26, 0.06), P(0.22, 0.12))
+                   .Build()},
+              // a big round loop over a short curled tail (print: Helvetica, Hershey)
+              {StrokeBuilder(P(0.78, 0.70))
+                   .Arc(P(0.50, 0.68), 0.28, 0.30, 4, 364)
+                   .Stop()
+                   .Cubic(P(0.80, 0.30), P(0.70, 0.02), P(0.46, 0.02))
+                   .Cubic(P(0.36, 0.02), P(0.28, 0.06), P(0.24, 0.14))
                    .Build()}};
     default:
       return {};
