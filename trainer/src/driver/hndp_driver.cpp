@@ -211,8 +211,9 @@ cv::Mat SimImageSource::Load(const Observation& o) const {
     if (task_.Name() == "write") {  // someone else's digit
       scene.extra["handwriting_seed"] =
           writing::StreamSeed(writing::HandwritingStream::kPolicyPretrain, o.seed);
-      scene.extra["hands"] = "pretrain";  // writing::PolicyPretrainHandwriting()
-    } else {                              // the object anywhere on the table area
+      // In the pretraining writers' hands (writing::PolicyPretrainHandwriting).
+      scene.extra["hands"] = "pretrain";
+    } else {  // the object anywhere on the table area
       scene.object.x = o.object[0];
       scene.object.y = o.object[1];
     }

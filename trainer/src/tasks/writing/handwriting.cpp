@@ -27,8 +27,8 @@ void CheckDigit(int digit) {
 }
 
 // Stroke-space variation; consumes a fixed number of draws from `rng` (for
-// given params) so the
-// image-space draws that follow do not depend on the stroke geometry.
+// given params) so the image-space draws that follow do not depend on the
+// stroke geometry.
 DigitStrokes VaryStrokes(int digit, Rng& rng, const HandwritingParams& p) {
   struct Mode {
     double amplitude, fx, fy, phase;
