@@ -104,7 +104,9 @@ TEST(Table1, KeptCellsAreReusedAndCellsNotRunPrintAsDash) {
   log.clear();
   const Table1Result again = RunTable1(o);
   ASSERT_EQ(log.size(), 1u);
-  EXPECT_EQ(log[0], "kept ndp-1x scoop from " + o.out_dir + "/cells/scoop-ndp-1x.json");
+  EXPECT_EQ(log[0], "kept ndp-1x scoop from " + o.out_dir + "/cells/scoop-ndp-1x.json (finished " +
+                        first.Cell(0, 0)->finished_utc + ")");
+  EXPECT_EQ(first.Cell(0, 0)->finished_utc.size(), 20u) << first.Cell(0, 0)->finished_utc;
   EXPECT_TRUE(again.Cell(0, 0)->reused);
   EXPECT_EQ(again.Cell(0, 0)->test.successes, first.Cell(0, 0)->test.successes);
   EXPECT_EQ(again.Cell(0, 0)->test.rms_jerk, first.Cell(0, 0)->test.rms_jerk);

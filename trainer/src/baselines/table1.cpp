@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -87,6 +88,16 @@ void Fig4(const Task& task, const HndpTrainer& tr, const std::vector<uint8_t>& b
 
 namespace fs = std::filesystem;
 
+// "2026-12-13T07:40:00Z": when a kept cell was made, so an old one is seen.
+std::string UtcNow() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char b[32];
+  std::strftime(b, sizeof b, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return b;
+}
+
 std::vector<uint8_t> ReadBytes(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   if (!f) throw Table1Error(path + ": cannot open");
@@ -128,7 +139,8 @@ nlohmann::json CellToJson(const Table1Cell& c, const nlohmann::json& signature) 
           {"rms_jerk", c.test.rms_jerk},
           {"train_success_per_round", c.train_success},
           {"test_success_per_round", c.test_success},
-          {"seconds", c.seconds}};
+          {"seconds", c.seconds},
+          {"finished_utc", c.finished_utc}};
 }
 
 // The kept cell at `path`, or a cell with done = false if there is none.
@@ -151,6 +163,7 @@ Table1Cell LoadCell(const std::string& path, const nlohmann::json& signature) {
     c.train_success = j.at("train_success_per_round").get<std::vector<double>>();
     c.test_success = j.at("test_success_per_round").get<std::vector<double>>();
     c.seconds = j.at("seconds").get<double>();
+    c.finished_utc = j.value("finished_utc", "");
   } catch (const nlohmann::json::exception& e) {
     throw Table1Error(path + ": " + e.what());
   }
@@ -223,6 +236,7 @@ Table1Cell TrainCell(const Table1Method& m, const std::string& tn, const TrainCo
   if (!fig4_path.empty()) Fig4(*task, *tr, bytes, fig4_path);
   if (!stem.empty()) WriteFileAtomically(stem + ".hndp", std::string(bytes.begin(), bytes.end()));
   cell.seconds = elapsed();
+  cell.finished_utc = UtcNow();
   cell.done = true;
   return cell;
 }
@@ -280,7 +294,9 @@ Table1Result RunTable1(const Table1Options& o) {
       Table1Cell cell;
       if (!stem.empty()) cell = LoadCell(stem + ".json", signature);
       if (cell.done) {
-        if (o.log) o.log("kept " + m.key + " " + tn + " from " + stem + ".json");
+        if (o.log)
+          o.log("kept " + m.key + " " + tn + " from " + stem + ".json (finished " +
+                cell.finished_utc + ")");
       } else if (wanted) {
         const bool ours = m.iterative && m.head == "ndp";
         const std::string fig4 =

@@ -49,6 +49,7 @@ struct Table1Cell {
   bool done = false;    // false: not run (filtered out by `methods`, or stopped)
   bool reused = false;  // read from out_dir/cells instead of trained by this run
   std::string task, method;
+  std::string finished_utc;  // when training finished (kept cells: provenance)
   EvalResult test;
   std::vector<double> train_success, test_success;  // per round (iterative methods)
   double seconds = 0;
