@@ -16,25 +16,13 @@
 #include "hndp/model.h"
 #include "hndp/model_builder.h"
 #include "hndp/policy.h"
+#include "hndp/trainer/utc_time.h"
 #include "hndp/version.h"
 
 namespace {
 
 using hndp::cli::Format;
 using hndp::cli::UserError;
-
-// ISO 8601 UTC; SOURCE_DATE_EPOCH (reproducible builds convention) overrides
-// the clock so that the same seed gives the same bytes.
-std::string NowUtc() {
-  std::time_t t = std::time(nullptr);
-  if (const char* e = std::getenv("SOURCE_DATE_EPOCH"))
-    t = std::time_t(std::strtoll(e, nullptr, 10));
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
 
 std::shared_ptr<hndp::Model> LoadOrThrow(const std::string& path) {
   auto m = std::make_shared<hndp::Model>();
@@ -58,7 +46,7 @@ void RunInit(const InitOptions& o) {
   hndp::ModelSpec spec = hndp::DefaultModelSpec(task, hndp::PandaRobotSpec());
   hndp::FillRandomWeights(&spec, o.seed);
   spec.trainer_version = "hndp " HNDP_VERSION_STRING " model init";
-  spec.created_utc = NowUtc();
+  spec.created_utc = hndp::trainer::UtcNow();
   const hndp::Status s = hndp::WriteModelFile(spec, o.out);
   if (!s.ok()) throw UserError(s.message());
   hndp::Model m;

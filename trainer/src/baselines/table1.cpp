@@ -15,6 +15,7 @@
 #include "hndp/trainer/driver/hndp_driver.h"
 #include "hndp/trainer/plot.h"
 #include "hndp/trainer/task.h"
+#include "hndp/trainer/utc_time.h"
 #include "hndp/version.h"
 
 namespace hndp::trainer::driver {
@@ -87,16 +88,6 @@ void Fig4(const Task& task, const HndpTrainer& tr, const std::vector<uint8_t>& b
 }
 
 namespace fs = std::filesystem;
-
-// "2026-12-13T07:40:00Z": when a kept cell was made, so an old one is seen.
-std::string UtcNow() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char b[32];
-  std::strftime(b, sizeof b, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return b;
-}
 
 std::vector<uint8_t> ReadBytes(const std::string& path) {
   std::ifstream f(path, std::ios::binary);

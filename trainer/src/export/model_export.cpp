@@ -5,6 +5,7 @@
 #include <string>
 
 #include "hndp/trainer/nn/vanilla_head.h"
+#include "hndp/trainer/utc_time.h"
 #include "hndp/version.h"
 
 namespace hndp::trainer {
@@ -13,15 +14,6 @@ namespace {
 
 std::vector<float> Slice(const std::vector<float>& p, int offset, int count) {
   return std::vector<float>(p.begin() + offset, p.begin() + offset + count);
-}
-
-std::string NowUtc() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
 }
 
 }  // namespace
@@ -43,7 +35,7 @@ ModelSpec ToModelSpec(const nn::Network<float>& net, const ExportInfo& info) {
   m.dataset_id = info.dataset_id;
   m.seed = info.seed;
   m.trainer_version = std::string("hndp trainer ") + HNDP_VERSION_STRING;
-  m.created_utc = info.created_utc.empty() ? NowUtc() : info.created_utc;
+  m.created_utc = info.created_utc.empty() ? UtcNow() : info.created_utc;
 
   ImageSpec& im = m.image;
   im.width = s.image_width;
