@@ -168,6 +168,12 @@ TEST(Table1, StoppedCellContinuesToTheUninterruptedModel) {
   const Table1Result rest = RunTable1(o);
   ASSERT_FALSE(log.empty());
   EXPECT_EQ(log[0], "continuing hndp-1x-k scoop from " + ckpt + " (round 2, distill epoch 2)");
+  // Each round's summary, named by its cell.
+  EXPECT_NE(std::find_if(log.begin(), log.end(),
+                         [](const std::string& l) {
+                           return l.rfind("hndp-1x-k scoop round 3/3: local RMSE ", 0) == 0;
+                         }),
+            log.end());
   EXPECT_FALSE(rest.stopped);
   const Table1Cell* a = whole.Cell(7, 0);
   const Table1Cell* b = rest.Cell(7, 0);

@@ -198,6 +198,9 @@ Table1Cell TrainCell(const Table1Method& m, const std::string& tn, const TrainCo
   SimExecutor sim(*task);
   RunOptions ro;
   ro.progress = o.progress;
+  // The per-round summary (local RMSE, train success, losses), prefixed with
+  // the cell: a paper-budget cell runs for an hour.
+  if (o.log) ro.log = [&](const std::string& line) { o.log(m.key + " " + tn + " " + line); };
   ro.checkpoint_path = ckpt;
   ro.max_epochs = o.max_epochs;
   // Every round's model (Fig. 6's test curve): on disk when the cell may be
