@@ -95,10 +95,10 @@ std::vector<uint8_t> ReadBytes(const std::string& path) {
   return std::vector<uint8_t>(std::istreambuf_iterator<char>(f), {});
 }
 
-// What makes a kept cell the same experiment as the one asked for.
+// What makes a kept cell the same experiment as the one asked for (the
+// budget is the config's "budget" field).
 nlohmann::json CellSignature(const Table1Options& o, const TrainConfig& cfg) {
-  return {{"budget", o.budget},
-          {"seed", o.seed},
+  return {{"seed", o.seed},
           {"trials", o.trials},
           {"trainer", HNDP_VERSION_STRING},
           {"config", TrainConfigToJson(cfg)}};
@@ -146,8 +146,6 @@ Table1Cell LoadCell(const std::string& path, const nlohmann::json& signature) {
     if (!diff.empty())
       throw Table1Error(path + ": kept cell is another experiment (" + diff +
                         "); use another --out, or delete the file to train this cell again");
-    c.task = j.at("task").get<std::string>();
-    c.method = j.at("method").get<std::string>();
     c.test.successes = j.at("successes").get<int>();
     c.test.trials = j.at("trials").get<int>();
     c.test.rms_jerk = j.at("rms_jerk").get<double>();
@@ -168,9 +166,7 @@ Table1Cell LoadCell(const std::string& path, const nlohmann::json& signature) {
 Table1Cell TrainCell(const Table1Method& m, const std::string& tn, const TrainConfig& base,
                      const Table1Options& o, const std::string& stem,
                      const std::string& fig4_path) {
-  Table1Cell cell;
-  cell.task = tn;
-  cell.method = m.name;
+  Table1Cell cell;  // task and method names: RunTable1
   const auto t0 = std::chrono::steady_clock::now();
   std::unique_ptr<Task> task = MakeTask(tn);
   TrainingInputs in = InputsFromTask(*task, MethodConfig(m, base), o.seed);
@@ -289,8 +285,8 @@ Table1Result RunTable1(const Table1Options& o) {
       if (!stem.empty()) cell = LoadCell(stem + ".json", signature);
       if (cell.done) {
         if (o.log)
-          o.log("kept " + m.key + " " + tn + " from " + stem + ".json (finished " +
-                cell.finished_utc + ")");
+          o.log("kept " + m.key + " " + tn + " from " + stem + ".json" +
+                (cell.finished_utc.empty() ? "" : " (finished " + cell.finished_utc + ")"));
       } else if (wanted) {
         const bool ours = m.iterative && m.head == "ndp";
         const std::string fig4 =
