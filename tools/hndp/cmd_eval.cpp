@@ -49,16 +49,6 @@ struct EvalOptions {
   int trials = 1;
 };
 
-// Wilson score interval for k successes in n trials, z = 1.96.
-std::pair<double, double> Wilson(int k, int n) {
-  if (n == 0) return {0, 1};
-  const double z = 1.959964, p = static_cast<double>(k) / n;
-  const double den = 1 + z * z / n;
-  const double mid = (p + z * z / (2 * n)) / den;
-  const double half = z * std::sqrt(p * (1 - p) / n + z * z / (4.0 * n * n)) / den;
-  return {std::max(0.0, mid - half), std::min(1.0, mid + half)};
-}
-
 // Why a scene failed, grouped by the text before the first number.
 std::string ReasonKey(const Verdict& v) {
   const std::string& first = v.reasons.empty() ? std::string("no reason given") : v.reasons.front();
@@ -246,7 +236,8 @@ void RunEval(const EvalOptions& o) {
       }
     }
   }
-  const auto [lo, hi] = Wilson(ok, n);
+  double lo = 0, hi = 1;
+  driver::WilsonInterval(ok, n, &lo, &hi);
   std::printf("%s %s: %d/%d succeeded = %.0f%% (95%% CI %.0f-%.0f%%, Wilson)\n",
               task->Name().c_str(), SplitName(split), ok, n, 100.0 * ok / n, 100 * lo, 100 * hi);
   for (const auto& [text, count] : reasons) std::printf("  %3d x %s...\n", count, text.c_str());
