@@ -31,6 +31,13 @@ TEST(TrainConfig, PresetThenFields) {
   EXPECT_DOUBLE_EQ(d.beta, 0.1);
   // Round trip.
   EXPECT_EQ(TrainConfigToJson(ParseTrainConfig(TrainConfigToJson(c), "c")), TrainConfigToJson(c));
+  // As each task trains with it: writing at its own rate, the others without writer digits.
+  const nlohmann::json write = TrainConfigForTaskJson(d, "write"),
+                       pour = TrainConfigForTaskJson(d, "pour");
+  EXPECT_DOUBLE_EQ(write.at("lr").get<double>(), BudgetPreset("small").lr_write);
+  EXPECT_DOUBLE_EQ(pour.at("lr").get<double>(), BudgetPreset("small").lr);
+  EXPECT_EQ(write.at("writer_obs"), BudgetPreset("small").writer_obs);
+  EXPECT_FALSE(pour.contains("writer_obs"));
 }
 
 TEST(TrainConfig, ErrorsNameTheField) {

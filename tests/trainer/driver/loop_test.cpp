@@ -106,6 +106,11 @@ TEST(HndpLoop, ResumeAfterInterruptionsGivesTheUninterruptedBytes) {
   TrainConfig other = c;
   other.epochs = 3;
   EXPECT_THROW(f.Resume(o.checkpoint_path, other, 3), std::runtime_error);
+  // Writing's own settings are not read by scooping: its run continues.
+  other = c;
+  other.writer_obs += 3;
+  other.lr_write *= 2;
+  EXPECT_NO_THROW(f.Resume(o.checkpoint_path, other, 3));
   fs::remove_all(dir);
 }
 

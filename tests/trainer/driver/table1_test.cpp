@@ -134,9 +134,46 @@ TEST(Table1, KeptCellsAreReusedAndCellsNotRunPrintAsDash) {
     EXPECT_NE(std::string(e.what()).find("(config.lr 0.003, this run 0.006)"), std::string::npos)
         << e.what();
   }
+  // Fields that scooping does not read are no part of its cells.
+  other = BudgetPreset("tiny");
+  other.writer_obs += 5;
+  other.lr_write *= 2;
+  log.clear();
+  EXPECT_TRUE(RunTable1(o).Cell(0, 0)->reused);
+  ASSERT_EQ(log.size(), 1u);
+  EXPECT_EQ(log[0].rfind("kept ndp-1x scoop from ", 0), 0u) << log[0];
   o.config = nullptr;
   o.methods = {"hndp-1x-q"};
   EXPECT_THROW(RunTable1(o), Table1Error);
+  fs::remove_all(o.out_dir);
+}
+
+// Writing trains at its own rate and with other writers' digits: a kept
+// writing cell is another experiment when either differs.
+TEST(Table1, KeptWritingCellKnowsTheWritingRateAndWriterDigits) {
+  Table1Options o = TinyScoop(2, {"ndp-1x"}, "hndp_table1_write");
+  o.tasks = {"write"};
+  ASSERT_TRUE(RunTable1(o).Cell(0, 0)->done);
+  TrainConfig other = BudgetPreset("tiny");
+  o.config = &other;
+  EXPECT_TRUE(RunTable1(o).Cell(0, 0)->reused);
+  other.lr_write *= 2;
+  try {
+    RunTable1(o);
+    ADD_FAILURE() << "a writing cell trained at another rate was reused";
+  } catch (const Table1Error& e) {
+    EXPECT_NE(std::string(e.what()).find("(config.lr 5e-05, this run 0.0001)"), std::string::npos)
+        << e.what();
+  }
+  other = BudgetPreset("tiny");
+  other.writer_obs += 1;
+  try {
+    RunTable1(o);
+    ADD_FAILURE() << "a writing cell trained on other writer digits was reused";
+  } catch (const Table1Error& e) {
+    EXPECT_NE(std::string(e.what()).find("(config.writer_obs 2, this run 3)"), std::string::npos)
+        << e.what();
+  }
   fs::remove_all(o.out_dir);
 }
 

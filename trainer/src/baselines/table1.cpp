@@ -97,11 +97,12 @@ std::vector<uint8_t> ReadBytes(const std::string& path) {
 
 // What makes a kept cell the same experiment as the one asked for (the
 // budget is the config's "budget" field).
-nlohmann::json CellSignature(const Table1Options& o, const TrainConfig& cfg) {
+nlohmann::json CellSignature(const Table1Options& o, const TrainConfig& cfg,
+                             const std::string& task) {
   return {{"seed", o.seed},
           {"trials", o.trials},
           {"trainer", HNDP_VERSION_STRING},
-          {"config", TrainConfigToJson(cfg)}};
+          {"config", TrainConfigForTaskJson(cfg, task)}};
 }
 
 // First field where `kept` and `want` differ, as "trials 3, this run 4"
@@ -280,7 +281,7 @@ Table1Result RunTable1(const Table1Options& o) {
                         std::find(o.methods.begin(), o.methods.end(), m.key) != o.methods.end();
     for (const std::string& tn : o.tasks) {
       const std::string stem = cells_dir.empty() ? "" : cells_dir + "/" + tn + "-" + m.key;
-      const nlohmann::json signature = CellSignature(o, MethodConfig(m, base));
+      const nlohmann::json signature = CellSignature(o, MethodConfig(m, base), tn);
       Table1Cell cell;
       if (!stem.empty()) cell = LoadCell(stem + ".json", signature);
       if (cell.done) {

@@ -472,7 +472,8 @@ std::unique_ptr<HndpTrainer> HndpTrainer::Resume(const std::string& path, Traini
   TrainingState saved = StateFromJson(ck.meta.at("state"));
   const TrainingState& fresh = t->inputs_.state;
   if (saved.seed != fresh.seed || saved.task != fresh.task ||
-      TrainConfigToJson(saved.config) != TrainConfigToJson(fresh.config) ||
+      TrainConfigForTaskJson(saved.config, saved.task) !=
+          TrainConfigForTaskJson(fresh.config, fresh.task) ||
       saved.region_names != fresh.region_names)
     throw std::runtime_error(path + ": checkpoint was made with another task, seed or config");
   t->inputs_.state = std::move(saved);

@@ -58,7 +58,7 @@ TrainConfig BudgetPreset(const std::string& budget) {
     c.lr_write = 1.5e-5;
     c.refine_lr = 0.25;
     c.obs_per_region = 5;
-    c.writer_obs = 20;
+    c.writer_obs = 60;  // as small: fewer generalised worse there
     c.regions = 0;
     c.image = 0;
     c.n_basis = 30;
@@ -243,6 +243,14 @@ json TrainConfigToJson(const TrainConfig& c) {
             {"threads", c.threads},
             {"robust_loss", c.robust_loss}};
   if (c.alpha < 0) j.erase("alpha");  // task default
+  return j;
+}
+
+json TrainConfigForTaskJson(const TrainConfig& c, const std::string& task) {
+  TrainConfig as_trained = c;
+  as_trained.lr = EffectiveLearningRate(c, task);
+  json j = TrainConfigToJson(as_trained);
+  if (task != "write") j.erase("writer_obs");
   return j;
 }
 

@@ -69,6 +69,10 @@ TrainConfig BudgetPreset(const std::string& budget);
 TrainConfig ParseTrainConfig(const nlohmann::json& j, const std::string& source);
 TrainConfig ReadTrainConfig(const std::string& path);
 nlohmann::json TrainConfigToJson(const TrainConfig& c);
+// The config as `task` trains with it, what decides whether two runs are the
+// same experiment: lr is the task's rate (lr_write for writing) and writing's
+// writer_obs is left out for the other tasks, which never read it.
+nlohmann::json TrainConfigForTaskJson(const TrainConfig& c, const std::string& task);
 
 // Adam's rate in distillation epoch `epoch` of round `round`: cosine from the
 // round's peak (lr in round 0, lr * refine_lr after: later rounds fine-tune)
