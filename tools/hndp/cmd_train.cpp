@@ -64,10 +64,16 @@ void RunTrain(const TrainOptions& o) {
     } else {
       dataset = std::make_unique<Dataset>(LoadDataset(o.data));
       inputs = InputsFromDataset(*dataset, cfg, o.seed);
+      size_t observations = 0;
+      for (const auto& r : dataset->regions) observations += r.observations.size();
       try {
         task = MakeTask(dataset->task_name);  // a simulated dataset: the simulator judges
       } catch (const std::invalid_argument&) {
       }
+      std::printf("%s: %s %s, %zu regions, %zu observations, robot %s (%d joints)%s\n",
+                  o.data.c_str(), dataset->task_name.c_str(), dataset->split.c_str(),
+                  dataset->regions.size(), observations, dataset->robot_name.c_str(),
+                  dataset->robot.dof, task ? ", judged by the simulator" : "");
     }
   } catch (const ConfigError& e) {
     throw hndp::cli::UserError(e.what());

@@ -31,6 +31,8 @@ inline constexpr double kPandaHome[kPandaDof] = {0.0,
 // tool, and the limits of libfranka's rate_limiting.h / Franka's
 // control-parameters page (position, velocity, acceleration, jerk).
 RobotModel PandaRobot() noexcept;
+// The name a model and a dataset give that robot.
+inline constexpr const char* kPandaRobotName = "franka_panda";
 
 // a * b (apply b in a's frame).
 Pose Compose(const Pose& a, const Pose& b) noexcept;

@@ -87,7 +87,7 @@ const char* TaskName(Task task) {
 
 RobotSpec PandaRobotSpec() {
   RobotSpec r;
-  r.name = "franka_panda";
+  r.name = kPandaRobotName;
   r.model = PandaRobot();
   for (int j = 0; j < r.model.dof; ++j) {
     char name[16];

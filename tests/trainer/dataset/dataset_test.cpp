@@ -77,6 +77,7 @@ TEST_F(DatasetFiles, RoundTripThroughTheLoader) {
   EXPECT_EQ(d.task_name, "scoop");
   EXPECT_EQ(d.split, "test");
   EXPECT_EQ(d.robot.dof, 7);
+  EXPECT_EQ(d.robot_name, "franka_panda");
   EXPECT_DOUBLE_EQ(d.robot.limits[1].a_max, 7.5);
   EXPECT_DOUBLE_EQ(d.robot.tool.position[2], task_->Robot().tool.position[2]);
   EXPECT_DOUBLE_EQ(d.control_period, 0.02);
@@ -184,6 +185,10 @@ TEST_F(DatasetFiles, MissingFieldAndWrongSchemaVersionAreNamed) {
   j["regions"][1].erase("demo");
   Spit(d / "dataset.json", j.dump());
   EXPECT_EQ(LoadError(d), (d / "dataset.json").string() + ": regions[1].demo: missing");
+  j = nlohmann::json::parse(Slurp(d / "dataset.json"));
+  j["robot"].erase("name");
+  Spit(d / "dataset.json", j.dump());
+  EXPECT_EQ(LoadError(d), (d / "dataset.json").string() + ": robot.name: missing");
   j["schema_version"] = 7;
   Spit(d / "dataset.json", j.dump());
   EXPECT_EQ(LoadError(d), (d / "dataset.json").string() +

@@ -70,6 +70,11 @@ TEST(HndpLoop, SameInputsAndSeedGiveIdenticalModelBytes) {
   auto b = f.Fresh(c, 7);
   ASSERT_TRUE(b->Run(f.Sim(), {}));
   EXPECT_EQ(a->ModelBytes(), b->ModelBytes());
+  // The model names the task's robot (hndp inspect, recordings made with it).
+  const std::vector<uint8_t> bytes = a->ModelBytes();
+  hndp::Model model;
+  ASSERT_TRUE(hndp::Model::LoadBytes(bytes.data(), bytes.size(), &model).ok());
+  EXPECT_STREQ(model.robot_name(), "franka_panda");
   TrainConfig one = c;
   one.rounds = 1;
   auto d = f.Fresh(one, 8);

@@ -100,7 +100,7 @@ std::string JointName(int i) {
 
 }  // namespace
 
-json RobotToJson(const RobotModel& r) {
+json RobotToJson(const RobotModel& r, const std::string& name) {
   json links = json::array(), limits = json::array(), names = json::array();
   for (int i = 0; i < r.dof; ++i) {
     const DhLink& l = r.links[i];
@@ -113,7 +113,7 @@ json RobotToJson(const RobotModel& r) {
                       {"j_max", m.j_max}});
     names.push_back(JointName(i));
   }
-  return {{"name", "franka_panda"},      {"dof", r.dof},    {"joint_names", names},
+  return {{"name", name},      {"dof", r.dof},    {"joint_names", names},
           {"kinematics", "modified_dh"}, {"links", links},  {"flange", PoseToJson(r.flange)},
           {"tool", PoseToJson(r.tool)},  {"limits", limits}};
 }
@@ -205,6 +205,8 @@ Dataset LoadDataset(const std::string& dir) {
   }
   const json& robot = Field(j, "robot", file, "dataset");
   d.robot = RobotFromJson(robot, file);
+  d.robot_name = String(robot, "name", file, "robot");
+  if (d.robot_name.empty()) Fail(file, "robot.name", "must not be empty");
   const json& names = Field(robot, "joint_names", file, "robot");
   if (!names.is_array() || names.size() != static_cast<size_t>(d.robot.dof)) {
     Fail(file, "robot.joint_names", "expected " + std::to_string(d.robot.dof) + " names");

@@ -70,7 +70,7 @@ DatasetSummary WriteSimulatedDataset(const Task& task, const DatasetRequest& req
   meta["image"] = {{"width", spec.width}, {"height", spec.height}, {"channels", spec.channels}};
   const json doc = {{"format", "hndp-dataset"},
                     {"schema_version", kDatasetSchemaVersion},
-                    {"robot", RobotToJson(task.Robot())},
+                    {"robot", RobotToJson(task.Robot(), task.RobotName())},
                     {"control_period_s", kControlPeriod},
                     {"trajectory_points", kDemoPoints},
                     {"task", meta},

@@ -251,6 +251,7 @@ TrainingInputs InputsFromTask(const Task& task, const TrainConfig& config, uint6
   s.points = kDemoPoints;
   s.alpha = EffectiveAlpha(config, s.task);
   in.robot = task.Robot();
+  in.robot_name = task.RobotName();
   const ImageSpec im = task.Image();
   in.native_width = im.width, in.native_height = im.height, in.channels = im.channels;
   const int dof = in.robot.dof;
@@ -330,6 +331,7 @@ TrainingInputs InputsFromDataset(const Dataset& ds, const TrainConfig& config, u
   s.alpha = EffectiveAlpha(config, s.task);
   s.joint_names = ds.joint_names;
   in.robot = ds.robot;
+  in.robot_name = ds.robot_name;
   std::filesystem::path folder = std::filesystem::path(ds.dir).lexically_normal();
   if (!folder.has_filename()) folder = folder.parent_path();  // "data/scoop/"
   in.dataset_id = folder.filename().string();
@@ -842,6 +844,7 @@ std::vector<uint8_t> HndpTrainer::ModelBytes() const {
   info.name = "hndp-" + inputs_.state.task;
   info.task = inputs_.state.task;
   info.seed = inputs_.state.seed;
+  if (!inputs_.robot_name.empty()) info.robot_name = inputs_.robot_name;
   info.joint_names = inputs_.state.joint_names;
   info.dataset_id = inputs_.dataset_id;
   info.created_utc = "1970-01-01T00:00:00Z";  // fixed: model bytes depend on inputs + seed only

@@ -56,6 +56,7 @@ struct Dataset {
   std::string dir;
   int schema_version = 0;
   RobotModel robot;
+  std::string robot_name;  // robot.name: the model trained on it carries it
   std::vector<std::string> joint_names;
   double control_period = kControlPeriod;          // [s]
   int trajectory_points = kDemoPoints;             // points after the start state
@@ -106,8 +107,9 @@ JointTrajectory TrajectoryFromDemo(const Demo& demo);  // drops the t = 0 row if
 // PNG/JPEG by extension, RGB (or gray) in, written atomically.
 void WriteImageAtomically(const std::string& path, const cv::Mat& rgb_or_gray);
 
-// The robot as JSON (joint names, modified DH, flange, tool, limits) and back.
-nlohmann::json RobotToJson(const RobotModel& robot);
+// The robot as JSON (name, joint names, modified DH, flange, tool, limits) and
+// back (RobotFromJson reads all but the name and joint names).
+nlohmann::json RobotToJson(const RobotModel& robot, const std::string& name);
 RobotModel RobotFromJson(const nlohmann::json& j, const std::string& where);
 
 }  // namespace hndp::trainer

@@ -29,6 +29,7 @@
 #include <string_view>
 #include <vector>
 
+#include "hndp/kinematics.h"
 #include "hndp/robot.h"
 
 namespace hndp::trainer {
@@ -115,6 +116,8 @@ class Task {
   virtual std::string Name() const = 0;  // "scoop" | "pour" | "write"
   // The Panda with this task's tool centre point (spoon tip, cup lip, pen tip).
   virtual const RobotModel& Robot() const = 0;
+  // Every built-in task runs on the simulated Panda (holding its tool).
+  virtual std::string RobotName() const { return kPandaRobotName; }
   virtual ImageSpec Image() const = 0;
 
   virtual int RegionCount(Split split) const = 0;

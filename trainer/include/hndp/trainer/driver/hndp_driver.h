@@ -162,6 +162,7 @@ struct TrainingInputs {
   std::vector<Observation> pretrain;        // observations with object pose / label
   std::vector<Observation> pretrain_check;  // same kind, never trained on: pretraining's score
   RobotModel robot;
+  std::string robot_name;  // written into the model (hndp inspect, recordings)
   int native_width = 0, native_height = 0, channels = 0;
   std::string dataset_id;  // the dataset folder's name (model provenance); "" for --task
 };

@@ -1,0 +1,74 @@
+// `hndp train --data DIR` end to end at the tiny budget: a dataset written by
+// `hndp sim dataset`, its robot renamed as a user's cell would be, trains a
+// model that carries that robot's name and loads in the runtime; a dataset
+// without a robot name is refused naming the field.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "hndp/model.h"
+#include "run_command.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+using hndp::test::Contains;
+using Result = hndp::test::CommandResult;
+
+Result RunHndp(const std::string& args) {
+  return hndp::test::RunCommand(std::string(HNDP_EXE) + " " + args);
+}
+
+void WriteJson(const fs::path& p, const nlohmann::json& j) { std::ofstream(p) << j.dump(1); }
+
+nlohmann::json ReadJson(const fs::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+TEST(TrainCli, DatasetTrainsAModelOfTheDatasetsRobot) {
+  const fs::path dir = fs::path(HNDP_BINARY_DIR) / "tests" / "train_cli";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path data = dir / "cell3";
+  ASSERT_EQ(RunHndp("sim dataset --task scoop --out " + data.string()).code, 0);
+  nlohmann::json j = ReadJson(data / "dataset.json");
+  ASSERT_EQ(j["robot"]["name"], "franka_panda");
+  j["robot"]["name"] = "panda_cell_3";
+  WriteJson(data / "dataset.json", j);
+  WriteJson(dir / "tiny.json", {{"budget", "tiny"}});
+
+  const std::string model = (dir / "m.hndp").string();
+  const Result r = RunHndp("train --data " + data.string() + " --config " +
+                           (dir / "tiny.json").string() + " --out " + model);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(Contains(r.out, data.string() + ": scoop train, 18 regions, 18 observations, robot "
+                                              "panda_cell_3 (7 joints), judged by the simulator"))
+      << r.out;
+  EXPECT_TRUE(Contains(r.out, "round 3/3: ")) << r.out;
+  hndp::Model m;
+  ASSERT_TRUE(hndp::Model::Load(model.c_str(), &m).ok());
+  EXPECT_STREQ(m.robot_name(), "panda_cell_3");
+  EXPECT_STREQ(m.provenance().task, "scoop");
+  EXPECT_STREQ(m.provenance().dataset_id, "cell3");
+  const Result inspect = RunHndp("inspect " + model);
+  EXPECT_TRUE(Contains(inspect.out, "robot:      panda_cell_3, 7 joints")) << inspect.out;
+
+  // No robot name: refused before any training, naming the file and field.
+  j["robot"].erase("name");
+  WriteJson(data / "dataset.json", j);
+  const Result bad =
+      RunHndp("train --data " + data.string() + " --config " + (dir / "tiny.json").string() +
+              " --out " + (dir / "bad.hndp").string());
+  EXPECT_NE(bad.code, 0);
+  EXPECT_TRUE(Contains(bad.out, (data / "dataset.json").string() + ": robot.name: missing"))
+      << bad.out;
+  EXPECT_FALSE(fs::exists(dir / "bad.hndp"));
+  fs::remove_all(dir);
+}
+
+}  // namespace
