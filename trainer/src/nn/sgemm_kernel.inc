@@ -24,12 +24,29 @@ typedef float VecU __attribute__((vector_size(HNDP_SGEMM_VBYTES), aligned(4)));
 inline int Min(int a, int b) { return a < b ? a : b; }
 
 // A(i, p) of op(A), scaled by alpha, packed in kMr-row panels: panel[p*kMr + r].
+// Full panels take branch-free loops (the packing is a large share of a
+// convolution's GEMM time); the ragged last panel is zero-padded.
 void PackA(bool trans, const float* a, int lda, int i0, int mc, int p0, int kc, float alpha,
            float* out) {
   for (int ir = 0; ir < mc; ir += kMr) {
     const int rows = Min(kMr, mc - ir);
+    float* panel = out + ir * kc;
+    if (rows == kMr && trans) {  // op(A)(i, p) = a[p][i]: kMr contiguous floats per p
+      for (int p = 0; p < kc; ++p) {
+        const float* src = a + long(p0 + p) * lda + i0 + ir;
+        for (int r = 0; r < kMr; ++r) panel[p * kMr + r] = alpha * src[r];
+      }
+      continue;
+    }
+    if (rows == kMr) {  // each row contiguous in p: read along it, write every kMr-th
+      for (int r = 0; r < kMr; ++r) {
+        const float* src = a + long(i0 + ir + r) * lda + p0;
+        for (int p = 0; p < kc; ++p) panel[p * kMr + r] = alpha * src[p];
+      }
+      continue;
+    }
     for (int p = 0; p < kc; ++p) {
-      float* dst = out + ir * kc + p * kMr;
+      float* dst = panel + p * kMr;
       for (int r = 0; r < kMr; ++r) {
         float v = 0;
         if (r < rows) {
@@ -47,14 +64,23 @@ void PackB(bool trans, const float* b, int ldb, int p0, int kc, int j0, int nc, 
   for (int jr = 0; jr < nc; jr += kNr) {
     const int cols = Min(kNr, nc - jr);
     float* panel = out + jr * kc;
+    if (cols == kNr && !trans) {
+      for (int p = 0; p < kc; ++p) {
+        const float* src = b + long(p0 + p) * ldb + j0 + jr;
+        for (int c = 0; c < kNr; ++c) panel[p * kNr + c] = src[c];
+      }
+      continue;
+    }
+    if (cols == kNr) {  // op(B)(p, j) = b[j][p]: read each column's row along p
+      for (int c = 0; c < kNr; ++c) {
+        const float* src = b + long(j0 + jr + c) * ldb + p0;
+        for (int p = 0; p < kc; ++p) panel[p * kNr + c] = src[p];
+      }
+      continue;
+    }
     for (int p = 0; p < kc; ++p) {
       float* dst = panel + p * kNr;
       const long pp = p0 + p;
-      if (!trans && cols == kNr) {
-        const float* src = b + pp * ldb + j0 + jr;
-        for (int c = 0; c < kNr; ++c) dst[c] = src[c];
-        continue;
-      }
       for (int c = 0; c < kNr; ++c) {
         float v = 0;
         if (c < cols) {
