@@ -97,10 +97,11 @@ void PackB(bool trans, const float* b, int ldb, int p0, int kc, int j0, int nc, 
 void Micro(int kc, const float* ap, const float* bp, float* c, int ldc, int rows, int cols) {
   Vec acc[kMr][kVecs];
   for (int r = 0; r < kMr; ++r)
-    for (int v = 0; v < kVecs; ++v) acc[r][v] = Vec{} ;
+    for (int v = 0; v < kVecs; ++v) acc[r][v] = Vec{};
   for (int p = 0; p < kc; ++p) {
     Vec bv[kVecs];
-    for (int v = 0; v < kVecs; ++v) bv[v] = *reinterpret_cast<const Vec*>(bp + p * kNr + v * kLanes);
+    for (int v = 0; v < kVecs; ++v)
+      bv[v] = *reinterpret_cast<const Vec*>(bp + p * kNr + v * kLanes);
     const float* a = ap + p * kMr;
     for (int r = 0; r < kMr; ++r) {
       const Vec av = Vec{} + a[r];
