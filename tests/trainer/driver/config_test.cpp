@@ -40,6 +40,17 @@ TEST(TrainConfig, PresetThenFields) {
   EXPECT_FALSE(pour.contains("writer_obs"));
 }
 
+// The progress ETA's work: later rounds distil more observations.
+TEST(TrainConfig, DistillImagesLeftCountsTheGrowingRounds) {
+  TrainConfig c = BudgetPreset("small");  // 5 rounds x 60 epochs, 4 new observations per region
+  // Scooping, round 1 of 5 starting: 72, then 144, 216, 288, 360 observations.
+  EXPECT_DOUBLE_EQ(DistillImagesLeft(c, 0, 0, 72, 18), 60.0 * (72 + 144 + 216 + 288 + 360));
+  EXPECT_DOUBLE_EQ(DistillImagesLeft(c, 4, 59, 360, 18), 360.0);
+  EXPECT_DOUBLE_EQ(DistillImagesLeft(c, 4, 60, 360, 18), 0.0);
+  c.rounds = 1;
+  EXPECT_DOUBLE_EQ(DistillImagesLeft(c, 0, 10, 72, 18), 50.0 * 72);
+}
+
 TEST(TrainConfig, ErrorsNameTheField) {
   EXPECT_EQ(Error(R"({"rounds":0})"), "cfg.json: field 'rounds': expected an integer >= 1, got 0");
   EXPECT_EQ(Error(R"({"head":"mlp"})"), "cfg.json: field 'head': 'mlp' is not one of ndp, vanilla");

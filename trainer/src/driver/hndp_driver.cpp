@@ -79,10 +79,13 @@ std::string FormatDuration(double s) {
 class Progress {
  public:
   Progress(bool on, int total) : on_(on), total_(std::max(total, 1)), start_(Clock::now()) {}
-  void Update(int done_total, int done_here, const std::string& what, double loss) {
+  // ETA from the work (images through the network) done since this bar was
+  // made and the work still to do, in the same unit.
+  void Update(int done_total, const std::string& what, double loss, double work_done,
+              double work_left) {
     if (!on_) return;
     const double el = std::chrono::duration<double>(Clock::now() - start_).count();
-    const double eta = done_here > 0 ? el / done_here * (total_ - done_total) : -1;
+    const double eta = work_done > 0 ? el / work_done * work_left : -1;
     const int w = 24, fill = std::min(w, w * done_total / total_);
     std::fprintf(stderr, "\r[%s] [%s%s] %d/%d epochs  loss %.5f  ETA %s   ", what.c_str(),
                  std::string(fill, '#').c_str(), std::string(w - fill, ' ').c_str(), done_total,
@@ -663,6 +666,7 @@ void HndpTrainer::Pretrain(const RunOptions& o, int* budget) {
   ao.max_grad_norm = c.max_grad_norm;
   nn::MinibatchTrainer<float> mt(net_.get(), c.threads);
   Progress bar(o.progress, c.pretrain_epochs);
+  int here = 0;  // epochs in this call (a resumed run starts at s.epoch > 0)
   while (s.epoch < c.pretrain_epochs) {
     if (o.max_epochs > 0 && *budget <= 0) return;
     nn::Adam adam(net_->parameter_count(), ao);
@@ -693,7 +697,9 @@ void HndpTrainer::Pretrain(const RunOptions& o, int* budget) {
     adam_v_ = adam.second_moment();
     ++s.epoch;
     --*budget;
-    bar.Update(s.epoch, s.epoch, "pretrain", loss / double(data.size()));
+    ++here;
+    bar.Update(s.epoch, "pretrain", loss / double(data.size()), double(here) * data.size(),
+               double(c.pretrain_epochs - s.epoch) * data.size());
     if (o.log && s.epoch == c.pretrain_epochs) {
       char b[160];
       std::snprintf(b, sizeof b, "pretrain: %zu images, %d epochs, %s loss %.4f", data.size(),
@@ -803,6 +809,10 @@ void HndpTrainer::Distill(const RunOptions& o, int* budget) {
   Progress bar(o.progress, total);
   char what[48];
   std::snprintf(what, sizeof what, "round %d/%d distill", s.round + 1, c.rounds);
+  const double now = double(samples.size());
+  auto work_left = [&] {
+    return DistillImagesLeft(c, s.round, s.epoch, int(samples.size()), int(s.region_names.size()));
+  };
   int here = 0;
   while (s.epoch < c.epochs) {
     if (o.max_epochs > 0 && *budget <= 0) return;
@@ -818,7 +828,7 @@ void HndpTrainer::Distill(const RunOptions& o, int* budget) {
     ++s.epoch;
     --*budget;
     ++here;
-    bar.Update(s.round * c.epochs + s.epoch, here, what, st.loss);
+    bar.Update(s.round * c.epochs + s.epoch, what, st.loss, here * now, work_left());
     if (s.epoch < c.epochs) Save(o);
   }
   bar.Newline();

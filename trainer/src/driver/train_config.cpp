@@ -261,6 +261,15 @@ double DistillLearningRate(const TrainConfig& c, int round, int epoch) {
   return lo + 0.5 * (peak - lo) * (1 + std::cos(3.14159265358979323846 * f));
 }
 
+double DistillImagesLeft(const TrainConfig& c, int round, int epoch, int observations,
+                         int regions) {
+  const double added = double(regions) * c.obs_per_region;
+  double left = double(std::max(c.epochs - epoch, 0)) * observations;
+  for (int r = round + 1; r < c.rounds; ++r)
+    left += double(c.epochs) * (observations + (r - round) * added);
+  return left;
+}
+
 double DefaultAlpha(const std::string& task) { return task == "write" ? 1.0 : 0.5; }
 
 double EffectiveLearningRate(const TrainConfig& c, const std::string& task) {
