@@ -5,7 +5,9 @@
 //     success rate with a 95 % Wilson interval, the failure reasons and the RMS
 //     jerk; --plots writes per scene the joint trajectory vs the expert's and
 //     the task's outcome picture (tool path over the scene / digit beside the
-//     input). Exit 0: the rate is the result.
+//     input). --scene-seed S draws other scenes of the same regions (camera,
+//     light, object jitter; writing: other writers) than the default 0, which
+//     every documented number uses. Exit 0: the rate is the result.
 //   hndp eval --task scoop --split test --trajectories DIR [--trials N] [--plots DIR]
 //     DIR holds one CSV per scene, named <split>-<region>-<trial>.csv (e.g.
 //     test-03-0.csv; t,j1..j7, 350 points at 50 Hz, optional t = 0 row); trial t
@@ -47,6 +49,7 @@ struct EvalOptions {
   std::string plots;
   std::string images;
   int trials = 1;
+  uint64_t scene_seed = driver::kHeldOutSeed;
 };
 
 // Why a scene failed, grouped by the text before the first number.
@@ -141,7 +144,7 @@ void EvalModel(const EvalOptions& o, const Task& task, Split split) {
   const int regions = task.RegionCount(split);
   driver::EvalResult result;
   try {
-    result = driver::EvaluateModel(task, bytes, split, o.trials * regions, driver::kHeldOutSeed);
+    result = driver::EvaluateModel(task, bytes, split, o.trials * regions, o.scene_seed);
   } catch (const std::runtime_error& e) {
     throw hndp::cli::UserError(o.model + ": " + e.what());
   }
@@ -152,7 +155,9 @@ void EvalModel(const EvalOptions& o, const Task& task, Split split) {
                   result.details[t].scene.region, t / regions);
     names.push_back(name);
   }
-  Report(o, task, SplitName(split), result, names);
+  std::string what = SplitName(split);
+  if (o.scene_seed != driver::kHeldOutSeed) what += ", scene seed " + std::to_string(o.scene_seed);
+  Report(o, task, what, result, names);
 }
 
 // The model on a folder of outside digit images (writing).
@@ -196,6 +201,10 @@ void RunEval(const EvalOptions& o) {
   if (o.trials < 1) throw hndp::cli::UserError("--trials must be >= 1");
   if (!o.model.empty() && !o.trajectories.empty())
     throw hndp::cli::UserError("give either --model or --trajectories, not both");
+  if (o.scene_seed != driver::kHeldOutSeed && (o.model.empty() || !o.images.empty()))
+    throw hndp::cli::UserError(
+        "--scene-seed draws the scenes a --model runs on; --trajectories name their scenes "
+        "(trial t = seed t) and --images are the scenes");
   if (!o.images.empty()) {
     if (o.model.empty()) throw hndp::cli::UserError("--images needs --model FILE");
     if (!o.trajectories.empty())
@@ -253,6 +262,9 @@ hndp::cli::Registrar reg("eval", [](CLI::App& app) {
   s->add_option("--model", o->model, "model file (.hndp) to run through the runtime");
   s->add_option("--trajectories", o->trajectories, "folder of <split>-<region>-<trial>.csv");
   s->add_option("--trials", o->trials, "trials (scene seeds) per region")->capture_default_str();
+  s->add_option("--scene-seed", o->scene_seed,
+                "--model: draw other scenes of the regions (0 = the documented held-out ones)")
+      ->capture_default_str();
   s->add_option("--images", o->images,
                 "write: folder of digit images DIR/<digit>/*.png or DIR/<digit>_*.png");
   s->add_option("--plots", o->plots, "write the tool path over each scene as PNG here");

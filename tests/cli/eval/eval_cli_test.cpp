@@ -38,6 +38,26 @@ TEST(EvalCli, BringUpModelFailsEveryHeldOutScoopWithReasonsAndPlots) {
   EXPECT_NE(r.out.find("RMS jerk"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::exists(dir / "plots" / "test-00-0_joints.png"));
   EXPECT_TRUE(fs::exists(dir / "plots" / "test-09-0_outcome.png"));
+
+  // Other scenes of the same locations on request; the default seed is the documented one.
+  const Result again = RunHndp("eval --task scoop --model " + model +
+                               " --split test --scene-seed 0 --plots " + (dir / "same").string());
+  ASSERT_EQ(again.code, 0) << again.out;
+  const Result other = RunHndp("eval --task scoop --model " + model +
+                               " --split test --scene-seed 7 --plots " + (dir / "other").string());
+  ASSERT_EQ(other.code, 0) << other.out;
+  EXPECT_NE(other.out.find("scoop test, scene seed 7: 0/10 succeeded"), std::string::npos)
+      << other.out;
+  const std::string first =
+      hndp::test::ReadFile((dir / "plots" / "test-04-0_outcome.png").string());
+  ASSERT_FALSE(first.empty());
+  EXPECT_EQ(hndp::test::ReadFile((dir / "same" / "test-04-0_outcome.png").string()), first);
+  EXPECT_NE(hndp::test::ReadFile((dir / "other" / "test-04-0_outcome.png").string()), first);
+  const Result traj =
+      RunHndp("eval --task scoop --trajectories " + dir.string() + " --scene-seed 7");
+  EXPECT_EQ(traj.code, 2) << traj.out;
+  EXPECT_NE(traj.out.find("--scene-seed draws the scenes a --model runs on"), std::string::npos)
+      << traj.out;
 }
 
 TEST(EvalCli, BrokenModelIsANamedError) {
