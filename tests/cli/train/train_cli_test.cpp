@@ -35,21 +35,24 @@ TEST(TrainCli, DatasetTrainsAModelOfTheDatasetsRobot) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path data = dir / "cell3";
-  ASSERT_EQ(RunHndp("sim dataset --task scoop --out " + data.string()).code, 0);
+  ASSERT_EQ(RunHndp("sim dataset --task scoop --obs-per-region 2 --out " + data.string()).code, 0);
   nlohmann::json j = ReadJson(data / "dataset.json");
   ASSERT_EQ(j["robot"]["name"], "franka_panda");
   j["robot"]["name"] = "panda_cell_3";
   WriteJson(data / "dataset.json", j);
-  WriteJson(dir / "tiny.json", {{"budget", "tiny"}});
+  WriteJson(dir / "tiny.json", {{"budget", "tiny"}, {"regions", 0}});  // all 18 locations
 
   const std::string model = (dir / "m.hndp").string();
   const Result r = RunHndp("train --data " + data.string() + " --config " +
                            (dir / "tiny.json").string() + " --out " + model);
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_TRUE(Contains(r.out, data.string() + ": scoop train, 18 regions, 18 observations, robot "
+  EXPECT_TRUE(Contains(r.out, data.string() + ": scoop train, 18 regions, 36 observations, robot "
                                               "panda_cell_3 (7 joints), judged by the simulator"))
       << r.out;
   EXPECT_TRUE(Contains(r.out, "round 3/3: ")) << r.out;
+  // Pretraining on every observation with a bowl pose (a dataset has no spare scenes).
+  EXPECT_TRUE(Contains(r.out, "pretrain: 36 images, 3 epochs, position MSE (normalised) loss "))
+      << r.out;
   hndp::Model m;
   ASSERT_TRUE(hndp::Model::Load(model.c_str(), &m).ok());
   EXPECT_STREQ(m.robot_name(), "panda_cell_3");

@@ -40,6 +40,16 @@ std::string ReadAll(const std::string& path) {
   return std::string(std::istreambuf_iterator<char>(f), {});
 }
 
+// What RunTable1(o) refuses with ("" if it runs).
+std::string Table1ErrorOf(const Table1Options& o) {
+  try {
+    RunTable1(o);
+  } catch (const Table1Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
 TEST(Table1, TinyBudgetRunsAndTheTableIsWellFormed) {
   Table1Options o = TinyScoop(3, {}, "hndp_table1_tiny");
   const Table1Result r = RunTable1(o);
@@ -114,26 +124,16 @@ TEST(Table1, KeptCellsAreReusedAndCellsNotRunPrintAsDash) {
 
   // A kept cell of another experiment is never mixed into the table.
   o.trials = 4;
-  try {
-    RunTable1(o);
-    ADD_FAILURE() << "a cell judged on 3 trials was reused for 4";
-  } catch (const Table1Error& e) {
-    const std::string w = e.what();
-    EXPECT_EQ(w, o.out_dir +
-                     "/cells/scoop-ndp-1x.json: kept cell is another experiment (trials 3, this "
-                     "run 4); use another --out, or delete the file to train this cell again");
-  }
+  EXPECT_EQ(Table1ErrorOf(o),
+            o.out_dir +
+                "/cells/scoop-ndp-1x.json: kept cell is another experiment (trials 3, this "
+                "run 4); use another --out, or delete the file to train this cell again");
   o.trials = 3;
   TrainConfig other = BudgetPreset("tiny");
   other.lr *= 2;
   o.config = &other;
-  try {
-    RunTable1(o);
-    ADD_FAILURE() << "a cell trained at another rate was reused";
-  } catch (const Table1Error& e) {
-    EXPECT_NE(std::string(e.what()).find("(config.lr 0.003, this run 0.006)"), std::string::npos)
-        << e.what();
-  }
+  std::string error = Table1ErrorOf(o);
+  EXPECT_NE(error.find("(config.lr 0.003, this run 0.006)"), std::string::npos) << error;
   // Fields that scooping does not read are no part of its cells.
   other = BudgetPreset("tiny");
   other.writer_obs += 5;
@@ -144,7 +144,7 @@ TEST(Table1, KeptCellsAreReusedAndCellsNotRunPrintAsDash) {
   EXPECT_EQ(log[0].rfind("kept ndp-1x scoop from ", 0), 0u) << log[0];
   o.config = nullptr;
   o.methods = {"hndp-1x-q"};
-  EXPECT_THROW(RunTable1(o), Table1Error);
+  EXPECT_EQ(Table1ErrorOf(o).rfind("unknown method 'hndp-1x-q' (known: ndp-1x ", 0), 0u);
   fs::remove_all(o.out_dir);
 }
 
@@ -158,22 +158,12 @@ TEST(Table1, KeptWritingCellKnowsTheWritingRateAndWriterDigits) {
   o.config = &other;
   EXPECT_TRUE(RunTable1(o).Cell(0, 0)->reused);
   other.lr_write *= 2;
-  try {
-    RunTable1(o);
-    ADD_FAILURE() << "a writing cell trained at another rate was reused";
-  } catch (const Table1Error& e) {
-    EXPECT_NE(std::string(e.what()).find("(config.lr 5e-05, this run 0.0001)"), std::string::npos)
-        << e.what();
-  }
+  std::string error = Table1ErrorOf(o);
+  EXPECT_NE(error.find("(config.lr 5e-05, this run 0.0001)"), std::string::npos) << error;
   other = BudgetPreset("tiny");
   other.writer_obs += 1;
-  try {
-    RunTable1(o);
-    ADD_FAILURE() << "a writing cell trained on other writer digits was reused";
-  } catch (const Table1Error& e) {
-    EXPECT_NE(std::string(e.what()).find("(config.writer_obs 2, this run 3)"), std::string::npos)
-        << e.what();
-  }
+  error = Table1ErrorOf(o);
+  EXPECT_NE(error.find("(config.writer_obs 2, this run 3)"), std::string::npos) << error;
   fs::remove_all(o.out_dir);
 }
 
