@@ -42,13 +42,13 @@ TEST(TrainConfig, PresetThenFields) {
 
 // The progress ETA's work: later rounds distil more observations.
 TEST(TrainConfig, DistillImagesLeftCountsTheGrowingRounds) {
-  TrainConfig c = BudgetPreset("small");  // 5 rounds x 60 epochs, 4 new observations per region
+  const TrainConfig c = BudgetPreset("small");  // 5 rounds x 60 epochs, 4 new observations/region
   // Scooping, round 1 of 5 starting: 72, then 144, 216, 288, 360 observations.
-  EXPECT_DOUBLE_EQ(DistillImagesLeft(c, 0, 0, 72, 18), 60.0 * (72 + 144 + 216 + 288 + 360));
-  EXPECT_DOUBLE_EQ(DistillImagesLeft(c, 4, 59, 360, 18), 360.0);
-  EXPECT_DOUBLE_EQ(DistillImagesLeft(c, 4, 60, 360, 18), 0.0);
-  c.rounds = 1;
-  EXPECT_DOUBLE_EQ(DistillImagesLeft(c, 0, 10, 72, 18), 50.0 * 72);
+  EXPECT_DOUBLE_EQ(DistillImagesLeft(c, 0, 0, 72, 18, 5), 60.0 * (72 + 144 + 216 + 288 + 360));
+  EXPECT_DOUBLE_EQ(DistillImagesLeft(c, 4, 59, 360, 18, 5), 360.0);
+  EXPECT_DOUBLE_EQ(DistillImagesLeft(c, 4, 60, 360, 18, 5), 0.0);
+  // A robot round distils one round per call.
+  EXPECT_DOUBLE_EQ(DistillImagesLeft(c, 1, 10, 144, 18, 2), 50.0 * 144);
 }
 
 TEST(TrainConfig, ErrorsNameTheField) {

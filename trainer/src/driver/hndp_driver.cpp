@@ -761,7 +761,7 @@ std::string HndpTrainer::PretrainScore(const nn::NetworkSpec& ps, bool digits, c
   return b;
 }
 
-void HndpTrainer::Distill(const RunOptions& o, int* budget) {
+void HndpTrainer::Distill(const RunOptions& o, int* budget, bool last) {
   TrainingState& s = inputs_.state;
   const TrainConfig& c = s.config;
   const nn::NetworkSpec& spec = net_->spec();
@@ -811,7 +811,8 @@ void HndpTrainer::Distill(const RunOptions& o, int* budget) {
   std::snprintf(what, sizeof what, "round %d/%d distill", s.round + 1, c.rounds);
   const double now = double(samples.size());
   auto work_left = [&] {
-    return DistillImagesLeft(c, s.round, s.epoch, int(samples.size()), int(s.region_names.size()));
+    return DistillImagesLeft(c, s.round, s.epoch, int(samples.size()), int(s.region_names.size()),
+                             last ? s.round + 1 : c.rounds);
   };
   int here = 0;
   while (s.epoch < c.epochs) {
@@ -923,7 +924,9 @@ bool HndpTrainer::Run(const std::function<RoundExecutor*(int)>& executor, const 
       Pretrain(o, &budget);
     } else if (s.phase == "distill") {
       if (!net_) throw std::logic_error("distill without a network");
-      Distill(o, &budget);
+      // The round after this one is distilled here only if this one's model
+      // is judged here (a robot round ends at the recordings).
+      Distill(o, &budget, !executor || !executor(s.round));
     } else if (s.phase == "judge") {
       RoundExecutor* ex = executor ? executor(s.round) : nullptr;
       if (!ex) {

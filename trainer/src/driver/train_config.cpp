@@ -261,11 +261,11 @@ double DistillLearningRate(const TrainConfig& c, int round, int epoch) {
   return lo + 0.5 * (peak - lo) * (1 + std::cos(3.14159265358979323846 * f));
 }
 
-double DistillImagesLeft(const TrainConfig& c, int round, int epoch, int observations,
-                         int regions) {
+double DistillImagesLeft(const TrainConfig& c, int round, int epoch, int observations, int regions,
+                         int end) {
   const double added = double(regions) * c.obs_per_region;
   double left = double(std::max(c.epochs - epoch, 0)) * observations;
-  for (int r = round + 1; r < c.rounds; ++r)
+  for (int r = round + 1; r < end; ++r)
     left += double(c.epochs) * (observations + (r - round) * added);
   return left;
 }

@@ -204,7 +204,9 @@ class HndpTrainer {
   void Pretrain(const RunOptions& o, int* budget);
   std::string PretrainScore(const nn::NetworkSpec& pretrain_spec, bool digits, const double* mean,
                             const double* scale) const;
-  void Distill(const RunOptions& o, int* budget);
+  // `last` = no round after this one in this call (a robot round): the ETA
+  // counts this round only.
+  void Distill(const RunOptions& o, int* budget, bool last);
   void Save(const RunOptions& o) const;
   nn::NetworkSpec PolicySpec() const;
 

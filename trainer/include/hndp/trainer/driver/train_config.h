@@ -82,10 +82,12 @@ nlohmann::json TrainConfigForTaskJson(const TrainConfig& c, const std::string& t
 double DistillLearningRate(const TrainConfig& c, int round, int epoch);
 
 // Images still to go through distillation from epoch `epoch` of round
-// `round` (0-based), which distils `observations`: every later round distils
-// those plus the regions x obs_per_region each round adds, so a progress ETA
-// that counted epochs would be ~3x short in round 1 of 5.
-double DistillImagesLeft(const TrainConfig& c, int round, int epoch, int observations, int regions);
+// `round` (0-based, which distils `observations`) up to round `end` (not
+// included): every later round distils those plus the regions x
+// obs_per_region each round adds, so a progress ETA that counted epochs would
+// be ~3x short in round 1 of 5.
+double DistillImagesLeft(const TrainConfig& c, int round, int epoch, int observations, int regions,
+                         int end);
 
 double DefaultAlpha(const std::string& task);  // 1 for "write", 0.5 otherwise
 // lr_write for "write", lr otherwise.
