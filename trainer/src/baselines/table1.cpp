@@ -245,6 +245,10 @@ void Fig6(const Table1Result& res, const std::string& path) {
     for (size_t mi = 0; mi < res.methods.size(); ++mi) {
       if (!res.methods[mi].iterative) continue;
       const Table1Cell* c = res.Cell(int(mi), int(ti));
+      if (!c->done) {  // not run: no legend entry; each method keeps its colour
+        ++color;
+        continue;
+      }
       Series tr{res.methods[mi].name + " train", {}, {}, PlotCycleColor(color)};
       Series te{res.methods[mi].name + " test", {}, {}, PlotCycleColor(color)};
       te.dashed = true;
@@ -256,6 +260,7 @@ void Fig6(const Table1Result& res, const std::string& path) {
       p.series.push_back(te);
       ++color;
     }
+    if (p.series.empty()) p.title += " (not run)";
   }
   SaveFigurePng(fig, path);
 }
