@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "hndp/model.h"
+
 namespace hndp::cli {
 
 std::vector<std::pair<std::string, RegisterFn>>& Registry() {
@@ -25,6 +27,17 @@ std::string Format(const char* fmt, ...) {
   std::vsnprintf(buf, sizeof buf, fmt, args);
   va_end(args);
   return buf;
+}
+
+std::shared_ptr<hndp::Model> LoadModel(const std::string& path) {
+  auto model = std::make_shared<hndp::Model>();
+  const hndp::Status s = hndp::Model::Load(path.c_str(), model.get());
+  if (s.ok()) return model;
+  // Model::Load's message starts with the path: name the file once.
+  const std::string prefix = path + ": ";
+  std::string message = s.message();
+  if (message.compare(0, prefix.size(), prefix) == 0) message.erase(0, prefix.size());
+  throw UserError(prefix + hndp::StatusCodeName(s.code()) + ": " + message);
 }
 
 std::vector<double> ParseDoubleList(const std::string& text, const std::string& what) {

@@ -13,9 +13,14 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+namespace hndp {
+class Model;
+}  // namespace hndp
 
 namespace hndp::cli {
 
@@ -44,6 +49,10 @@ std::vector<std::pair<std::string, RegisterFn>>& Registry();
 
 // "0.1,-0.2,0.3" -> {0.1,-0.2,0.3}; throws UserError naming `what` on bad input.
 std::vector<double> ParseDoubleList(const std::string& text, const std::string& what);
+
+// Loads and checks a model file. A bad one is a UserError in hndp-run's form,
+// "model.hndp: hash_mismatch: content_hash is ...": the file once, then the code.
+std::shared_ptr<hndp::Model> LoadModel(const std::string& path);
 
 // printf into a std::string (report lines; at most 511 characters).
 std::string Format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));

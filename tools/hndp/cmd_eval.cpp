@@ -10,9 +10,10 @@
 //     every documented number uses. Exit 0: the rate is the result.
 //   hndp eval --task scoop --split test --trajectories DIR [--trials N] [--plots DIR]
 //     DIR holds one CSV per scene, named <split>-<region>-<trial>.csv (e.g.
-//     test-03-0.csv; t,j1..j7, 350 points at 50 Hz, optional t = 0 row); trial t
-//     is the scene SampleScene(split, region, round 0, seed t). Exit 1 if any
-//     scene fails.
+//     test-03-0.csv; t,j1..j7, 350 points at 50 Hz, optional t = 0 row), each
+//     judged on the scene `--model` names the same way (its seed is printed;
+//     `hndp sim render --split test --region 3 --seed S` draws it). Exit 1 if
+//     any scene fails.
 //   hndp eval --task write --model m.hndp --images DIR [--plots DIR]
 //     runs the model on a folder of digit images from outside the simulator
 //     (DIR/<digit>/*.png or DIR/<digit>_*.png; photos, scans, MNIST PNGs),
@@ -22,13 +23,12 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <map>
 #include <memory>
 #include <string>
 
 #include "cli.h"
+#include "hndp/model.h"
 #include "hndp/trainer/dataset.h"
 #include "hndp/trainer/demo_csv.h"
 #include "hndp/trainer/driver/evaluate.h"
@@ -94,15 +94,23 @@ void PlotAgainstExpert(const Task& task, const Scene& scene, const JointTrajecto
   SaveFigurePng(fig, path);
 }
 
+// The model's bytes, checked by the runtime's loader first (a bad file is named
+// the way every hndp command names it).
 std::vector<uint8_t> ReadModel(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw hndp::cli::UserError(path + ": cannot open");
-  return std::vector<uint8_t>((std::istreambuf_iterator<char>(in)),
-                              std::istreambuf_iterator<char>());
+  const std::shared_ptr<hndp::Model> model = hndp::cli::LoadModel(path);
+  return std::vector<uint8_t>(model->file_data(), model->file_data() + model->file_bytes());
+}
+
+// "test" or "test, scene seed 7": the summary line's name of the scenes.
+std::string SceneSetName(const EvalOptions& o, Split split) {
+  std::string what = SplitName(split);
+  if (o.scene_seed != driver::kHeldOutSeed) what += ", scene seed " + std::to_string(o.scene_seed);
+  return what;
 }
 
 // Per trial a line, the plots, then the rate with its interval and the
-// failure reasons grouped. `names[t]` names trial t in lines and plot files.
+// failure reasons grouped. `names[t]` names trial t in lines and plot files
+// ("test-03-0.csv, scene seed 3" -> test-03-0_outcome.png).
 void Report(const EvalOptions& o, const Task& task, const std::string& what,
             const driver::EvalResult& result, const std::vector<std::string>& names) {
   if (!o.plots.empty()) fs::create_directories(o.plots);
@@ -110,7 +118,7 @@ void Report(const EvalOptions& o, const Task& task, const std::string& what,
   for (size_t t = 0; t < result.details.size(); ++t) {
     const driver::EvalTrial& trial = result.details[t];
     const std::string& label = names[t];
-    std::string file = label;
+    std::string file = label.substr(0, label.find(", "));
     std::replace(file.begin(), file.end(), '/', '_');
     const size_t dot = file.rfind('.');
     if (dot != std::string::npos && dot > 0) file.resize(dot);
@@ -155,9 +163,7 @@ void EvalModel(const EvalOptions& o, const Task& task, Split split) {
                   result.details[t].scene.region, t / regions);
     names.push_back(name);
   }
-  std::string what = SplitName(split);
-  if (o.scene_seed != driver::kHeldOutSeed) what += ", scene seed " + std::to_string(o.scene_seed);
-  Report(o, task, what, result, names);
+  Report(o, task, SceneSetName(o, split), result, names);
 }
 
 // The model on a folder of outside digit images (writing).
@@ -185,6 +191,39 @@ void EvalImages(const EvalOptions& o, const Task& task) {
   Report(o, task, "images", result, names);
 }
 
+// Recorded trajectories, each judged on the scene `--model` names the same way.
+void EvalTrajectories(const EvalOptions& o, const Task& task, Split split) {
+  driver::EvalResult result;
+  std::vector<std::string> names;
+  double jerk = 0;
+  const int regions = task.RegionCount(split);
+  for (int r = 0; r < regions; ++r) {
+    for (int t = 0; t < o.trials; ++t) {
+      char name[64];
+      std::snprintf(name, sizeof name, "%s-%02d-%d.csv", SplitName(split), r, t);
+      driver::EvalTrial trial;
+      // Printed, so `hndp sim render --split S --region R --seed N` draws the scene.
+      const uint64_t seed = driver::EvalSceneSeed(o.scene_seed, r, t, regions);
+      trial.scene = task.SampleScene(split, r, 0, seed);
+      try {
+        trial.executed = ReadTrajectoryCsv((fs::path(o.trajectories) / name).string(), trial.scene);
+      } catch (const FileFormatError& e) {
+        throw hndp::cli::UserError(e.what());
+      }
+      trial.verdict = task.Judge(trial.scene, trial.executed);
+      trial.rms_jerk = driver::RmsJerk(trial.executed, trial.scene.start_q.data());
+      jerk += trial.rms_jerk;
+      result.successes += trial.verdict.success ? 1 : 0;
+      ++result.trials;
+      result.details.push_back(std::move(trial));
+      names.push_back(std::string(name) + ", scene seed " + std::to_string(seed));
+    }
+  }
+  result.rms_jerk = jerk / result.trials;
+  Report(o, task, SceneSetName(o, split), result, names);
+  if (result.successes < result.trials) throw hndp::cli::ExitWith{hndp::cli::kExitFailure};
+}
+
 void RunEval(const EvalOptions& o) {
   std::unique_ptr<Task> task;
   try {
@@ -201,10 +240,8 @@ void RunEval(const EvalOptions& o) {
   if (o.trials < 1) throw hndp::cli::UserError("--trials must be >= 1");
   if (!o.model.empty() && !o.trajectories.empty())
     throw hndp::cli::UserError("give either --model or --trajectories, not both");
-  if (o.scene_seed != driver::kHeldOutSeed && (o.model.empty() || !o.images.empty()))
-    throw hndp::cli::UserError(
-        "--scene-seed draws the scenes a --model runs on; --trajectories name their scenes "
-        "(trial t = seed t) and --images are the scenes");
+  if (o.scene_seed != driver::kHeldOutSeed && !o.images.empty())
+    throw hndp::cli::UserError("--scene-seed draws simulated scenes; --images are the scenes");
   if (!o.images.empty()) {
     if (o.model.empty()) throw hndp::cli::UserError("--images needs --model FILE");
     if (!o.trajectories.empty())
@@ -214,43 +251,7 @@ void RunEval(const EvalOptions& o) {
   if (!o.model.empty()) return EvalModel(o, *task, split);
   if (o.trajectories.empty())
     throw hndp::cli::UserError("--model FILE or --trajectories DIR is required");
-  if (!o.plots.empty()) fs::create_directories(o.plots);
-  int ok = 0, n = 0;
-  std::map<std::string, int> reasons;
-  for (int r = 0; r < task->RegionCount(split); ++r) {
-    for (int t = 0; t < o.trials; ++t) {
-      char name[64];
-      std::snprintf(name, sizeof name, "%s-%02d-%d.csv", SplitName(split), r, t);
-      const std::string path = (fs::path(o.trajectories) / name).string();
-      const Scene scene = task->SampleScene(split, r, 0, static_cast<uint64_t>(t));
-      JointTrajectory traj;
-      try {
-        traj = ReadTrajectoryCsv(path, scene);
-      } catch (const FileFormatError& e) {
-        throw hndp::cli::UserError(e.what());
-      }
-      const Verdict v = task->Judge(scene, traj);
-      ++n;
-      ok += v.success ? 1 : 0;
-      std::printf("%s %s: %s%s%s\n", SplitName(split), name, v.success ? "success" : "FAILURE",
-                  v.success ? "" : " - ", v.success ? "" : v.reasons.front().c_str());
-      if (!v.success) reasons[ReasonKey(v)]++;
-      if (!o.plots.empty()) {
-        cv::Mat pic = task->RenderOutcome(scene, traj);
-        if (!pic.empty()) {
-          std::string png = name;
-          png.replace(png.size() - 4, 4, ".png");
-          WriteImageAtomically((fs::path(o.plots) / png).string(), pic);
-        }
-      }
-    }
-  }
-  double lo = 0, hi = 1;
-  driver::WilsonInterval(ok, n, &lo, &hi);
-  std::printf("%s %s: %d/%d succeeded = %.0f%% (95%% CI %.0f-%.0f%%, Wilson)\n",
-              task->Name().c_str(), SplitName(split), ok, n, 100.0 * ok / n, 100 * lo, 100 * hi);
-  for (const auto& [text, count] : reasons) std::printf("  %3d x %s...\n", count, text.c_str());
-  if (ok < n) throw hndp::cli::ExitWith{hndp::cli::kExitFailure};
+  return EvalTrajectories(o, *task, split);
 }
 
 hndp::cli::Registrar reg("eval", [](CLI::App& app) {
@@ -263,7 +264,7 @@ hndp::cli::Registrar reg("eval", [](CLI::App& app) {
   s->add_option("--trajectories", o->trajectories, "folder of <split>-<region>-<trial>.csv");
   s->add_option("--trials", o->trials, "trials (scene seeds) per region")->capture_default_str();
   s->add_option("--scene-seed", o->scene_seed,
-                "--model: draw other scenes of the regions (0 = the documented held-out ones)")
+                "draw other scenes of the regions (0 = the documented held-out ones)")
       ->capture_default_str();
   s->add_option("--images", o->images,
                 "write: folder of digit images DIR/<digit>/*.png or DIR/<digit>_*.png");

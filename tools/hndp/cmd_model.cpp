@@ -24,13 +24,6 @@ namespace {
 using hndp::cli::Format;
 using hndp::cli::UserError;
 
-std::shared_ptr<hndp::Model> LoadOrThrow(const std::string& path) {
-  auto m = std::make_shared<hndp::Model>();
-  const hndp::Status s = hndp::Model::Load(path.c_str(), m.get());
-  if (!s.ok()) throw UserError(Format("%s [%s]", s.message(), hndp::StatusCodeName(s.code())));
-  return m;
-}
-
 // ---------------------------------------------------------------- model init
 
 struct InitOptions {
@@ -64,7 +57,7 @@ std::string ShapeText(const hndp::Shape& s) {
 }
 
 void RunInspect(const std::string& path) {
-  auto m = LoadOrThrow(path);
+  auto m = hndp::cli::LoadModel(path);
   const hndp::Provenance& p = m->provenance();
   std::printf("model:      %s (%zu bytes, schema v%u, content hash %016" PRIx64 " verified)\n",
               path.c_str(), m->file_bytes(), m->schema_version(), m->content_hash());
@@ -197,7 +190,7 @@ cv::Mat PlotTrajectory(const hndp::Model& m, const hndp::TrajectoryView& t, cons
 }
 
 void RunInfer(const InferOptions& o) {
-  auto model = LoadOrThrow(o.model);
+  auto model = hndp::cli::LoadModel(o.model);
   const int dof = model->dof();
   const std::vector<double> q = hndp::cli::ParseDoubleList(o.joints, "--joints");
   if (int(q.size()) != dof)

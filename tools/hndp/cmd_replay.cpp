@@ -292,15 +292,7 @@ RunResult ReplayRun(const ReplayOptions& o, const std::shared_ptr<const hndp::Mo
 void RunReplay(const ReplayOptions& o) {
   if (!(o.tolerance > 0) || !std::isfinite(o.tolerance))
     throw UserError("--tolerance: must be a positive number of radians");
-  auto model = std::make_shared<hndp::Model>();
-  const hndp::Status ls = hndp::Model::Load(o.model.c_str(), model.get());
-  if (!ls.ok()) {
-    // Model::Load's message starts with the path: name the file once.
-    const std::string prefix = o.model + ": ";
-    std::string message = ls.message();
-    if (message.compare(0, prefix.size(), prefix) == 0) message.erase(0, prefix.size());
-    throw UserError(prefix + hndp::StatusCodeName(ls.code()) + ": " + message);
-  }
+  const std::shared_ptr<hndp::Model> model = hndp::cli::LoadModel(o.model);
   std::unique_ptr<hndp::Policy> policy;
   const hndp::Status cs = hndp::Policy::Create(model, &policy);
   if (!cs.ok()) throw UserError(o.model + ": " + cs.message());

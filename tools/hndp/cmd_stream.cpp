@@ -206,10 +206,7 @@ void RunStream(const StreamCliOptions& o) {
   std::shared_ptr<hndp::Model> model;
   hndp::RobotModel robot = hndp::PandaRobot();
   if (!o.model.empty()) {
-    model = std::make_shared<hndp::Model>();
-    const hndp::Status s = hndp::Model::Load(o.model.c_str(), model.get());
-    if (!s.ok())
-      throw UserError(std::string(s.message()) + " [" + hndp::StatusCodeName(s.code()) + "]");
+    model = hndp::cli::LoadModel(o.model);
     robot = model->robot();
   }
   if (robot.dof != cfg.joints)

@@ -53,11 +53,69 @@ TEST(EvalCli, BringUpModelFailsEveryHeldOutScoopWithReasonsAndPlots) {
   ASSERT_FALSE(first.empty());
   EXPECT_EQ(hndp::test::ReadFile((dir / "same" / "test-04-0_outcome.png").string()), first);
   EXPECT_NE(hndp::test::ReadFile((dir / "other" / "test-04-0_outcome.png").string()), first);
-  const Result traj =
-      RunHndp("eval --task scoop --trajectories " + dir.string() + " --scene-seed 7");
-  EXPECT_EQ(traj.code, 2) << traj.out;
-  EXPECT_NE(traj.out.find("--scene-seed draws the scenes a --model runs on"), std::string::npos)
-      << traj.out;
+}
+
+// Recorded trajectories are judged on the scenes `eval --model` names the same
+// way. The model's own trajectory for the printed scene (sim render + infer)
+// gives the same verdict and byte-identical plots as `eval --model`, on the
+// default scenes and on --scene-seed 7; the expert's demos of the printed
+// scenes all succeed.
+TEST(EvalCli, TrajectoriesAreJudgedOnTheScenesEvalModelNames) {
+  const fs::path dir = fs::path(HNDP_BINARY_DIR) / "tests" / "eval_cli_trajectories";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string model = (dir / "m.hndp").string();
+  ASSERT_EQ(RunHndp("model init --task scoop --seed 3 --out " + model).code, 0);
+  const std::string home = "0,-0.785398163,0,-2.35619449,0,1.570796327,0.785398163";
+  for (const int scene_seed : {0, 7}) {
+    const fs::path run = dir / ("seed" + std::to_string(scene_seed));
+    fs::create_directories(run / "traj");
+    const std::string seed = std::to_string(scene_seed * 7919 + 3);  // trial 0, region 3 of 10
+    const std::string image = (run / "scene.png").string();
+    ASSERT_EQ(RunHndp("sim render --task scoop --split test --region 3 --seed " + seed + " --out " +
+                      image)
+                  .code,
+              0);
+    const std::string csv = (run / "traj" / "test-03-0.csv").string();
+    ASSERT_EQ(RunHndp("infer --model " + model + " --image " + image + " --joints " + home +
+                      " --out " + csv)
+                  .code,
+              0);
+    for (int r = 0; r < 10; ++r)  // the other regions: any trajectory, they are not compared
+      if (r != 3) fs::copy_file(csv, run / "traj" / ("test-0" + std::to_string(r) + "-0.csv"));
+    const std::string flags = " --split test --scene-seed " + std::to_string(scene_seed);
+    const Result traj = RunHndp("eval --task scoop" + flags + " --trajectories " +
+                                (run / "traj").string() + " --plots " + (run / "t").string());
+    EXPECT_EQ(traj.code, 1) << traj.out;  // a bring-up model never scoops
+    EXPECT_NE(traj.out.find("test-03-0.csv, scene seed " + seed +
+                            ": FAILURE - spoon never enters the bowl"),
+              std::string::npos)
+        << traj.out;
+    const Result mod =
+        RunHndp("eval --task scoop --model " + model + flags + " --plots " + (run / "m").string());
+    ASSERT_EQ(mod.code, 0) << mod.out;
+    for (const char* plot : {"test-03-0_outcome.png", "test-03-0_joints.png"}) {
+      const std::string expected = hndp::test::ReadFile((run / "m" / plot).string());
+      ASSERT_FALSE(expected.empty()) << plot;
+      EXPECT_EQ(hndp::test::ReadFile((run / "t" / plot).string()), expected)
+          << plot << " of scene seed " << scene_seed;
+    }
+  }
+  EXPECT_NE(hndp::test::ReadFile((dir / "seed0" / "t" / "test-03-0_outcome.png").string()),
+            hndp::test::ReadFile((dir / "seed7" / "t" / "test-03-0_outcome.png").string()));
+
+  const fs::path demos = dir / "demos";
+  fs::create_directories(demos);
+  for (int r = 0; r < 10; ++r) {
+    const std::string name = "test-0" + std::to_string(r) + "-0.csv";
+    ASSERT_EQ(RunHndp("sim demo --task scoop --split test --region " + std::to_string(r) +
+                      " --seed " + std::to_string(r) + " --out " + (demos / name).string())
+                  .code,
+              0);
+  }
+  const Result expert = RunHndp("eval --task scoop --split test --trajectories " + demos.string());
+  EXPECT_EQ(expert.code, 0) << expert.out;
+  EXPECT_NE(expert.out.find("scoop test: 10/10 succeeded"), std::string::npos) << expert.out;
 }
 
 TEST(EvalCli, BrokenModelIsANamedError) {
@@ -67,7 +125,9 @@ TEST(EvalCli, BrokenModelIsANamedError) {
   std::ofstream(model, std::ios::binary) << "not a model at all";
   const Result r = RunHndp("eval --task scoop --model " + model + " --split test");
   EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_NE(r.out.find("hndp: error: " + model + ": model: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("hndp: error: " + model + ": wrong_identifier: not an hndp model"),
+            std::string::npos)
+      << r.out;
 }
 
 // A folder of outside digit images: each is run and judged against the digit

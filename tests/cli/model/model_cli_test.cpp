@@ -212,18 +212,23 @@ TEST_F(ModelCli, BadModelFilesAreNamedErrors) {
   for (const Case& c : cases) {
     const std::string path = P("bad_" + c.name + ".hndp");
     Write(path, c.bytes);
-    Result r = Hndp("inspect " + path);
-    EXPECT_EQ(r.code, 2) << c.name << ": " << r.out;
-    EXPECT_TRUE(Contains(r.out, "hndp: error: " + path)) << c.name << ": " << r.out;
-    EXPECT_TRUE(Contains(r.out, "[" + c.expect + "]")) << c.name << ": " << r.out;
-    r = Hndp("infer --model " + path + " --image " + P("scene.png") + " --joints " + kHome +
-             " --out " + P("bad.csv"));
-    EXPECT_EQ(r.code, 2) << c.name << ": " << r.out;
-    EXPECT_TRUE(Contains(r.out, "[" + c.expect + "]")) << c.name << ": " << r.out;
+    // Every command that takes a model names a bad one the same way (hndp-run's form).
+    const std::string named = "hndp: error: " + path + ": " + c.expect + ": ";
+    for (const std::string& command :
+         {"inspect " + path,
+          "infer --model " + path + " --image " + P("scene.png") + " --joints " + kHome +
+              " --out " + P("bad.csv"),
+          "eval --task scoop --model " + path + " --split test",
+          "stream --model " + path + " --image " + P("scene.png") + " --bus sim",
+          "replay --model " + path + " --recording " + P("no_recording")}) {
+      const Result r = Hndp(command);
+      EXPECT_EQ(r.code, 2) << command << ": " << r.out;
+      EXPECT_TRUE(Contains(r.out, named)) << command << ": " << r.out;
+    }
   }
   Result r = Hndp("inspect " + P("missing.hndp"));
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(Contains(r.out, "missing.hndp: cannot open")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "missing.hndp: io_error: cannot open")) << r.out;
   EXPECT_NE(access(P("bad.csv").c_str(), F_OK), 0);
 }
 

@@ -91,7 +91,8 @@ EvalResult EvaluateModel(const Task& task, const std::vector<uint8_t>& bytes, Sp
   if (regions > 0 && regions < count) count = regions;
   std::vector<Scene> scenes;
   for (int t = 0; t < trials; ++t)
-    scenes.push_back(task.SampleScene(split, t % count, round, seed * 7919u + uint64_t(t)));
+    scenes.push_back(task.SampleScene(split, t % count, round,
+                                      EvalSceneSeed(seed, t % count, t / count, count)));
   return EvaluateScenes(task, bytes, scenes);
 }
 

@@ -56,8 +56,15 @@ struct EvalResult {
 // and `hndp eval` judge the same first N scenes and their verdicts compare.
 inline constexpr uint64_t kHeldOutSeed = 0;
 
-// `trials` scenes of `split`, cycling over its regions (trial t: region t %
-// count, scene seed from `seed` and t, round `round`). Deterministic.
+// The scene seed of trial `trial` in region `region` of `regions`: the one
+// numbering of held-out scenes. `hndp eval --model` runs the model on these
+// scenes, and `--trajectories` judges DIR/test-<region>-<trial>.csv on them.
+inline uint64_t EvalSceneSeed(uint64_t seed, int region, int trial, int regions) {
+  return seed * 7919u + uint64_t(trial) * uint64_t(regions) + uint64_t(region);
+}
+
+// `trials` scenes of `split`, cycling over its regions (scene t: region t %
+// count, trial t / count, EvalSceneSeed, round `round`). Deterministic.
 EvalResult EvaluateModel(const Task& task, const std::vector<uint8_t>& model_bytes, Split split,
                          int trials, uint64_t seed, int round = 0, int regions = 0);
 // The model on the given scenes (e.g. Task::SceneFromImage of a user's photos).
