@@ -82,15 +82,28 @@ TEST(TrainConfig, DistillLearningRateIsACosinePerRound) {
   EXPECT_DOUBLE_EQ(DistillLearningRate(c, 2, 10), 5e-4);
 }
 
-TEST(TrainConfig, WritingHasItsOwnRateUnlessLrIsGiven) {
+TEST(TrainConfig, WritingHasItsOwnRatesUnlessGiven) {
   const TrainConfig small = BudgetPreset("small");
   EXPECT_DOUBLE_EQ(EffectiveLearningRate(small, "scoop"), 3e-4);
   EXPECT_DOUBLE_EQ(EffectiveLearningRate(small, "pour"), 3e-4);
   EXPECT_DOUBLE_EQ(EffectiveLearningRate(small, "write"), 3e-5);
   EXPECT_EQ(small.writer_obs, 60);
-  const TrainConfig given = ParseTrainConfig(nlohmann::json::parse(R"({"lr":1e-4})"), "c");
+  // Writing's later rounds keep its round-0 rate; the tabletop tasks fine-tune.
+  for (const char* budget : {"tiny", "small", "paper"}) {
+    const TrainConfig p = BudgetPreset(budget);
+    EXPECT_DOUBLE_EQ(ConfigForTask(p, "write").refine_lr, 1.0) << budget;
+    EXPECT_DOUBLE_EQ(ConfigForTask(p, "scoop").refine_lr, 0.25) << budget;
+    EXPECT_DOUBLE_EQ(ConfigForTask(p, "write").lr, p.lr_write) << budget;
+    EXPECT_DOUBLE_EQ(DistillLearningRate(ConfigForTask(p, "write"), 1, 0), p.lr_write) << budget;
+  }
+  const TrainConfig given =
+      ParseTrainConfig(nlohmann::json::parse(R"({"lr":1e-4,"refine_lr":0.5})"), "c");
   EXPECT_DOUBLE_EQ(EffectiveLearningRate(given, "write"), 1e-4);
   EXPECT_DOUBLE_EQ(EffectiveLearningRate(given, "scoop"), 1e-4);
+  EXPECT_DOUBLE_EQ(ConfigForTask(given, "write").refine_lr, 0.5);
+  EXPECT_DOUBLE_EQ(ConfigForTask(given, "pour").refine_lr, 0.5);
+  EXPECT_DOUBLE_EQ(TrainConfigForTaskJson(small, "write").at("refine_lr").get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(TrainConfigForTaskJson(small, "scoop").at("refine_lr").get<double>(), 0.25);
   EXPECT_EQ(Error(R"({"writer_obs":-1})"),
             "cfg.json: field 'writer_obs': expected an integer >= 0, got -1");
 }

@@ -247,8 +247,7 @@ cv::Mat FileImageSource::Load(const Observation& o) const {
 TrainingInputs InputsFromTask(const Task& task, const TrainConfig& config, uint64_t seed) {
   TrainingInputs in;
   TrainingState& s = in.state;
-  s.config = config;
-  s.config.lr = EffectiveLearningRate(config, task.Name());
+  s.config = ConfigForTask(config, task.Name());
   s.seed = seed;
   s.task = task.Name();
   s.points = kDemoPoints;
@@ -325,9 +324,8 @@ TrainingInputs InputsFromTask(const Task& task, const TrainConfig& config, uint6
 TrainingInputs InputsFromDataset(const Dataset& ds, const TrainConfig& config, uint64_t seed) {
   TrainingInputs in;
   TrainingState& s = in.state;
-  s.config = config;
+  s.config = ConfigForTask(config, ds.task_name);
   s.config.demos_per_region = 1;
-  s.config.lr = EffectiveLearningRate(config, ds.task_name);
   s.seed = seed;
   s.task = ds.task_name;
   s.points = ds.trajectory_points;

@@ -30,6 +30,7 @@ TrainConfig BudgetPreset(const std::string& budget) {
     c.pretrain_epochs = 3;
     c.pretrain_lr = 3e-3;
     c.refine_lr = 0.25;
+    c.refine_lr_write = 1.0;
     c.velocity_weight = 0.05;
     c.rest_weight = 1;
   } else if (budget == "small") {  // ./tools/demo: ~3 minutes for 5 scooping rounds on 2 cores
@@ -39,6 +40,7 @@ TrainConfig BudgetPreset(const std::string& budget) {
     c.lr = 3e-4;
     c.lr_write = 3e-5;
     c.refine_lr = 0.25;
+    c.refine_lr_write = 1.0;  // 0.25: 29/40 held-out writers, 201/320 font photos; 1: 31, 233
     c.obs_per_region = 4;
     c.writer_obs = 60;  // 20: 36/50 held-out writers, 60: 40-43/50 (docs/HNDP.md)
     c.regions = 0;
@@ -57,6 +59,7 @@ TrainConfig BudgetPreset(const std::string& budget) {
     c.lr = 1.5e-4;  // the small budget's rates halved, not tuned at this budget
     c.lr_write = 1.5e-5;
     c.refine_lr = 0.25;
+    c.refine_lr_write = 1.0;
     c.obs_per_region = 5;
     c.writer_obs = 60;  // as small: fewer generalised worse there
     c.regions = 0;
@@ -186,6 +189,7 @@ TrainConfig ParseTrainConfig(const json& j, const std::string& source) {
   r.Num("velocity_weight", &c.velocity_weight, 0, false);
   r.Num("rest_weight", &c.rest_weight, 0, false);
   r.Num("refine_lr", &c.refine_lr, 0, true);
+  if (r.Get("refine_lr")) c.refine_lr_write = c.refine_lr;  // every task's when given
   r.Str("lr_schedule", &c.lr_schedule, {"cosine", "constant"});
   r.Num("max_grad_norm", &c.max_grad_norm, 0, false);
   r.Int("threads", &c.threads, 0);
@@ -246,10 +250,15 @@ json TrainConfigToJson(const TrainConfig& c) {
   return j;
 }
 
-json TrainConfigForTaskJson(const TrainConfig& c, const std::string& task) {
+TrainConfig ConfigForTask(const TrainConfig& c, const std::string& task) {
   TrainConfig as_trained = c;
   as_trained.lr = EffectiveLearningRate(c, task);
-  json j = TrainConfigToJson(as_trained);
+  if (task == "write") as_trained.refine_lr = c.refine_lr_write;
+  return as_trained;
+}
+
+json TrainConfigForTaskJson(const TrainConfig& c, const std::string& task) {
+  json j = TrainConfigToJson(ConfigForTask(c, task));
   if (task != "write") j.erase("writer_obs");
   return j;
 }

@@ -53,9 +53,13 @@ struct TrainConfig {
   int pretrain_epochs = 4;
   double pretrain_lr = 1e-3;
   // Optimiser details
-  double velocity_weight = 0;          // finite-difference velocity term in both losses
-  double rest_weight = 0;              // velocity term over the last 0.5 s: end at rest
-  double refine_lr = 1.0;              // rounds >= 1 start at lr * refine_lr (fine-tuning)
+  double velocity_weight = 0;  // finite-difference velocity term in both losses
+  double rest_weight = 0;      // velocity term over the last 0.5 s: end at rest
+  double refine_lr = 1.0;      // rounds >= 1 start at lr * refine_lr (fine-tuning)
+  // The preset's refine_lr for writing, whose later rounds must keep learning
+  // other people's hands: fine-tuning at a quarter of its rate fitted the
+  // demonstrator's digits (docs/HNDP.md). "refine_lr" in the JSON sets both.
+  double refine_lr_write = 1.0;
   std::string lr_schedule = "cosine";  // per round: "cosine" (to lr/20) | "constant"
   double max_grad_norm = 1.0;          // 0 = no clipping
   int threads = 0;                     // 0 = all cores (results do not depend on it)
@@ -69,9 +73,11 @@ TrainConfig BudgetPreset(const std::string& budget);
 TrainConfig ParseTrainConfig(const nlohmann::json& j, const std::string& source);
 TrainConfig ReadTrainConfig(const std::string& path);
 nlohmann::json TrainConfigToJson(const TrainConfig& c);
-// The config as `task` trains with it, what decides whether two runs are the
-// same experiment: lr is the task's rate (lr_write for writing) and writing's
-// writer_obs is left out for the other tasks, which never read it.
+// The config as `task` trains with it: writing's lr and refine_lr are
+// lr_write and refine_lr_write. What a run's state and model record.
+TrainConfig ConfigForTask(const TrainConfig& c, const std::string& task);
+// Its JSON, what decides whether two runs are the same experiment (writing's
+// writer_obs is left out for the other tasks, which never read it).
 nlohmann::json TrainConfigForTaskJson(const TrainConfig& c, const std::string& task);
 
 // Adam's rate in distillation epoch `epoch` of round `round`: cosine from the
