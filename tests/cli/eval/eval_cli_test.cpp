@@ -173,6 +173,12 @@ TEST(EvalCli, ImagesFolderIsJudgedPerImage) {
   EXPECT_NE(blank.out.find("--images: " + images + "/5_blank.pgm: no digit in the image"),
             std::string::npos)
       << blank.out;
+  const Result seeded =
+      RunHndp("eval --task write --model " + model + " --images " + images + " --scene-seed 7");
+  EXPECT_EQ(seeded.code, 2);
+  EXPECT_NE(seeded.out.find("--scene-seed draws simulated scenes; --images are the scenes"),
+            std::string::npos)
+      << seeded.out;
   const Result scoop = RunHndp("eval --task scoop --model " + model + " --images " + images);
   EXPECT_EQ(scoop.code, 2);
   EXPECT_NE(scoop.out.find("scoop: scenes from outside images need"), std::string::npos)
