@@ -97,9 +97,10 @@ TEST(CandumpLog, ReaderRoundTripsAndNamesBadLines) {
 }
 
 // Records a bring-up, a few cycles, a heartbeat and an EMCY through the
-// logging endpoint; the log is then read by can-utils and Wireshark.
-std::string WriteSessionLog(std::vector<std::string>* frames) {
-  const std::string path = TmpPath("session.log");
+// logging endpoint into `name`; the log is then read by can-utils and
+// Wireshark. One file per test: ctest runs them in parallel processes.
+std::string WriteSessionLog(const std::string& name, std::vector<std::string>* frames) {
+  const std::string path = TmpPath(name);
   auto rig = std::make_unique<Rig>();
   CandumpWriter log;
   std::string err;
@@ -129,7 +130,7 @@ std::string WriteSessionLog(std::vector<std::string>* frames) {
 
 TEST(CandumpLog, LogsOpenInCanUtilsLog2asc) {
   std::vector<std::string> frames;
-  const std::string path = WriteSessionLog(&frames);
+  const std::string path = WriteSessionLog("session_log2asc.log", &frames);
   ASSERT_GT(frames.size(), 300u);
   const std::string asc = TmpPath("session.asc");
   int status = 0;
@@ -153,7 +154,7 @@ TEST(CandumpLog, LogsOpenInCanUtilsLog2asc) {
 
 TEST(CandumpLog, WiresharkDecodesNmtSyncPdoSdoHeartbeatAndEmcy) {
   std::vector<std::string> frames;
-  const std::string path = WriteSessionLog(&frames);
+  const std::string path = WriteSessionLog("session_tshark.log", &frames);
   int status = 0;
   // One line per frame: CANopen function as Wireshark names it.
   const std::string out = RunTool("tshark -r " + path +
