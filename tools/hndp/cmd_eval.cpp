@@ -193,9 +193,8 @@ void EvalImages(const EvalOptions& o, const Task& task) {
 
 // Recorded trajectories, each judged on the scene `--model` names the same way.
 void EvalTrajectories(const EvalOptions& o, const Task& task, Split split) {
-  driver::EvalResult result;
+  std::vector<driver::EvalTrial> trials;
   std::vector<std::string> names;
-  double jerk = 0;
   const int regions = task.RegionCount(split);
   for (int r = 0; r < regions; ++r) {
     for (int t = 0; t < o.trials; ++t) {
@@ -210,16 +209,11 @@ void EvalTrajectories(const EvalOptions& o, const Task& task, Split split) {
       } catch (const FileFormatError& e) {
         throw hndp::cli::UserError(e.what());
       }
-      trial.verdict = task.Judge(trial.scene, trial.executed);
-      trial.rms_jerk = driver::RmsJerk(trial.executed, trial.scene.start_q.data());
-      jerk += trial.rms_jerk;
-      result.successes += trial.verdict.success ? 1 : 0;
-      ++result.trials;
-      result.details.push_back(std::move(trial));
+      trials.push_back(std::move(trial));
       names.push_back(std::string(name) + ", scene seed " + std::to_string(seed));
     }
   }
-  result.rms_jerk = jerk / result.trials;
+  const driver::EvalResult result = driver::JudgeTrials(task, std::move(trials));
   Report(o, task, SceneSetName(o, split), result, names);
   if (result.successes < result.trials) throw hndp::cli::ExitWith{hndp::cli::kExitFailure};
 }

@@ -64,16 +64,10 @@ void WilsonInterval(int k, int n, double* lo, double* hi) {
   *hi = std::min(1.0, c + h);
 }
 
-EvalResult EvaluateScenes(const Task& task, const std::vector<uint8_t>& bytes,
-                          const std::vector<Scene>& scenes) {
-  RuntimePolicy policy(bytes);
+EvalResult JudgeTrials(const Task& task, std::vector<EvalTrial> trials) {
   EvalResult r;
   double jerk = 0;
-  for (const Scene& scene : scenes) {
-    EvalTrial trial;
-    trial.scene = scene;
-    const cv::Mat img = task.RenderObservation(trial.scene);
-    trial.executed = policy.Run(img, trial.scene.start_q.data());
+  for (EvalTrial& trial : trials) {
     trial.verdict = task.Judge(trial.scene, trial.executed);
     trial.rms_jerk = RmsJerk(trial.executed, trial.scene.start_q.data());
     jerk += trial.rms_jerk;
@@ -83,6 +77,19 @@ EvalResult EvaluateScenes(const Task& task, const std::vector<uint8_t>& bytes,
   }
   r.rms_jerk = r.trials ? jerk / r.trials : 0;
   return r;
+}
+
+EvalResult EvaluateScenes(const Task& task, const std::vector<uint8_t>& bytes,
+                          const std::vector<Scene>& scenes) {
+  RuntimePolicy policy(bytes);
+  std::vector<EvalTrial> trials;
+  for (const Scene& scene : scenes) {
+    EvalTrial trial;
+    trial.scene = scene;
+    trial.executed = policy.Run(task.RenderObservation(scene), scene.start_q.data());
+    trials.push_back(std::move(trial));
+  }
+  return JudgeTrials(task, std::move(trials));
 }
 
 EvalResult EvaluateModel(const Task& task, const std::vector<uint8_t>& bytes, Split split,

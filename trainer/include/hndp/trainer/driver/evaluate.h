@@ -67,6 +67,9 @@ inline uint64_t EvalSceneSeed(uint64_t seed, int region, int trial, int regions)
 // count, trial t / count, EvalSceneSeed, round `round`). Deterministic.
 EvalResult EvaluateModel(const Task& task, const std::vector<uint8_t>& model_bytes, Split split,
                          int trials, uint64_t seed, int round = 0, int regions = 0);
+// Judges each trial's `executed` on its `scene` (verdict, RMS jerk) and
+// tallies them: what every evaluation reports, of a model or of recordings.
+EvalResult JudgeTrials(const Task& task, std::vector<EvalTrial> trials);
 // The model on the given scenes (e.g. Task::SceneFromImage of a user's photos).
 EvalResult EvaluateScenes(const Task& task, const std::vector<uint8_t>& model_bytes,
                           const std::vector<Scene>& scenes);
