@@ -4,6 +4,7 @@
 #include <exception>
 
 #include "cli.h"
+#include "hndp/trainer/source_fingerprint.h"
 #include "hndp/version.h"
 
 int main(int argc, char** argv) {
@@ -11,7 +12,9 @@ int main(int argc, char** argv) {
   CLI::App app{"hndp " HNDP_VERSION_STRING
                " — learn dynamic manipulation from demonstrations (H-NDP): "
                "fit DMPs, train, inspect, run and replay models"};
-  app.set_version_flag("--version", std::string(HNDP_VERSION_STRING));
+  // The fingerprint names the code within a version (Table I cells record it).
+  app.set_version_flag("--version", std::string(HNDP_VERSION_STRING) + " (trainer source " +
+                                        hndp::trainer::TrainerSourceFingerprint() + ")");
   app.require_subcommand(1);
   app.fallthrough(false);
 

@@ -9,9 +9,11 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "hndp/trainer/driver/table1.h"
+#include "hndp/trainer/source_fingerprint.h"
 
 namespace hndp::trainer::driver {
 namespace {
@@ -81,6 +83,11 @@ TEST(Table1, TinyBudgetRunsAndTheTableIsWellFormed) {
   EXPECT_NE(table.find("| **H-NDP (ours)** | 1x | K |"), std::string::npos) << table;
   EXPECT_NE(table.find("| *No local-to-global structure:* |"), std::string::npos);
   EXPECT_EQ(table.find(" - |"), std::string::npos) << table;
+  const std::string here = TrainerSourceFingerprint();
+  EXPECT_EQ(here.size(), 16u) << here;
+  EXPECT_NE(table.find("Trainer source " + here + " (`hndp --version`) for every cell."),
+            std::string::npos)
+      << table;
   for (const char* f :
        {"table1.md", "table1.json", "fig6_success_vs_round.png", "fig4_scoop_joints.png"})
     EXPECT_TRUE(fs::exists(o.out_dir + "/" + f)) << f;
@@ -121,6 +128,47 @@ TEST(Table1, KeptCellsAreReusedAndCellsNotRunPrintAsDash) {
   EXPECT_EQ(again.Cell(0, 0)->test.successes, first.Cell(0, 0)->test.successes);
   EXPECT_EQ(again.Cell(0, 0)->test.rms_jerk, first.Cell(0, 0)->test.rms_jerk);
   EXPECT_EQ(FormatTable1(again, 3), table);
+
+  // A cell another build trained is reused (same experiment), and says so.
+  const std::string kept = o.out_dir + "/cells/scoop-ndp-1x.json";
+  const std::string here = TrainerSourceFingerprint();
+  nlohmann::json cell = nlohmann::json::parse(ReadAll(kept));
+  EXPECT_EQ(cell.at("trainer_source"), here);
+  cell["trainer_source"] = "0123456789abcdef";
+  std::ofstream(kept) << cell.dump(1);
+  log.clear();
+  const Table1Result older = RunTable1(o);
+  ASSERT_EQ(log.size(), 1u);
+  EXPECT_EQ(log[0], "kept ndp-1x scoop from " + kept + " (finished " +
+                        first.Cell(0, 0)->finished_utc +
+                        "; trained by trainer source 0123456789abcdef, this build " + here + ")");
+  EXPECT_NE(FormatTable1(older, 3).find("Trainer source 0123456789abcdef (`hndp --version`) for "
+                                        "every cell."),
+            std::string::npos);
+  // Cells from two builds: the table names each cell's.
+  o.methods = {"vanilla-1x"};
+  const Table1Result mixed = RunTable1(o);
+  EXPECT_NE(FormatTable1(mixed, 3).find("Cells from 2 trainer sources: scoop-ndp-1x "
+                                        "0123456789abcdef; scoop-vanilla-1x " +
+                                        here + "."),
+            std::string::npos)
+      << FormatTable1(mixed, 3);
+  EXPECT_NE(ReadAll(o.out_dir + "/table1.md").find("Cells from 2 trainer sources"),
+            std::string::npos);
+  // Cells kept before the fingerprint was recorded.
+  cell.erase("trainer_source");
+  std::ofstream(kept) << cell.dump(1);
+  log.clear();
+  RunTable1(o);
+  ASSERT_EQ(log.size(), 2u);
+  EXPECT_EQ(log[0], "kept ndp-1x scoop from " + kept + " (finished " +
+                        first.Cell(0, 0)->finished_utc +
+                        "; trainer source not recorded, this build " + here + ")");
+  cell["trainer_source"] = here;
+  std::ofstream(kept) << cell.dump(1);
+  for (const char* ext : {".json", ".hndp"})
+    fs::remove(o.out_dir + "/cells/scoop-vanilla-1x" + ext);
+  o.methods = {"ndp-1x"};
 
   // A kept cell of another experiment is never mixed into the table.
   o.trials = 4;
@@ -183,10 +231,21 @@ TEST(Table1, StoppedCellContinuesToTheUninterruptedModel) {
   EXPECT_TRUE(fs::exists(o.out_dir + "/cells/scoop-hndp-1x-k.work/train.ckpt"));
   EXPECT_TRUE(fs::exists(o.out_dir + "/cells/scoop-hndp-1x-k.work/model-0.hndp"));
   EXPECT_FALSE(fs::exists(o.out_dir + "/cells/scoop-hndp-1x-k.json"));
+  // Wall time so far, as fresh as the checkpoint (a call that stops mid-round counts too).
+  const std::string seconds_file = o.out_dir + "/cells/scoop-hndp-1x-k.work/seconds";
+  auto seconds_so_far = [&] {
+    double v = -1;
+    std::ifstream(seconds_file) >> v;
+    return v;
+  };
+  const double after_part = seconds_so_far();
+  EXPECT_GT(after_part, 0);
   std::vector<std::string> log;
   o.log = [&](const std::string& l) { log.push_back(l); };
   o.max_epochs = 1;
   EXPECT_TRUE(RunTable1(o).stopped);
+  const double after_epoch = seconds_so_far();
+  EXPECT_GT(after_epoch, after_part);
   const std::string ckpt = o.out_dir + "/cells/scoop-hndp-1x-k.work/train.ckpt";
   ASSERT_FALSE(log.empty());
   EXPECT_EQ(log[0], "continuing hndp-1x-k scoop from " + ckpt + " (round 2, distill epoch 1)");
@@ -210,6 +269,7 @@ TEST(Table1, StoppedCellContinuesToTheUninterruptedModel) {
   EXPECT_EQ(b->test_success, a->test_success);
   EXPECT_EQ(b->test.successes, a->test.successes);
   EXPECT_EQ(b->test.rms_jerk, a->test.rms_jerk);
+  EXPECT_GT(b->seconds, after_epoch);
   EXPECT_FALSE(fs::exists(o.out_dir + "/cells/scoop-hndp-1x-k.work"));
   fs::remove_all(o.out_dir);
   fs::remove_all((fs::path(testing::TempDir()) / "hndp_table1_whole").string());

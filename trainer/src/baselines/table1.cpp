@@ -14,6 +14,7 @@
 #include "hndp/trainer/atomic_file.h"
 #include "hndp/trainer/driver/hndp_driver.h"
 #include "hndp/trainer/plot.h"
+#include "hndp/trainer/source_fingerprint.h"
 #include "hndp/trainer/task.h"
 #include "hndp/trainer/utc_time.h"
 #include "hndp/version.h"
@@ -132,7 +133,24 @@ nlohmann::json CellToJson(const Table1Cell& c, const nlohmann::json& signature) 
           {"train_success_per_round", c.train_success},
           {"test_success_per_round", c.test_success},
           {"seconds", c.seconds},
-          {"finished_utc", c.finished_utc}};
+          {"finished_utc", c.finished_utc},
+          {"trainer_source", c.trainer_source}};
+}
+
+// " (finished <UTC>)", and when another code trained it "; trained by trainer
+// source X, this build Y": the signature matched, so it is reused, but the
+// reader of the table should know.
+std::string KeptNote(const Table1Cell& c) {
+  std::vector<std::string> parts;
+  if (!c.finished_utc.empty()) parts.push_back("finished " + c.finished_utc);
+  const std::string here = TrainerSourceFingerprint();
+  if (c.trainer_source != here)
+    parts.push_back((c.trainer_source.empty() ? std::string("trainer source not recorded")
+                                              : "trained by trainer source " + c.trainer_source) +
+                    ", this build " + here);
+  std::string out;
+  for (const std::string& p : parts) out += (out.empty() ? " (" : "; ") + p;
+  return out.empty() ? out : out + ")";
 }
 
 // The kept cell at `path`, or a cell with done = false if there is none.
@@ -154,6 +172,7 @@ Table1Cell LoadCell(const std::string& path, const nlohmann::json& signature) {
     c.test_success = j.at("test_success_per_round").get<std::vector<double>>();
     c.seconds = j.at("seconds").get<double>();
     c.finished_utc = j.value("finished_utc", "");
+    c.trainer_source = j.value("trainer_source", "");
   } catch (const nlohmann::json::exception& e) {
     throw Table1Error(path + ": " + e.what());
   }
@@ -174,7 +193,7 @@ Table1Cell TrainCell(const Table1Method& m, const std::string& tn, const TrainCo
   SimImageSource images(*task);
   const std::string work = stem.empty() ? "" : stem + ".work";
   const std::string ckpt = work.empty() ? "" : work + "/train.ckpt";
-  // Wall time of earlier, interrupted calls up to their last finished round.
+  // Wall time of earlier, interrupted calls up to their last checkpoint.
   double seconds_before = 0;
   std::unique_ptr<HndpTrainer> tr;
   if (!ckpt.empty() && fs::exists(ckpt)) {
@@ -200,6 +219,10 @@ Table1Cell TrainCell(const Table1Method& m, const std::string& tn, const TrainCo
   if (o.log) ro.log = [&](const std::string& line) { o.log(m.key + " " + tn + " " + line); };
   ro.checkpoint_path = ckpt;
   ro.max_epochs = o.max_epochs;
+  const auto save_seconds = [&] {
+    if (!work.empty()) WriteFileAtomically(work + "/seconds", std::to_string(elapsed()) + "\n");
+  };
+  ro.on_checkpoint = save_seconds;
   // Every round's model (Fig. 6's test curve): on disk when the cell may be
   // continued by a later call, else in memory.
   std::vector<std::vector<uint8_t>> models;
@@ -210,7 +233,7 @@ Table1Cell TrainCell(const Table1Method& m, const std::string& tn, const TrainCo
     }
     WriteFileAtomically(work + "/model-" + std::to_string(round) + ".hndp",
                         std::string(bytes.begin(), bytes.end()));
-    WriteFileAtomically(work + "/seconds", std::to_string(elapsed()) + "\n");
+    save_seconds();
   };
   if (!tr->Run([&](int) -> RoundExecutor* { return &sim; }, ro)) return cell;
   for (const RoundSummary& h : tr->state().history)
@@ -228,6 +251,7 @@ Table1Cell TrainCell(const Table1Method& m, const std::string& tn, const TrainCo
   if (!stem.empty()) WriteFileAtomically(stem + ".hndp", std::string(bytes.begin(), bytes.end()));
   cell.seconds = elapsed();
   cell.finished_utc = UtcNow();
+  cell.trainer_source = TrainerSourceFingerprint();
   cell.done = true;
   return cell;
 }
@@ -290,9 +314,7 @@ Table1Result RunTable1(const Table1Options& o) {
       Table1Cell cell;
       if (!stem.empty()) cell = LoadCell(stem + ".json", signature);
       if (cell.done) {
-        if (o.log)
-          o.log("kept " + m.key + " " + tn + " from " + stem + ".json" +
-                (cell.finished_utc.empty() ? "" : " (finished " + cell.finished_utc + ")"));
+        if (o.log) o.log("kept " + m.key + " " + tn + " from " + stem + ".json" + KeptNote(cell));
       } else if (wanted) {
         const bool ours = m.iterative && m.head == "ndp";
         const std::string fig4 =
@@ -344,7 +366,8 @@ Table1Result RunTable1(const Table1Options& o) {
                      {"rms_jerk", c->test.rms_jerk},
                      {"train_success_per_round", c->train_success},
                      {"test_success_per_round", c->test_success},
-                     {"seconds", c->seconds}});
+                     {"seconds", c->seconds},
+                     {"trainer_source", c->trainer_source}});
       }
     WriteFileAtomically(o.out_dir + "/table1.json", j.dump(1) + "\n");
     WriteFileAtomically(o.out_dir + "/table1.md", FormatTable1(res, o.trials));
@@ -397,6 +420,25 @@ std::string FormatTable1(const Table1Result& r, int trials) {
   std::snprintf(b, sizeof b, "%d held-out trials per cell; K = rounds of the budget.%s\n", trials,
                 r.complete ? "" : " - = not run (`--methods`).");
   out += b;
+  // Which code trained the cells (kept cells may be from earlier builds).
+  std::vector<std::string> sources;
+  for (const Table1Cell& c : r.cells)
+    if (c.done && std::find(sources.begin(), sources.end(), c.trainer_source) == sources.end())
+      sources.push_back(c.trainer_source);
+  auto name = [](const std::string& s) { return s.empty() ? std::string("not recorded") : s; };
+  if (sources.size() == 1) {
+    out += "Trainer source " + name(sources[0]) + " (`hndp --version`) for every cell.\n";
+  } else if (sources.size() > 1) {
+    out += "Cells from " + std::to_string(sources.size()) + " trainer sources:";
+    for (size_t mi = 0; mi < r.methods.size(); ++mi)
+      for (size_t ti = 0; ti < r.tasks.size(); ++ti) {
+        const Table1Cell* c = r.Cell(int(mi), int(ti));
+        if (c->done)
+          out += " " + r.tasks[ti] + "-" + r.methods[mi].key + " " + name(c->trainer_source) + ";";
+      }
+    out.back() = '.';
+    out += "\n";
+  }
   return out;
 }
 

@@ -614,6 +614,7 @@ void HndpTrainer::Save(const RunOptions& o) const {
   json meta = {{"state", StateToJson(inputs_.state)}};
   nn::SaveCheckpoint(o.checkpoint_path,
                      nn::MakeCheckpoint(*net_, adam_steps_ > 0 ? &adam : nullptr, meta));
+  if (o.on_checkpoint) o.on_checkpoint();
 }
 
 void HndpTrainer::Pretrain(const RunOptions& o, int* budget) {

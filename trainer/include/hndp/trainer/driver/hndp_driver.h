@@ -176,6 +176,9 @@ struct RunOptions {
   std::function<void(const std::string&)> log;  // per-round summary lines (may be empty)
   // Called with every finished model (round, .hndp bytes).
   std::function<void(int, const std::vector<uint8_t>&)> on_model;
+  // Called after every checkpoint written (each epoch): a caller's own
+  // bookkeeping (Table I's wall time) stays as fresh as the checkpoint.
+  std::function<void()> on_checkpoint;
 };
 
 class HndpTrainer {

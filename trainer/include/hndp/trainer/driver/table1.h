@@ -50,6 +50,9 @@ struct Table1Cell {
   bool reused = false;  // read from out_dir/cells instead of trained by this run
   std::string task, method;
   std::string finished_utc;  // when training finished (kept cells: provenance)
+  // TrainerSourceFingerprint() of the build that trained it ("" in cells kept
+  // before it was recorded): a table built over weeks shows its code per cell.
+  std::string trainer_source;
   EvalResult test;
   std::vector<double> train_success, test_success;  // per round (iterative methods)
   double seconds = 0;
@@ -90,7 +93,8 @@ struct Table1Error : std::runtime_error {
 };
 Table1Result RunTable1(const Table1Options& options);
 // Markdown in the paper's layout: success rate with 95% CI per task, then the
-// same layout for the RMS jerk [rad/s^3].
+// same layout for the RMS jerk [rad/s^3], then which trainer source trained
+// the cells (one line when all agree, else one per cell).
 std::string FormatTable1(const Table1Result& r, int trials);
 
 }  // namespace hndp::trainer::driver
