@@ -44,12 +44,11 @@ std::vector<double> DirectConv(const Conv2dShape& s, const std::vector<double>& 
   return out;
 }
 
-// The float GEMM (packed SIMD kernel on this machine) against a double loop:
-// all transposes, edges of the register and cache blocks, strided operands, beta.
-TEST(Gemm, FloatKernelMatchesReference) {
+// Gemm<float> on the current kernel against a double loop.
+void CheckGemmAgainstReference() {
   std::mt19937_64 rng(10);
-  const int shapes[][3] = {{1, 1, 1},      {7, 5, 3},     {13, 33, 17},
-                           {100, 40, 300}, {97, 1030, 9}, {200, 64, 257}};
+  const int shapes[][3] = {{1, 1, 1},     {7, 5, 3},      {13, 33, 17}, {100, 40, 300},
+                           {97, 1030, 9}, {200, 64, 257}, {48, 64, 31}, {35, 70, 1600}};
   for (const auto& sh : shapes)
     for (int t = 0; t < 4; ++t)
       for (float beta : {0.0f, 1.0f, 0.5f}) {
@@ -58,13 +57,17 @@ TEST(Gemm, FloatKernelMatchesReference) {
         const int lda = (ta ? m : k) + 3, ldb = (tb ? k : n) + 1, ldc = n + 2;
         const auto a = RandomVector(size_t(ta ? k : m) * lda, rng);
         const auto b = RandomVector(size_t(tb ? n : k) * ldb, rng);
-        const auto c0 = RandomVector(size_t(m) * ldc, rng);
+        auto c0 = RandomVector(size_t(m) * ldc, rng);
+        // beta 0 ignores what c held, NaNs included (but not the padding columns).
+        if (beta == 0.0f)
+          for (int i = 0; i < m; ++i)
+            for (int j = 0; j < n; ++j) c0[size_t(i) * ldc + j] = std::nan("");
         std::vector<float> af(a.begin(), a.end()), bf(b.begin(), b.end()), cf(c0.begin(), c0.end());
         Gemm<float>(ta ? Op::kTranspose : Op::kNone, tb ? Op::kTranspose : Op::kNone, m, n, k, 1.5f,
                     af.data(), lda, bf.data(), ldb, beta, cf.data(), ldc);
         for (int i = 0; i < m; ++i)
           for (int j = 0; j < n; ++j) {
-            double ref = beta * double(float(c0[size_t(i) * ldc + j]));
+            double ref = beta == 0.0f ? 0.0 : beta * double(float(c0[size_t(i) * ldc + j]));
             for (int p = 0; p < k; ++p)
               ref += 1.5 * double(af[ta ? size_t(p) * lda + i : size_t(i) * lda + p]) *
                      double(bf[tb ? size_t(j) * ldb + p : size_t(p) * ldb + j]);
@@ -78,6 +81,21 @@ TEST(Gemm, FloatKernelMatchesReference) {
       }
 }
 
+// The float GEMM against a double loop, on every kernel this CPU runs (the
+// packed AVX-512 and AVX2 ones, Eigen): all transposes, edges of the register
+// and cache blocks and of the packing transposes, strided operands, beta.
+TEST(Gemm, FloatKernelMatchesReference) {
+  int kernels = 0;
+  for (const char* kernel : {"avx512", "avx2", "eigen"}) {
+    if (!UseGemmKernel(kernel)) continue;
+    ++kernels;
+    SCOPED_TRACE(kernel);
+    CheckGemmAgainstReference();
+  }
+  UseGemmKernel("");
+  EXPECT_GE(kernels, 1);
+  EXPECT_FALSE(UseGemmKernel("neon"));
+}
 class Conv2dShapes : public ::testing::TestWithParam<Conv2dShape> {};
 
 TEST_P(Conv2dShapes, ForwardMatchesDirectConvolution) {

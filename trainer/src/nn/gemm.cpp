@@ -3,23 +3,25 @@
 #include <Eigen/Core>
 #include <cstdlib>
 #include <memory>
+#include <string>
 #include <type_traits>
 
 namespace hndp::trainer::nn {
 
 #if defined(HNDP_TRAINER_SGEMM_X86)
-// sgemm_avx2.cpp / sgemm_avx512.cpp (sgemm_kernel.inc): C += alpha op(A) op(B).
+// sgemm_avx2.cpp / sgemm_avx512.cpp (sgemm_kernel.inc): C = (overwrite ? 0 : C) +
+// alpha op(A) op(B).
 namespace avx2 {
 int PackASize();
 int PackBSize();
-void Sgemm(bool, bool, int, int, int, float, const float*, int, const float*, int, float*, int,
-           float*, float*);
+void Sgemm(bool, bool, int, int, int, float, const float*, int, const float*, int, bool, float*,
+           int, float*, float*);
 }  // namespace avx2
 namespace avx512 {
 int PackASize();
 int PackBSize();
-void Sgemm(bool, bool, int, int, int, float, const float*, int, const float*, int, float*, int,
-           float*, float*);
+void Sgemm(bool, bool, int, int, int, float, const float*, int, const float*, int, bool, float*,
+           int, float*, float*);
 }  // namespace avx512
 #endif
 
@@ -97,7 +99,23 @@ const char* GemmKernelName() {
   return "?";
 }
 
-void UseEigenGemmForTests(bool eigen) { g_kernel = eigen ? Kernel::kEigen : kBest; }
+bool UseGemmKernel(const char* name) {
+  const std::string n = name ? name : "";
+  Kernel k = kBest;
+  if (n == "eigen") {
+    k = Kernel::kEigen;
+  } else if (n == "avx2") {
+    if (kBest == Kernel::kEigen) return false;  // AVX-512 CPUs have AVX2 + FMA
+    k = Kernel::kAvx2;
+  } else if (n == "avx512") {
+    if (kBest != Kernel::kAvx512) return false;
+    k = Kernel::kAvx512;
+  } else if (!n.empty()) {
+    return false;
+  }
+  g_kernel = k;
+  return true;
+}
 
 template <typename S>
 void Gemm(Op op_a, Op op_b, int m, int n, int k, S alpha, const S* a, int lda, const S* b, int ldb,
@@ -117,18 +135,21 @@ void Gemm(Op op_a, Op op_b, int m, int n, int k, S alpha, const S* a, int lda, c
   }
 #if defined(HNDP_TRAINER_SGEMM_X86)
   if constexpr (std::is_same_v<S, float>) {
-    RowMapMut<S> cm(c, m, n, Eigen::OuterStride<>(ldc));
-    if (beta == S(0))
-      cm.setZero();
-    else if (beta != S(1))
+    // beta 0: the kernel stores its first k block instead of zeroing C first.
+    const bool overwrite = beta == S(0);
+    if (!overwrite && beta != S(1)) {
+      RowMapMut<S> cm(c, m, n, Eigen::OuterStride<>(ldc));
       cm *= beta;
+    }
     const bool ta = op_a == Op::kTranspose, tb = op_b == Op::kTranspose;
     if (g_kernel == Kernel::kAvx512) {
       thread_local PackBuffers buf(avx512::PackASize(), avx512::PackBSize());
-      avx512::Sgemm(ta, tb, m, n, k, alpha, a, lda, b, ldb, c, ldc, buf.a.get(), buf.b.get());
+      avx512::Sgemm(ta, tb, m, n, k, alpha, a, lda, b, ldb, overwrite, c, ldc, buf.a.get(),
+                    buf.b.get());
     } else {
       thread_local PackBuffers buf(avx2::PackASize(), avx2::PackBSize());
-      avx2::Sgemm(ta, tb, m, n, k, alpha, a, lda, b, ldb, c, ldc, buf.a.get(), buf.b.get());
+      avx2::Sgemm(ta, tb, m, n, k, alpha, a, lda, b, ldb, overwrite, c, ldc, buf.a.get(),
+                  buf.b.get());
     }
   }
 #endif

@@ -5,7 +5,8 @@
 // so nothing inline is shared with, and possibly taken over by, code built
 // for a plainer instruction set.
 //
-// C[m x n] += alpha * op(A) * op(B), row-major; beta is handled by the caller.
+// C[m x n] = (overwrite ? 0 : C) + alpha * op(A) * op(B), row-major; any
+// other beta is applied by the caller.
 
 namespace hndp::trainer::nn::HNDP_SGEMM_NS {
 
@@ -17,11 +18,38 @@ constexpr int kLanes = HNDP_SGEMM_VBYTES / 4;
 constexpr int kVecs = kNr / kLanes;  // vectors per microkernel row
 constexpr int kMc = 96, kKc = 256, kNc = 1024;
 static_assert(kMc % kMr == 0 && kNc % kNr == 0, "blocking");
+static_assert(kMr <= 8, "an A panel's rows fit one 8x8 transpose");
 
 typedef float Vec __attribute__((vector_size(HNDP_SGEMM_VBYTES)));
 typedef float VecU __attribute__((vector_size(HNDP_SGEMM_VBYTES), aligned(4)));
 
 inline int Min(int a, int b) { return a < b ? a : b; }
+
+// Packing transposes (a panel is read along rows and written along columns):
+// 8x8 blocks through registers instead of one strided store per float.
+typedef float V8 __attribute__((vector_size(32)));
+typedef float V8U __attribute__((vector_size(32), aligned(4)));
+
+inline V8 Load8(const float* p) { return *reinterpret_cast<const V8U*>(p); }
+
+// c[j][i] = r[i][j].
+inline void Transpose8x8(const V8 r[8], V8 c[8]) {
+  V8 t[8], u[8];
+  for (int i = 0; i < 8; i += 2) {  // interleave row pairs within 128-bit halves
+    t[i] = __builtin_shufflevector(r[i], r[i + 1], 0, 8, 1, 9, 4, 12, 5, 13);
+    t[i + 1] = __builtin_shufflevector(r[i], r[i + 1], 2, 10, 3, 11, 6, 14, 7, 15);
+  }
+  for (int i = 0; i < 8; i += 4)  // then pairs of pairs: 4 rows per 128-bit half
+    for (int h = 0; h < 2; ++h) {
+      u[i + 2 * h] = __builtin_shufflevector(t[i + h], t[i + 2 + h], 0, 1, 8, 9, 4, 5, 12, 13);
+      u[i + 2 * h + 1] =
+          __builtin_shufflevector(t[i + h], t[i + 2 + h], 2, 3, 10, 11, 6, 7, 14, 15);
+    }
+  for (int j = 0; j < 4; ++j) {  // then the halves of rows 0-3 and 4-7
+    c[j] = __builtin_shufflevector(u[j], u[j + 4], 0, 1, 2, 3, 8, 9, 10, 11);
+    c[j + 4] = __builtin_shufflevector(u[j], u[j + 4], 4, 5, 6, 7, 12, 13, 14, 15);
+  }
+}
 
 // A(i, p) of op(A), scaled by alpha, packed in kMr-row panels: panel[p*kMr + r].
 // Full panels take branch-free loops (the packing is a large share of a
@@ -38,11 +66,17 @@ void PackA(bool trans, const float* a, int lda, int i0, int mc, int p0, int kc, 
       }
       continue;
     }
-    if (rows == kMr) {  // each row contiguous in p: read along it, write every kMr-th
-      for (int r = 0; r < kMr; ++r) {
-        const float* src = a + long(i0 + ir + r) * lda + p0;
-        for (int p = 0; p < kc; ++p) panel[p * kMr + r] = alpha * src[p];
+    if (rows == kMr) {  // each row contiguous in p: 8 p at a time through a transpose
+      const float* src = a + long(i0 + ir) * lda + p0;
+      int p = 0;
+      for (; p + 8 <= kc; p += 8) {
+        V8 r[8], c[8];
+        for (int i = 0; i < 8; ++i) r[i] = i < kMr ? alpha * Load8(src + long(i) * lda + p) : V8{};
+        Transpose8x8(r, c);
+        for (int j = 0; j < 8; ++j) __builtin_memcpy(panel + (p + j) * kMr, &c[j], 4 * kMr);
       }
+      for (; p < kc; ++p)
+        for (int r = 0; r < kMr; ++r) panel[p * kMr + r] = alpha * src[long(r) * lda + p];
       continue;
     }
     for (int p = 0; p < kc; ++p) {
@@ -71,11 +105,19 @@ void PackB(bool trans, const float* b, int ldb, int p0, int kc, int j0, int nc, 
       }
       continue;
     }
-    if (cols == kNr) {  // op(B)(p, j) = b[j][p]: read each column's row along p
-      for (int c = 0; c < kNr; ++c) {
-        const float* src = b + long(j0 + jr + c) * ldb + p0;
-        for (int p = 0; p < kc; ++p) panel[p * kNr + c] = src[p];
-      }
+    if (cols == kNr) {  // op(B)(p, j) = b[j][p]: rows of b along p, 8x8 at a time
+      static_assert(kNr % 8 == 0, "8x8 transposes tile a B panel");
+      const float* src = b + long(j0 + jr) * ldb + p0;
+      int p = 0;
+      for (; p + 8 <= kc; p += 8)
+        for (int c0 = 0; c0 < kNr; c0 += 8) {
+          V8 r[8], c[8];
+          for (int i = 0; i < 8; ++i) r[i] = Load8(src + long(c0 + i) * ldb + p);
+          Transpose8x8(r, c);
+          for (int j = 0; j < 8; ++j) __builtin_memcpy(panel + (p + j) * kNr + c0, &c[j], 32);
+        }
+      for (; p < kc; ++p)
+        for (int c = 0; c < kNr; ++c) panel[p * kNr + c] = src[long(c) * ldb + p];
       continue;
     }
     for (int p = 0; p < kc; ++p) {
@@ -93,8 +135,11 @@ void PackB(bool trans, const float* b, int ldb, int p0, int kc, int j0, int nc, 
   }
 }
 
-// acc[kMr][kVecs] = sum_p apanel[p][r] * bpanel[p][:]; then C += acc (valid part only).
-void Micro(int kc, const float* ap, const float* bp, float* c, int ldc, int rows, int cols) {
+// acc[kMr][kVecs] = sum_p apanel[p][r] * bpanel[p][:]; then C += acc, or C = acc
+// when `store` (the first k block of a beta = 0 product: acc starts at +0, so
+// it is never -0 and equals 0 + acc bit for bit); valid part only.
+void Micro(int kc, const float* ap, const float* bp, float* c, int ldc, int rows, int cols,
+           bool store) {
   Vec acc[kMr][kVecs];
   for (int r = 0; r < kMr; ++r)
     for (int v = 0; v < kVecs; ++v) acc[r][v] = Vec{};
@@ -112,14 +157,15 @@ void Micro(int kc, const float* ap, const float* bp, float* c, int ldc, int rows
     for (int r = 0; r < kMr; ++r)
       for (int v = 0; v < kVecs; ++v) {
         VecU* dst = reinterpret_cast<VecU*>(c + long(r) * ldc + v * kLanes);
-        *dst = *dst + acc[r][v];
+        *dst = store ? acc[r][v] : *dst + acc[r][v];
       }
     return;
   }
   for (int r = 0; r < rows; ++r) {
     float tile[kNr];
     for (int v = 0; v < kVecs; ++v) *reinterpret_cast<VecU*>(tile + v * kLanes) = acc[r][v];
-    for (int j = 0; j < cols; ++j) c[long(r) * ldc + j] += tile[j];
+    float* row = c + long(r) * ldc;
+    for (int j = 0; j < cols; ++j) row[j] = store ? tile[j] : row[j] + tile[j];
   }
 }
 
@@ -129,7 +175,8 @@ int PackASize() { return kMc * kKc; }
 int PackBSize() { return kKc * kNc; }
 
 void Sgemm(bool trans_a, bool trans_b, int m, int n, int k, float alpha, const float* a, int lda,
-           const float* b, int ldb, float* c, int ldc, float* pack_a, float* pack_b) {
+           const float* b, int ldb, bool overwrite, float* c, int ldc, float* pack_a,
+           float* pack_b) {
   for (int jc = 0; jc < n; jc += kNc) {
     const int nc = Min(kNc, n - jc);
     for (int pc = 0; pc < k; pc += kKc) {
@@ -141,7 +188,7 @@ void Sgemm(bool trans_a, bool trans_b, int m, int n, int k, float alpha, const f
         for (int jr = 0; jr < nc; jr += kNr)
           for (int ir = 0; ir < mc; ir += kMr)
             Micro(kc, pack_a + ir * kc, pack_b + jr * kc, c + long(ic + ir) * ldc + jc + jr, ldc,
-                  Min(kMr, mc - ir), Min(kNr, nc - jr));
+                  Min(kMr, mc - ir), Min(kNr, nc - jr), overwrite && pc == 0);
       }
     }
   }

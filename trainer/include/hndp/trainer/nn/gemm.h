@@ -20,9 +20,11 @@ void Gemm(Op op_a, Op op_b, int m, int n, int k, S alpha, const S* a, int lda, c
 
 // "avx512", "avx2" or "eigen": what Gemm<float> uses.
 const char* GemmKernelName();
-// Tests and benches: make Gemm<float> use Eigen (true) or the best kernel
-// (false). Not thread-safe; call before training starts.
-void UseEigenGemmForTests(bool eigen);
+// Tests and benches: run Gemm<float> on kernel `name` ("avx512", "avx2",
+// "eigen"; "" = the best this CPU has). Returns false, changing nothing, for
+// a kernel this CPU or build cannot run. Not thread-safe; call before
+// training starts.
+bool UseGemmKernel(const char* name);
 
 }  // namespace hndp::trainer::nn
 
