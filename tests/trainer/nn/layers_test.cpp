@@ -140,6 +140,33 @@ INSTANTIATE_TEST_SUITE_P(Shapes, Conv2dShapes,
                                            Conv2dShape{10, 7, 1, 3, 3, 2, 1},
                                            Conv2dShape{6, 6, 4, 6, 1, 1, 0}));
 
+// Float backward (the one training uses: the weight gradient reads its
+// im2col blocks in the kernel's packed layout) against double, on every GEMM
+// kernel: a patch that is not a whole number of panels (7x7x3 = 147), more
+// positions than one block and than one k block (60x60 = 3600), padding; and a
+// patch wider than one column block (5x5x48 = 1200 > 1024).
+TEST(Conv2d, FloatBackwardMatchesDoubleOnEveryKernel) {
+  const Conv2dShape shapes[] = {{125, 125, 3, 5, 7, 2, 1}, {9, 9, 48, 3, 5, 1, 2}};
+  for (const Conv2dShape& s : shapes) {
+    std::mt19937_64 rng(3);
+    const auto p = RandomVector(s.param_count(), rng), in = RandomVector(s.in_size(), rng);
+    const auto g = RandomVector(s.out_size(), rng);
+    std::vector<double> din(s.in_size()), dp(s.param_count(), 0.0), scratch;
+    Conv2d<double>(s).Backward(p.data(), in.data(), g.data(), din.data(), dp.data(), scratch);
+    std::vector<float> pf(p.begin(), p.end()), inf(in.begin(), in.end()), gf(g.begin(), g.end());
+    for (const char* kernel : {"avx512", "avx2", "eigen"}) {
+      if (!UseGemmKernel(kernel)) continue;
+      SCOPED_TRACE(std::string(kernel) + " patch " + std::to_string(s.patch()));
+      std::vector<float> dinf(s.in_size()), dpf(s.param_count(), 0.0f), sf;
+      Conv2d<float>(s).Backward(pf.data(), inf.data(), gf.data(), dinf.data(), dpf.data(), sf);
+      for (size_t i = 0; i < dp.size(); ++i)
+        ASSERT_NEAR(dpf[i], dp[i], 2e-3 + 1e-5 * std::abs(dp[i])) << "dparams " << i;
+      for (size_t i = 0; i < din.size(); ++i) ASSERT_NEAR(dinf[i], din[i], 1e-4) << "din " << i;
+    }
+    UseGemmKernel("");
+  }
+}
+
 TEST(Conv2d, RejectsEmptyOutput) {
   EXPECT_THROW(Conv2d<float>(Conv2dShape{4, 4, 1, 2, 5, 1, 0}), std::invalid_argument);
   EXPECT_THROW(Conv2d<float>(Conv2dShape{8, 8, 1, 2, 3, 0, 0}), std::invalid_argument);

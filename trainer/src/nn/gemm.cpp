@@ -1,6 +1,7 @@
 #include "hndp/trainer/nn/gemm.h"
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdlib>
 #include <memory>
 #include <string>
@@ -14,14 +15,16 @@ namespace hndp::trainer::nn {
 namespace avx2 {
 int PackASize();
 int PackBSize();
-void Sgemm(bool, bool, int, int, int, float, const float*, int, const float*, int, bool, float*,
-           int, float*, float*);
+void PackedBBlocks(int*, int*, int*);
+void Sgemm(bool, bool, int, int, int, float, const float*, int, const float*, int, const float*,
+           bool, float*, int, float*, float*);
 }  // namespace avx2
 namespace avx512 {
 int PackASize();
 int PackBSize();
-void Sgemm(bool, bool, int, int, int, float, const float*, int, const float*, int, bool, float*,
-           int, float*, float*);
+void PackedBBlocks(int*, int*, int*);
+void Sgemm(bool, bool, int, int, int, float, const float*, int, const float*, int, const float*,
+           bool, float*, int, float*, float*);
 }  // namespace avx512
 #endif
 
@@ -85,6 +88,28 @@ struct PackBuffers {
 };
 #endif
 
+#if defined(HNDP_TRAINER_SGEMM_X86)
+// The packed kernel on op(b), or on `packed_b` already in its layout.
+void PackedSgemm(bool ta, bool tb, int m, int n, int k, float alpha, const float* a, int lda,
+                 const float* b, int ldb, const float* packed_b, float beta, float* c, int ldc) {
+  // beta 0: the kernel stores its first k block instead of zeroing C first.
+  const bool overwrite = beta == 0.0f;
+  if (!overwrite && beta != 1.0f) {
+    RowMapMut<float> cm(c, m, n, Eigen::OuterStride<>(ldc));
+    cm *= beta;
+  }
+  if (g_kernel == Kernel::kAvx512) {
+    thread_local PackBuffers buf(avx512::PackASize(), avx512::PackBSize());
+    avx512::Sgemm(ta, tb, m, n, k, alpha, a, lda, b, ldb, packed_b, overwrite, c, ldc, buf.a.get(),
+                  buf.b.get());
+  } else {
+    thread_local PackBuffers buf(avx2::PackASize(), avx2::PackBSize());
+    avx2::Sgemm(ta, tb, m, n, k, alpha, a, lda, b, ldb, packed_b, overwrite, c, ldc, buf.a.get(),
+                buf.b.get());
+  }
+}
+#endif
+
 }  // namespace
 
 const char* GemmKernelName() {
@@ -135,23 +160,42 @@ void Gemm(Op op_a, Op op_b, int m, int n, int k, S alpha, const S* a, int lda, c
   }
 #if defined(HNDP_TRAINER_SGEMM_X86)
   if constexpr (std::is_same_v<S, float>) {
-    // beta 0: the kernel stores its first k block instead of zeroing C first.
-    const bool overwrite = beta == S(0);
-    if (!overwrite && beta != S(1)) {
-      RowMapMut<S> cm(c, m, n, Eigen::OuterStride<>(ldc));
-      cm *= beta;
-    }
-    const bool ta = op_a == Op::kTranspose, tb = op_b == Op::kTranspose;
-    if (g_kernel == Kernel::kAvx512) {
-      thread_local PackBuffers buf(avx512::PackASize(), avx512::PackBSize());
-      avx512::Sgemm(ta, tb, m, n, k, alpha, a, lda, b, ldb, overwrite, c, ldc, buf.a.get(),
-                    buf.b.get());
-    } else {
-      thread_local PackBuffers buf(avx2::PackASize(), avx2::PackBSize());
-      avx2::Sgemm(ta, tb, m, n, k, alpha, a, lda, b, ldb, overwrite, c, ldc, buf.a.get(),
-                  buf.b.get());
-    }
+    PackedSgemm(op_a == Op::kTranspose, op_b == Op::kTranspose, m, n, k, alpha, a, lda, b, ldb,
+                nullptr, beta, c, ldc);
   }
+#endif
+}
+
+GemmPackedBLayout PackedBLayout() {
+  GemmPackedBLayout l;
+#if defined(HNDP_TRAINER_SGEMM_X86)
+  if (g_kernel == Kernel::kAvx512) avx512::PackedBBlocks(&l.kc, &l.nc, &l.nr);
+  if (g_kernel == Kernel::kAvx2) avx2::PackedBBlocks(&l.kc, &l.nc, &l.nr);
+#endif
+  return l;
+}
+
+size_t GemmPackedBLayout::Size(int k, int n) const {
+  const int full = n / nc * nc, rest = n - full;
+  return (size_t(full) + size_t((rest + nr - 1) / nr * nr)) * size_t(k);
+}
+
+size_t GemmPackedBLayout::Index(int k, int n, int p, int j) const {
+  const int jc = j / nc * nc, pc = p / kc * kc;
+  const int ncp = (std::min(nc, n - jc) + nr - 1) / nr * nr, kcb = std::min(kc, k - pc);
+  const int jr = (j - jc) / nr * nr;
+  return size_t(jc) * k + size_t(pc) * ncp + size_t(jr) * kcb + size_t(p - pc) * nr + (j - jc - jr);
+}
+
+void GemmPackedB(Op op_a, int m, int n, int k, float alpha, const float* a, int lda,
+                 const float* packed_b, float beta, float* c, int ldc) {
+  if (m <= 0 || n <= 0 || k <= 0)
+    return Gemm<float>(op_a, Op::kNone, m, n, 0, alpha, a, lda, packed_b, n, beta, c, ldc);
+#if defined(HNDP_TRAINER_SGEMM_X86)
+  PackedSgemm(op_a == Op::kTranspose, false, m, n, k, alpha, a, lda, nullptr, 0, packed_b, beta, c,
+              ldc);
+#else
+  (void)op_a, (void)alpha, (void)lda, (void)packed_b, (void)beta, (void)ldc;
 #endif
 }
 

@@ -19,6 +19,7 @@ constexpr int kVecs = kNr / kLanes;  // vectors per microkernel row
 constexpr int kMc = 96, kKc = 256, kNc = 1024;
 static_assert(kMc % kMr == 0 && kNc % kNr == 0, "blocking");
 static_assert(kMr <= 8, "an A panel's rows fit one 8x8 transpose");
+static_assert((kNr & (kNr - 1)) == 0, "gemm.h: GemmPackedBLayout::nr is a power of two");
 
 typedef float Vec __attribute__((vector_size(HNDP_SGEMM_VBYTES)));
 typedef float VecU __attribute__((vector_size(HNDP_SGEMM_VBYTES), aligned(4)));
@@ -173,21 +174,29 @@ void Micro(int kc, const float* ap, const float* bp, float* c, int ldc, int rows
 
 int PackASize() { return kMc * kKc; }
 int PackBSize() { return kKc * kNc; }
+void PackedBBlocks(int* kc, int* nc, int* nr) { *kc = kKc, *nc = kNc, *nr = kNr; }
 
+// With `packed_b` (op(B) already in the layout PackB gives each (jc, pc)
+// block, blocks one after the other: gemm.h's GemmPackedB) b is not read.
 void Sgemm(bool trans_a, bool trans_b, int m, int n, int k, float alpha, const float* a, int lda,
-           const float* b, int ldb, bool overwrite, float* c, int ldc, float* pack_a,
-           float* pack_b) {
+           const float* b, int ldb, const float* packed_b, bool overwrite, float* c, int ldc,
+           float* pack_a, float* pack_b) {
   for (int jc = 0; jc < n; jc += kNc) {
     const int nc = Min(kNc, n - jc);
+    const int ncp = (nc + kNr - 1) / kNr * kNr;
     for (int pc = 0; pc < k; pc += kKc) {
       const int kc = Min(kKc, k - pc);
-      PackB(trans_b, b, ldb, pc, kc, jc, nc, pack_b);
+      const float* bp = pack_b;
+      if (packed_b)
+        bp = packed_b + long(jc) * k + long(pc) * ncp;
+      else
+        PackB(trans_b, b, ldb, pc, kc, jc, nc, pack_b);
       for (int ic = 0; ic < m; ic += kMc) {
         const int mc = Min(kMc, m - ic);
         PackA(trans_a, a, lda, ic, mc, pc, kc, alpha, pack_a);
         for (int jr = 0; jr < nc; jr += kNr)
           for (int ir = 0; ir < mc; ir += kMr)
-            Micro(kc, pack_a + ir * kc, pack_b + jr * kc, c + long(ic + ir) * ldc + jc + jr, ldc,
+            Micro(kc, pack_a + ir * kc, bp + jr * kc, c + long(ic + ir) * ldc + jc + jr, ldc,
                   Min(kMr, mc - ir), Min(kNr, nc - jr), overwrite && pc == 0);
       }
     }

@@ -3,6 +3,8 @@
 #ifndef HNDP_TRAINER_NN_GEMM_H_
 #define HNDP_TRAINER_NN_GEMM_H_
 
+#include <cstddef>
+
 namespace hndp::trainer::nn {
 
 enum class Op { kNone, kTranspose };
@@ -17,6 +19,24 @@ enum class Op { kNone, kTranspose };
 template <typename S>
 void Gemm(Op op_a, Op op_b, int m, int n, int k, S alpha, const S* a, int lda, const S* b, int ldb,
           S beta, S* c, int ldc);
+
+// A right-hand operand its producer writes straight into the packed layout of
+// the Gemm<float> kernel (a convolution's im2col block for the weight
+// gradient), which saves the kernel's own copy of it. Blocks of kc rows x nc
+// columns, each in panels of nr columns stored row by row.
+struct GemmPackedBLayout {
+  int kc = 0, nc = 0, nr = 0;  // nr: a power of two; 0: the kernel packs nothing (Eigen)
+  // Floats a k x n operand takes, and where its element (p, j) goes; the nr
+  // - j % nr elements from (p, j) along the row are contiguous.
+  size_t Size(int k, int n) const;
+  size_t Index(int k, int n, int p, int j) const;
+};
+GemmPackedBLayout PackedBLayout();  // of the current kernel
+// c[m x n] = alpha * op(a) * B + beta * c, B (k x n) written in PackedBLayout()
+// (its padding columns may hold anything), 64-byte aligned; the same bits as
+// Gemm with B plain. Only when PackedBLayout().nr > 0.
+void GemmPackedB(Op op_a, int m, int n, int k, float alpha, const float* a, int lda,
+                 const float* packed_b, float beta, float* c, int ldc);
 
 // "avx512", "avx2" or "eigen": what Gemm<float> uses.
 const char* GemmKernelName();
