@@ -1,6 +1,6 @@
 # hndp-run: the controller binary (runtime + firmware bridge, nothing else).
-# hndp_deploy holds what hndp-run and `hndp replay` share: image decoding and
-# the drive session (bus + bring-up + streaming log).
+# hndp_deploy holds what hndp-run and `hndp` share: image decoding, the drive
+# session (bus + bring-up + streaming log) and the model-file error text.
 if(NOT TARGET hndp_bridge)
   message(STATUS "hndp-run: skipped (no hndp_bridge target)")
   return()
@@ -9,7 +9,8 @@ endif()
 # stb_image / stb_image_write from Debian's libstb-dev (header only).
 find_path(HNDP_STB_INCLUDE stb/stb_image.h REQUIRED)
 
-add_library(hndp_deploy STATIC image_io.cpp image_io_stb.cpp drive_session.cpp bus_spec.cpp)
+add_library(hndp_deploy STATIC image_io.cpp image_io_stb.cpp drive_session.cpp bus_spec.cpp
+  model_message.cpp)
 hndp_target_defaults(hndp_deploy)
 target_include_directories(hndp_deploy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(hndp_deploy SYSTEM PRIVATE ${HNDP_STB_INCLUDE})

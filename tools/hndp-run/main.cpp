@@ -35,6 +35,7 @@
 #include "hndp/safety.h"
 #include "hndp/version.h"
 #include "image_io.h"
+#include "model_message.h"
 
 namespace {
 
@@ -164,14 +165,6 @@ __attribute__((format(printf, 1, 2))) void Say(const char* fmt, ...) {
   va_end(ap);
 }
 
-// Model::Load's messages start with the path; say it once.
-std::string ModelError(const std::string& path, const char* code, const std::string& message) {
-  const std::string prefix = path + ": ";
-  const std::string rest =
-      message.compare(0, prefix.size(), prefix) == 0 ? message.substr(prefix.size()) : message;
-  return prefix + (code ? std::string(code) + ": " : std::string()) + rest;
-}
-
 std::string Hostname() {
   char buf[256] = {};
   if (::gethostname(buf, sizeof buf - 1) != 0) return "";
@@ -188,12 +181,12 @@ int main(int argc, char** argv) {
   // 1. Model.
   auto model = std::make_shared<Model>();
   Status s = Model::Load(args.model.c_str(), model.get());
-  if (!s.ok()) Fail(ModelError(args.model, StatusCodeName(s.code()), s.message()));
+  if (!s.ok()) Fail(deploy::ModelFileError(args.model, StatusCodeName(s.code()), s.message()));
   PolicyOptions popt;
   popt.safety.limit_scale = args.limit_scale;
   std::unique_ptr<Policy> policy;
   s = Policy::Create(model, &policy, popt);
-  if (!s.ok()) Fail(ModelError(args.model, nullptr, s.message()));
+  if (!s.ok()) Fail(deploy::ModelFileError(args.model, nullptr, s.message()));
   const int dof = model->dof();
   std::vector<std::string> names;
   for (int j = 0; j < dof; ++j) names.push_back(model->joint_name(j));

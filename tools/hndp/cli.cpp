@@ -8,6 +8,7 @@
 #include <cstdlib>
 
 #include "hndp/model.h"
+#include "model_message.h"
 
 namespace hndp::cli {
 
@@ -33,11 +34,7 @@ std::shared_ptr<hndp::Model> LoadModel(const std::string& path) {
   auto model = std::make_shared<hndp::Model>();
   const hndp::Status s = hndp::Model::Load(path.c_str(), model.get());
   if (s.ok()) return model;
-  // Model::Load's message starts with the path: name the file once.
-  const std::string prefix = path + ": ";
-  std::string message = s.message();
-  if (message.compare(0, prefix.size(), prefix) == 0) message.erase(0, prefix.size());
-  throw UserError(prefix + hndp::StatusCodeName(s.code()) + ": " + message);
+  throw UserError(hndp::deploy::ModelFileError(path, hndp::StatusCodeName(s.code()), s.message()));
 }
 
 std::vector<double> ParseDoubleList(const std::string& text, const std::string& what) {

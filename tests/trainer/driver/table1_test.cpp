@@ -141,7 +141,7 @@ TEST(Table1, KeptCellsAreReusedAndCellsNotRunPrintAsDash) {
   ASSERT_EQ(log.size(), 1u);
   EXPECT_EQ(log[0], "kept ndp-1x scoop from " + kept + " (finished " +
                         first.Cell(0, 0)->finished_utc +
-                        "; trained by trainer source 0123456789abcdef, this build " + here + ")");
+                        "; trainer source 0123456789abcdef, this build " + here + ")");
   EXPECT_NE(FormatTable1(older, 3).find("Trainer source 0123456789abcdef (`hndp --version`) for "
                                         "every cell."),
             std::string::npos);

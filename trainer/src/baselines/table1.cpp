@@ -137,17 +137,21 @@ nlohmann::json CellToJson(const Table1Cell& c, const nlohmann::json& signature) 
           {"trainer_source", c.trainer_source}};
 }
 
-// " (finished <UTC>)", and when another code trained it "; trained by trainer
-// source X, this build Y": the signature matched, so it is reused, but the
-// reader of the table should know.
+// A cell's trainer source as the log and the table name it (cells from
+// before the field have none).
+std::string SourceName(const std::string& source) {
+  return source.empty() ? "not recorded" : source;
+}
+
+// " (finished <UTC>)", and when another code trained it "; trainer source X,
+// this build Y": the signature matched, so it is reused, but the reader of
+// the table should know.
 std::string KeptNote(const Table1Cell& c) {
   std::vector<std::string> parts;
   if (!c.finished_utc.empty()) parts.push_back("finished " + c.finished_utc);
   const std::string here = TrainerSourceFingerprint();
   if (c.trainer_source != here)
-    parts.push_back((c.trainer_source.empty() ? std::string("trainer source not recorded")
-                                              : "trained by trainer source " + c.trainer_source) +
-                    ", this build " + here);
+    parts.push_back("trainer source " + SourceName(c.trainer_source) + ", this build " + here);
   std::string out;
   for (const std::string& p : parts) out += (out.empty() ? " (" : "; ") + p;
   return out.empty() ? out : out + ")";
@@ -425,16 +429,16 @@ std::string FormatTable1(const Table1Result& r, int trials) {
   for (const Table1Cell& c : r.cells)
     if (c.done && std::find(sources.begin(), sources.end(), c.trainer_source) == sources.end())
       sources.push_back(c.trainer_source);
-  auto name = [](const std::string& s) { return s.empty() ? std::string("not recorded") : s; };
   if (sources.size() == 1) {
-    out += "Trainer source " + name(sources[0]) + " (`hndp --version`) for every cell.\n";
+    out += "Trainer source " + SourceName(sources[0]) + " (`hndp --version`) for every cell.\n";
   } else if (sources.size() > 1) {
     out += "Cells from " + std::to_string(sources.size()) + " trainer sources:";
     for (size_t mi = 0; mi < r.methods.size(); ++mi)
       for (size_t ti = 0; ti < r.tasks.size(); ++ti) {
         const Table1Cell* c = r.Cell(int(mi), int(ti));
         if (c->done)
-          out += " " + r.tasks[ti] + "-" + r.methods[mi].key + " " + name(c->trainer_source) + ";";
+          out += " " + r.tasks[ti] + "-" + r.methods[mi].key + " " + SourceName(c->trainer_source) +
+                 ";";
       }
     out.back() = '.';
     out += "\n";
