@@ -5,7 +5,7 @@
 // continues from its checkpoint when the same command runs again.
 //   hndp bench table1 [--tasks write,scoop,pour] [--trials N] [--budget tiny|small|paper]
 //                     [--config cfg.json] [--methods hndp-1x-k,...] [--out DIR] [--seed S]
-//                     [--max-epochs N] [--progress]
+//                     [--max-epochs N] [--progress] [--report]
 #include <unistd.h>
 
 #include <cstdio>
@@ -31,6 +31,7 @@ struct BenchOptions {
   uint64_t seed = 1;
   int max_epochs = 0;
   bool progress = false;
+  bool report = false;
 };
 
 void RunTable1Cmd(const BenchOptions& o) {
@@ -69,6 +70,9 @@ void RunTable1Cmd(const BenchOptions& o) {
   t.budget = o.config.empty() ? o.budget : cfg.budget;
   t.seed = o.seed;
   t.max_epochs = o.max_epochs;
+  t.train = !o.report;
+  if (o.report && o.out.empty())
+    throw hndp::cli::UserError("--report: the table comes from the cells kept in --out; give one");
   t.out_dir = o.out;
   t.progress = o.progress || isatty(STDERR_FILENO);
   t.log = [](const std::string& l) { std::fprintf(stderr, "%s\n", l.c_str()); };
@@ -105,6 +109,9 @@ hndp::cli::Registrar reg("bench", [](CLI::App& app) {
   t->add_option("--max-epochs", o->max_epochs,
                 "stop a cell after N epochs of this call (the same command continues it)");
   t->add_flag("--progress", o->progress, "progress bars on stderr");
+  t->add_flag("--report", o->report,
+              "train nothing: the table, JSON and Fig. 6 from the cells kept in --out (a table "
+              "built one task at a time, shown whole)");
   t->callback([o] { RunTable1Cmd(*o); });
 });
 

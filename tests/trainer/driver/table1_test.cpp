@@ -129,6 +129,32 @@ TEST(Table1, KeptCellsAreReusedAndCellsNotRunPrintAsDash) {
   EXPECT_EQ(again.Cell(0, 0)->test.rms_jerk, first.Cell(0, 0)->test.rms_jerk);
   EXPECT_EQ(FormatTable1(again, 3), table);
 
+  // --report: the kept cells of every task asked for, whole, training nothing.
+  Table1Options report = o;
+  report.tasks = {"write", "scoop"};
+  report.methods = {};
+  report.train = false;
+  log.clear();
+  const Table1Result shown = RunTable1(report);
+  ASSERT_EQ(log.size(), 1u);
+  EXPECT_EQ(log[0].rfind("kept ndp-1x scoop from ", 0), 0u) << log[0];
+  EXPECT_FALSE(shown.complete);
+  EXPECT_FALSE(shown.Cell(0, 0)->done);  // writing: nothing kept
+  ASSERT_TRUE(shown.Cell(0, 1)->done);
+  EXPECT_EQ(shown.Cell(0, 1)->test.successes, first.Cell(0, 0)->test.successes);
+  for (int m = 1; m < 8; ++m) EXPECT_FALSE(shown.Cell(m, 1)->done) << m;
+  const std::string whole = ReadAll(o.out_dir + "/table1.md");
+  EXPECT_EQ(whole, FormatTable1(shown, 3));
+  EXPECT_NE(whole.find("| Test success (95% CI) | #Demos | #Iter | Writing | Scooping |"),
+            std::string::npos)
+      << whole;
+  EXPECT_NE(whole.find("| NDP | 1x | 1 | - | 0."), std::string::npos) << whole;
+  for (const auto& e : fs::directory_iterator(o.out_dir + "/cells"))
+    EXPECT_EQ(e.path().filename().string().rfind("scoop-ndp-1x.", 0), 0u) << e.path();
+  report.out_dir = "";
+  EXPECT_EQ(Table1ErrorOf(report),
+            "a table of the kept cells needs the folder they are kept in (out_dir)");
+
   // A cell another build trained is reused (same experiment), and says so.
   const std::string kept = o.out_dir + "/cells/scoop-ndp-1x.json";
   const std::string here = TrainerSourceFingerprint();

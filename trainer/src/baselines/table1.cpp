@@ -305,13 +305,16 @@ Table1Result RunTable1(const Table1Options& o) {
     for (const Table1Method& m : res.methods) known |= m.key == k, keys += " " + m.key;
     if (!known) throw Table1Error("unknown method '" + k + "' (known:" + keys + ")");
   }
+  if (!o.train && o.out_dir.empty())
+    throw Table1Error("a table of the kept cells needs the folder they are kept in (out_dir)");
   const TrainConfig base = o.config ? *o.config : BudgetPreset(o.budget);
   const std::string cells_dir = o.out_dir.empty() ? "" : o.out_dir + "/cells";
   if (!cells_dir.empty()) fs::create_directories(cells_dir);
   res.complete = true;
   for (const Table1Method& m : res.methods) {
-    const bool wanted = o.methods.empty() ||
-                        std::find(o.methods.begin(), o.methods.end(), m.key) != o.methods.end();
+    const bool wanted =
+        o.train && (o.methods.empty() ||
+                    std::find(o.methods.begin(), o.methods.end(), m.key) != o.methods.end());
     for (const std::string& tn : o.tasks) {
       const std::string stem = cells_dir.empty() ? "" : cells_dir + "/" + tn + "-" + m.key;
       const nlohmann::json signature = CellSignature(o, MethodConfig(m, base), tn);
@@ -422,7 +425,7 @@ std::string FormatTable1(const Table1Result& r, int trials) {
     out += "\n";
   }
   std::snprintf(b, sizeof b, "%d held-out trials per cell; K = rounds of the budget.%s\n", trials,
-                r.complete ? "" : " - = not run (`--methods`).");
+                r.complete ? "" : " - = not run (`--methods`, `--report`).");
   out += b;
   // Which code trained the cells (kept cells may be from earlier builds).
   std::vector<std::string> sources;

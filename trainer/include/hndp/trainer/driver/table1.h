@@ -66,6 +66,9 @@ struct Table1Options {
   // field names the preset it started from.
   const TrainConfig* config = nullptr;
   std::vector<std::string> methods;  // keys to run (empty = all); others print as "-"
+  // false: train nothing, the table from the cells kept in out_dir (one built
+  // a task at a time, shown whole; `--report`). Needs out_dir.
+  bool train = true;
   // A cell that trains this many epochs in this call stops there, and so does
   // the table (0 = no limit); the next call continues it from its checkpoint.
   int max_epochs = 0;
@@ -86,8 +89,9 @@ struct Table1Result {
   }
 };
 
-// Throws Table1Error for an unknown method key or a kept cell made with
-// another budget, config, seed or trials (naming the file and the field).
+// Throws Table1Error for an unknown method key, a kept cell made with another
+// budget, config, seed or trials (naming the file and the field), or
+// train = false without an out_dir.
 struct Table1Error : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
