@@ -288,7 +288,7 @@ void Fig6(const Table1Result& res, const std::string& path) {
       p.series.push_back(te);
       ++color;
     }
-    if (p.series.empty()) p.title += " (not run)";
+    if (p.series.empty()) p.title += " (no iterative method run)";  // one-round cells have no curve
   }
   SaveFigurePng(fig, path);
 }
