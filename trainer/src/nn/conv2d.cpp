@@ -104,15 +104,15 @@ GemmPackedBLayout WeightGradientLayout() {
 
 }  // namespace
 
-// dW[O x patch] += g^T[O x rows] * col[rows x patch]. When the kernel packs,
-// col is written in its packed layout (saves its copy of every block).
+// dW[O x patch] += g^T[O x rows] * col[rows x patch]. When the kernel packs
+// (packed.nr > 0, WeightGradientLayout), col is written in its packed layout
+// (saves its copy of every block).
 template <typename S>
-void Conv2d<S>::AddWeightGradient(const S* in, int row0, int rows, const S* g, S* col,
-                                  S* dweights) const {
+void Conv2d<S>::AddWeightGradient(const GemmPackedBLayout& packed, const S* in, int row0, int rows,
+                                  const S* g, S* col, S* dweights) const {
   const Conv2dShape& s = shape_;
   const int patch = s.patch();
   if constexpr (std::is_same_v<S, float>) {
-    const GemmPackedBLayout packed = PackedBLayout();
     if (packed.nr > 0) {
       GemmPackedB(Op::kTranspose, s.out_c, patch, rows, 1.0f, g, s.out_c,
                   PackedPatches(s, packed, in, row0, rows, col), 1.0f, dweights, patch);
@@ -196,7 +196,7 @@ void Conv2d<S>::Backward(const S* params, const S* in, const S* dout, S* din, S*
     const S* g = dout + static_cast<long>(row0) * s.out_c;
     for (int r = 0; r < rows; ++r)
       for (int o = 0; o < s.out_c; ++o) dbias[o] += g[r * s.out_c + o];
-    AddWeightGradient(in, row0, rows, g, col, dweights);
+    AddWeightGradient(packed, in, row0, rows, g, col, dweights);
     if (din) {
       // dcol[rows x patch] = g[rows x O] * W[O x patch]
       Gemm<S>(Op::kNone, Op::kNone, rows, patch, s.out_c, S(1), g, s.out_c, weights, patch, S(0),

@@ -10,6 +10,8 @@
 
 namespace hndp::trainer::nn {
 
+struct GemmPackedBLayout;  // gemm.h
+
 struct Conv2dShape {
   int in_h = 0, in_w = 0, in_c = 0;
   int out_c = 0;
@@ -46,8 +48,10 @@ class Conv2d {
  private:
   void Im2Col(const S* in, int row0, int rows, S* col) const;
   void Col2ImAdd(const S* col, int row0, int rows, S* din) const;
-  // Adds one block's weight gradient; col: scratch for its im2col block.
-  void AddWeightGradient(const S* in, int row0, int rows, const S* g, S* col, S* dweights) const;
+  // Adds one block's weight gradient; col: scratch for its im2col block,
+  // written in `packed` when it has panels.
+  void AddWeightGradient(const GemmPackedBLayout& packed, const S* in, int row0, int rows,
+                         const S* g, S* col, S* dweights) const;
 
   Conv2dShape shape_;
   int block_rows_;  // output positions per im2col block
