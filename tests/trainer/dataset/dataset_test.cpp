@@ -186,6 +186,11 @@ TEST_F(DatasetFiles, MissingFieldAndWrongSchemaVersionAreNamed) {
   Spit(d / "dataset.json", j.dump());
   EXPECT_EQ(LoadError(d), (d / "dataset.json").string() + ": regions[1].demo: missing");
   j = nlohmann::json::parse(Slurp(d / "dataset.json"));
+  j["regions"][0]["observations"][0]["label"] = 12;  // not a digit: no pretraining class
+  Spit(d / "dataset.json", j.dump());
+  EXPECT_EQ(LoadError(d), (d / "dataset.json").string() +
+                              ": regions[0].observations[0].label: expected a digit 0..9, got 12");
+  j = nlohmann::json::parse(Slurp(d / "dataset.json"));
   j["robot"].erase("name");
   Spit(d / "dataset.json", j.dump());
   EXPECT_EQ(LoadError(d), (d / "dataset.json").string() + ": robot.name: missing");

@@ -4,10 +4,14 @@
 // generalise to held-out writers.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdio>
+#include <filesystem>
 #include <opencv2/core.hpp>
 #include <string>
 
+#include "hndp/trainer/dataset.h"
 #include "hndp/trainer/driver/evaluate.h"
 #include "hndp/trainer/driver/hndp_driver.h"
 #include "hndp/trainer/task.h"
@@ -42,7 +46,8 @@ TEST(WritingInputs, PretrainingAndWriterObservationsAreOtherPeoplesDigits) {
     }
     EXPECT_GT(MeanAbsDiff(images.Load(*others[0]), images.Load(*others[1])), 3.0);  // two writers
   }
-  ASSERT_EQ(in.pretrain.size(), 20u);
+  const size_t n = 2 * in.state.region_names.size();  // every observation is labelled
+  ASSERT_EQ(in.pretrain.size(), n);
   ASSERT_EQ(in.pretrain_check.size(), 2u);  // one tenth more, never trained on
   for (const Observation& o : in.pretrain) {
     ASSERT_GE(o.label, 0);
@@ -57,6 +62,38 @@ TEST(WritingInputs, PretrainingAndWriterObservationsAreOtherPeoplesDigits) {
   const TrainingInputs s = InputsFromTask(*scoop, c, 1);
   EXPECT_EQ(s.state.observations.size(), size_t(scoop->RegionCount(Split::kTrain)));
   EXPECT_DOUBLE_EQ(s.state.config.lr, 3e-4);
+}
+
+// A robot's writing dataset is named by its cell, not "write": its digit
+// labels alone make the trunk learn digits (the board does not move, so
+// object regression would learn nothing).
+TEST(WritingInputs, DatasetWithDigitLabelsPretrainsDigitsWhateverItsName) {
+  const std::unique_ptr<Task> task = MakeTask("write");
+  const std::string dir = (std::filesystem::path(testing::TempDir()) /
+                           ("hndp_board_digits_" + std::to_string(::getpid())))
+                              .string();
+  DatasetRequest request;
+  request.observations_per_region = 2;
+  WriteSimulatedDataset(*task, request, dir);
+  Dataset ds = LoadDataset(dir);
+  ds.task_name = "board_digits";
+  TrainConfig c = BudgetPreset("tiny");
+  c.pretrain_epochs = 1;
+  c.epochs = 1;
+  const TrainingInputs in = InputsFromDataset(ds, c, 1);
+  const size_t n = 2 * in.state.region_names.size();  // every observation is labelled
+  ASSERT_EQ(in.pretrain.size(), n);
+  const FileImageSource images;
+  HndpTrainer t(in, &images);
+  std::vector<std::string> lines;
+  RunOptions o;
+  o.log = [&](const std::string& l) { lines.push_back(l); };
+  EXPECT_FALSE(t.Run([](int) -> RoundExecutor* { return nullptr; }, o));  // model 0 only
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(
+      lines[0].rfind("pretrain: " + std::to_string(n) + " images, 1 epochs, cross-entropy", 0), 0u)
+      << lines[0];
+  std::filesystem::remove_all(dir);
 }
 
 // Two rounds of the small budget (under two minutes on 2 cores). With the

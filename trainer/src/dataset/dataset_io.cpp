@@ -42,6 +42,14 @@ int Integer(const json& j, const char* key, const std::string& file, const std::
   return v.get<int>();
 }
 
+// A `label` is the digit the image shows: the trunk's pretraining classes.
+int Digit(const json& j, const std::string& file, const std::string& where) {
+  const int label = Integer(j, "label", file, where);
+  if (label < 0 || label > 9)
+    Fail(file, where + ".label", "expected a digit 0..9, got " + std::to_string(label));
+  return label;
+}
+
 std::string String(const json& j, const char* key, const std::string& file,
                    const std::string& where) {
   const json& v = Field(j, key, file, where);
@@ -113,9 +121,14 @@ json RobotToJson(const RobotModel& r, const std::string& name) {
                       {"j_max", m.j_max}});
     names.push_back(JointName(i));
   }
-  return {{"name", name},      {"dof", r.dof},    {"joint_names", names},
-          {"kinematics", "modified_dh"}, {"links", links},  {"flange", PoseToJson(r.flange)},
-          {"tool", PoseToJson(r.tool)},  {"limits", limits}};
+  return {{"name", name},
+          {"dof", r.dof},
+          {"joint_names", names},
+          {"kinematics", "modified_dh"},
+          {"links", links},
+          {"flange", PoseToJson(r.flange)},
+          {"tool", PoseToJson(r.tool)},
+          {"limits", limits}};
 }
 
 RobotModel RobotFromJson(const json& j, const std::string& file) {
@@ -232,7 +245,7 @@ Dataset LoadDataset(const std::string& dir) {
     DatasetRegion r;
     r.id = Integer(rj, "id", file, w);
     r.name = String(rj, "name", file, w);
-    r.label = rj.contains("label") ? Integer(rj, "label", file, w) : -1;
+    r.label = rj.contains("label") ? Digit(rj, file, w) : -1;
     if (rj.contains("object") && !rj["object"].is_null()) {
       r.has_object = true;
       r.object = PoseField(rj["object"], file, w + ".object");
@@ -262,7 +275,7 @@ Dataset LoadDataset(const std::string& dir) {
         o.has_object = true;
         o.object = PoseField(obs[k]["object"], file, wo + ".object");
       }
-      o.label = obs[k].contains("label") ? Integer(obs[k], "label", file, wo) : -1;
+      o.label = obs[k].contains("label") ? Digit(obs[k], file, wo) : -1;
       o.round = obs[k].contains("round") ? Integer(obs[k], "round", file, wo) : 0;
       if (obs[k].contains("seed")) {
         const json& s = obs[k]["seed"];

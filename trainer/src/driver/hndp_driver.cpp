@@ -22,7 +22,6 @@
 #include "hndp/trainer/nn/losses.h"
 #include "hndp/trainer/nn/minibatch.h"
 #include "hndp/trainer/nn/parallel.h"
-#include "hndp/trainer/writing/handwriting.h"
 
 namespace hndp::trainer::driver {
 
@@ -210,17 +209,8 @@ TrainingState StateFromJson(const json& j) {
 
 cv::Mat SimImageSource::Load(const Observation& o) const {
   Scene scene = task_.SampleScene(Split::kTrain, o.region, o.round, o.seed);
-  if (o.round >= kPretrainRound) {  // the pretraining stream
-    if (task_.Name() == "write") {  // someone else's digit
-      scene.extra["handwriting_seed"] =
-          writing::StreamSeed(writing::HandwritingStream::kPolicyPretrain, o.seed);
-      // In the pretraining writers' hands (writing::PolicyPretrainHandwriting).
-      scene.extra["hands"] = "pretrain";
-    } else {  // the object anywhere on the table area
-      scene.object.x = o.object[0];
-      scene.object.y = o.object[1];
-    }
-  }
+  if (o.round >= kPretrainRound)  // the pretraining stream
+    scene = task_.PretrainingScene(scene, o.object[0], o.object[1], o.seed);
   return task_.RenderObservation(scene);
 }
 
@@ -261,6 +251,7 @@ TrainingInputs InputsFromTask(const Task& task, const TrainConfig& config, uint6
   int m = task.RegionCount(Split::kTrain);
   if (config.regions > 0) m = std::min(m, config.regions);
   const int d = config.demos_per_region;
+  const bool digits = task.Pretraining() == PretrainTarget::kDigitClass;
   double lo[2] = {1e9, 1e9}, hi[2] = {-1e9, -1e9};
   // An observation of region i in the scene (round, seed), learning `expert`.
   auto observe = [&](int i, int round, uint64_t obs_seed, int expert) {
@@ -295,7 +286,7 @@ TrainingInputs InputsFromTask(const Task& task, const TrainConfig& config, uint6
       observe(i, 0, Mix(seed, 0, i, k), i * d + k % d);
     // Writing: the digit in other people's handwriting, learning the same
     // expert (the operator's labelled digits; the paper pretrains on them).
-    for (int k = 0; s.task == "write" && k < config.writer_obs; ++k)
+    for (int k = 0; digits && k < config.writer_obs; ++k)
       observe(i, kPretrainRound, Mix(seed, 0x4817, i, k), i * d);
   }
   // Pretraining scenes: the object anywhere over the training area (+3 cm),
@@ -311,8 +302,8 @@ TrainingInputs InputsFromTask(const Task& task, const TrainConfig& config, uint6
     o.seed = Mix(seed, 0x9E7, k);
     Scene scene = task.SampleScene(Split::kTrain, o.region, o.round, o.seed);
     o.has_object = true;
-    o.object[0] = s.task == "write" ? scene.object.x : uniform(lo[0] - 0.03, hi[0] + 0.03);
-    o.object[1] = s.task == "write" ? scene.object.y : uniform(lo[1] - 0.03, hi[1] + 0.03);
+    o.object[0] = digits ? scene.object.x : uniform(lo[0] - 0.03, hi[0] + 0.03);
+    o.object[1] = digits ? scene.object.y : uniform(lo[1] - 0.03, hi[1] + 0.03);
     o.object[2] = scene.object.z;
     o.label = scene.label;
     o.q.assign(scene.start_q.begin(), scene.start_q.begin() + dof);
@@ -621,7 +612,10 @@ void HndpTrainer::Pretrain(const RunOptions& o, int* budget) {
   TrainingState& s = inputs_.state;
   const TrainConfig& c = s.config;
   const nn::NetworkSpec policy = PolicySpec();
-  const bool digits = s.task == "write";
+  // Digit classification when the pretraining observations are labelled
+  // (writing, or a dataset with digit labels), else object position.
+  const bool digits = std::any_of(inputs_.pretrain.begin(), inputs_.pretrain.end(),
+                                  [](const Observation& x) { return x.label >= 0; });
   std::vector<const Observation*> data;
   for (const Observation& x : inputs_.pretrain)
     if (digits ? x.label >= 0 : x.has_object) data.push_back(&x);

@@ -153,6 +153,14 @@ class WriteTask final : public Task {
     return s;
   }
 
+  PretrainTarget Pretraining() const override { return PretrainTarget::kDigitClass; }
+
+  Scene PretrainingScene(Scene scene, double, double, uint64_t seed) const override {
+    scene.extra["handwriting_seed"] = StreamSeed(HandwritingStream::kPolicyPretrain, seed);
+    scene.extra["hands"] = "pretrain";  // PolicyPretrainHandwriting
+    return scene;
+  }
+
   Scene SceneFromImage(const std::string& image_file, int label) const override {
     if (label < 0 || label >= kDigitCount)
       throw std::invalid_argument("write: digit " + std::to_string(label) + " is not 0..9");

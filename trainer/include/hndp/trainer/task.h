@@ -109,6 +109,10 @@ struct ImageSpec {
   int channels = 0;  // 3 = RGB (cv::Mat CV_8UC3 in R,G,B order), 1 = gray (CV_8UC1)
 };
 
+// What the policy's trunk learns to read before distillation (paper §IV):
+// where the object is, or which digit is shown.
+enum class PretrainTarget { kObjectPosition, kDigitClass };
+
 class Task {
  public:
   virtual ~Task() = default;
@@ -143,6 +147,17 @@ class Task {
   // in the scene and judges it. Never throws for bad trajectories: wrong
   // size, NaN or limit violations are failures with a reason.
   virtual Verdict Judge(const Scene& scene, const JointTrajectory& executed) const = 0;
+
+  // What the trunk is pretrained on, and a pretraining scene made from
+  // `scene`: by default the object moved to (x, y) on the table; a digit
+  // task (writing) keeps the board and shows the digit in one of the
+  // pretraining writers' hands, drawn from `seed`.
+  virtual PretrainTarget Pretraining() const { return PretrainTarget::kObjectPosition; }
+  virtual Scene PretrainingScene(Scene scene, double x, double y, uint64_t seed) const {
+    (void)seed;
+    scene.object.x = x, scene.object.y = y;
+    return scene;
+  }
 
   // A picture of what the execution did, for eval plots: scoop/pour draw the
   // tool path over the scene image, writing draws the digit beside the input.
