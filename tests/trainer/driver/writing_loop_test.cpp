@@ -78,7 +78,7 @@ TEST(WritingInputs, DatasetWithDigitLabelsPretrainsDigitsWhateverItsName) {
   Dataset ds = LoadDataset(dir);
   ds.task_name = "board_digits";
   TrainConfig c = BudgetPreset("tiny");
-  c.pretrain_epochs = 1;
+  c.pretrain_epochs = 30;
   c.epochs = 1;
   const TrainingInputs in = InputsFromDataset(ds, c, 1);
   const size_t n = 2 * in.state.region_names.size();  // every observation is labelled
@@ -90,9 +90,16 @@ TEST(WritingInputs, DatasetWithDigitLabelsPretrainsDigitsWhateverItsName) {
   o.log = [&](const std::string& l) { lines.push_back(l); };
   EXPECT_FALSE(t.Run([](int) -> RoundExecutor* { return nullptr; }, o));  // model 0 only
   ASSERT_FALSE(lines.empty());
-  EXPECT_EQ(
-      lines[0].rfind("pretrain: " + std::to_string(n) + " images, 1 epochs, cross-entropy", 0), 0u)
-      << lines[0];
+  const std::string head = "pretrain: " + std::to_string(n) + " images, 30 epochs, cross-entropy";
+  EXPECT_EQ(lines[0].rfind(head, 0), 0u) << lines[0];
+  // No held-out images in a dataset: the score is on the training images.
+  const std::string score = std::to_string(n) + " of its training digits (none held out): ";
+  const size_t at = lines[0].find(score);
+  ASSERT_NE(at, std::string::npos) << lines[0];
+  double classified = -1;
+  ASSERT_EQ(std::sscanf(lines[0].c_str() + at + score.size(), "%lf%%", &classified), 1);
+  EXPECT_GE(classified, 90.0) << lines[0];
+  std::printf("%s\n", lines[0].c_str());
   std::filesystem::remove_all(dir);
 }
 

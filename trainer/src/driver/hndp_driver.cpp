@@ -725,13 +725,17 @@ void HndpTrainer::Pretrain(const RunOptions& o, int* budget) {
 }
 
 // Held-out score of the pretrained trunk on inputs_.pretrain_check: can it
-// see what the policy needs? "" without checks.
+// see what the policy needs? A dataset holds no images out (a small one needs
+// all it has), so there the training images are scored: that still shows
+// labels or poses the trunk could not learn.
 std::string HndpTrainer::PretrainScore(const nn::NetworkSpec& ps, bool digits, const double* mean,
                                        const double* scale) const {
+  const bool held_out = !inputs_.pretrain_check.empty();
+  const std::vector<Observation>& scored = held_out ? inputs_.pretrain_check : inputs_.pretrain;
   int checked = 0, right = 0;
   double se = 0;
   auto ws = net_->MakeWorkspace();
-  for (const Observation& x : inputs_.pretrain_check) {
+  for (const Observation& x : scored) {
     if (digits ? x.label < 0 : !x.has_object) continue;
     const std::vector<float> img = PrepareFor(images_->Load(x), ps), q = ToFloat(x.q);
     net_->Forward(nn::SampleInput<float>{img.data(), q.data(), nullptr}, ws);
@@ -744,13 +748,15 @@ std::string HndpTrainer::PretrainScore(const nn::NetworkSpec& ps, bool digits, c
         se += std::pow(out[i] * scale[i] + mean[i] - x.object[i], 2);
   }
   if (checked == 0) return "";
-  char b[96];
+  const char* which = held_out ? "held-out" : "of its training";
+  const char* note = held_out ? "" : " (none held out)";
+  char b[160];
   if (digits)
-    std::snprintf(b, sizeof b, "; %d held-out digits: %.1f%% classified right", checked,
+    std::snprintf(b, sizeof b, "; %d %s digits%s: %.1f%% classified right", checked, which, note,
                   100.0 * right / checked);
   else
-    std::snprintf(b, sizeof b, "; %d held-out scenes: object x, y RMS error %.1f mm", checked,
-                  1000 * std::sqrt(se / (2.0 * checked)));
+    std::snprintf(b, sizeof b, "; %d %s scenes%s: object x, y RMS error %.1f mm", checked, which,
+                  note, 1000 * std::sqrt(se / (2.0 * checked)));
   return b;
 }
 
