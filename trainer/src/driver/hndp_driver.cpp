@@ -251,7 +251,8 @@ TrainingInputs InputsFromTask(const Task& task, const TrainConfig& config, uint6
   int m = task.RegionCount(Split::kTrain);
   if (config.regions > 0) m = std::min(m, config.regions);
   const int d = config.demos_per_region;
-  const bool digits = task.Pretraining() == PretrainTarget::kDigitClass;
+  // Digit-labelled regions (writing) pretrain digits, as in Pretrain().
+  const bool digits = task.GetRegion(Split::kTrain, 0).label >= 0;
   double lo[2] = {1e9, 1e9}, hi[2] = {-1e9, -1e9};
   // An observation of region i in the scene (round, seed), learning `expert`.
   auto observe = [&](int i, int round, uint64_t obs_seed, int expert) {

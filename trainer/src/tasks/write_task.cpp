@@ -153,8 +153,6 @@ class WriteTask final : public Task {
     return s;
   }
 
-  PretrainTarget Pretraining() const override { return PretrainTarget::kDigitClass; }
-
   Scene PretrainingScene(Scene scene, double, double, uint64_t seed) const override {
     scene.extra["handwriting_seed"] = StreamSeed(HandwritingStream::kPolicyPretrain, seed);
     scene.extra["hands"] = "pretrain";  // PolicyPretrainHandwriting

@@ -109,10 +109,6 @@ struct ImageSpec {
   int channels = 0;  // 3 = RGB (cv::Mat CV_8UC3 in R,G,B order), 1 = gray (CV_8UC1)
 };
 
-// What the policy's trunk learns to read before distillation (paper §IV):
-// where the object is, or which digit is shown.
-enum class PretrainTarget { kObjectPosition, kDigitClass };
-
 class Task {
  public:
   virtual ~Task() = default;
@@ -148,11 +144,10 @@ class Task {
   // size, NaN or limit violations are failures with a reason.
   virtual Verdict Judge(const Scene& scene, const JointTrajectory& executed) const = 0;
 
-  // What the trunk is pretrained on, and a pretraining scene made from
-  // `scene`: by default the object moved to (x, y) on the table; a digit
-  // task (writing) keeps the board and shows the digit in one of the
-  // pretraining writers' hands, drawn from `seed`.
-  virtual PretrainTarget Pretraining() const { return PretrainTarget::kObjectPosition; }
+  // A scene for the trunk's pretraining made from `scene`: by default the
+  // object moved to (x, y) on the table (the trunk learns where it is); a
+  // task whose regions carry digit labels (writing) keeps the board and
+  // shows the digit in one of the pretraining writers' hands, from `seed`.
   virtual Scene PretrainingScene(Scene scene, double x, double y, uint64_t seed) const {
     (void)seed;
     scene.object.x = x, scene.object.y = y;
