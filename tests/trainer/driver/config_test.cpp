@@ -21,19 +21,19 @@ TEST(TrainConfig, PresetThenFields) {
   EXPECT_EQ(c.budget, "tiny");
   EXPECT_EQ(c.rounds, 4);
   EXPECT_EQ(c.image, BudgetPreset("tiny").image);
-  EXPECT_DOUBLE_EQ(EffectiveAlpha(c, "scoop"), 1.0);
+  EXPECT_DOUBLE_EQ(EffectiveAlpha(c, /*digits=*/false), 1.0);
   ASSERT_EQ(c.convs.size(), 1u);
   EXPECT_EQ(c.convs[0].out_channels, 8);
   // The paper's alpha per task when not given, and beta = 0.1.
   const TrainConfig d = ParseTrainConfig(nlohmann::json::object(), "c");
-  EXPECT_DOUBLE_EQ(EffectiveAlpha(d, "write"), 1.0);
-  EXPECT_DOUBLE_EQ(EffectiveAlpha(d, "pour"), 0.5);
+  EXPECT_DOUBLE_EQ(EffectiveAlpha(d, /*digits=*/true), 1.0);
+  EXPECT_DOUBLE_EQ(EffectiveAlpha(d, /*digits=*/false), 0.5);
   EXPECT_DOUBLE_EQ(d.beta, 0.1);
   // Round trip.
   EXPECT_EQ(TrainConfigToJson(ParseTrainConfig(TrainConfigToJson(c), "c")), TrainConfigToJson(c));
   // As each task trains with it: writing at its own rate, the others without writer digits.
-  const nlohmann::json write = TrainConfigForTaskJson(d, "write"),
-                       pour = TrainConfigForTaskJson(d, "pour");
+  const nlohmann::json write = TrainConfigForTaskJson(d, /*digits=*/true),
+                       pour = TrainConfigForTaskJson(d, /*digits=*/false);
   EXPECT_DOUBLE_EQ(write.at("lr").get<double>(), BudgetPreset("small").lr_write);
   EXPECT_DOUBLE_EQ(pour.at("lr").get<double>(), BudgetPreset("small").lr);
   EXPECT_EQ(write.at("writer_obs"), BudgetPreset("small").writer_obs);
@@ -84,26 +84,28 @@ TEST(TrainConfig, DistillLearningRateIsACosinePerRound) {
 
 TEST(TrainConfig, WritingHasItsOwnRatesUnlessGiven) {
   const TrainConfig small = BudgetPreset("small");
-  EXPECT_DOUBLE_EQ(EffectiveLearningRate(small, "scoop"), 3e-4);
-  EXPECT_DOUBLE_EQ(EffectiveLearningRate(small, "pour"), 3e-4);
-  EXPECT_DOUBLE_EQ(EffectiveLearningRate(small, "write"), 3e-5);
+  EXPECT_DOUBLE_EQ(EffectiveLearningRate(small, /*digits=*/false), 3e-4);
+  EXPECT_DOUBLE_EQ(EffectiveLearningRate(small, /*digits=*/true), 3e-5);
   EXPECT_EQ(small.writer_obs, 60);
   // Writing's later rounds keep its round-0 rate; the tabletop tasks fine-tune.
   for (const char* budget : {"tiny", "small", "paper"}) {
     const TrainConfig p = BudgetPreset(budget);
-    EXPECT_DOUBLE_EQ(ConfigForTask(p, "write").refine_lr, 1.0) << budget;
-    EXPECT_DOUBLE_EQ(ConfigForTask(p, "scoop").refine_lr, 0.25) << budget;
-    EXPECT_DOUBLE_EQ(ConfigForTask(p, "write").lr, p.lr_write) << budget;
-    EXPECT_DOUBLE_EQ(DistillLearningRate(ConfigForTask(p, "write"), 1, 0), p.lr_write) << budget;
+    EXPECT_DOUBLE_EQ(ConfigForTask(p, /*digits=*/true).refine_lr, 1.0) << budget;
+    EXPECT_DOUBLE_EQ(ConfigForTask(p, /*digits=*/false).refine_lr, 0.25) << budget;
+    EXPECT_DOUBLE_EQ(ConfigForTask(p, /*digits=*/true).lr, p.lr_write) << budget;
+    EXPECT_DOUBLE_EQ(DistillLearningRate(ConfigForTask(p, /*digits=*/true), 1, 0), p.lr_write)
+        << budget;
   }
   const TrainConfig given =
       ParseTrainConfig(nlohmann::json::parse(R"({"lr":1e-4,"refine_lr":0.5})"), "c");
-  EXPECT_DOUBLE_EQ(EffectiveLearningRate(given, "write"), 1e-4);
-  EXPECT_DOUBLE_EQ(EffectiveLearningRate(given, "scoop"), 1e-4);
-  EXPECT_DOUBLE_EQ(ConfigForTask(given, "write").refine_lr, 0.5);
-  EXPECT_DOUBLE_EQ(ConfigForTask(given, "pour").refine_lr, 0.5);
-  EXPECT_DOUBLE_EQ(TrainConfigForTaskJson(small, "write").at("refine_lr").get<double>(), 1.0);
-  EXPECT_DOUBLE_EQ(TrainConfigForTaskJson(small, "scoop").at("refine_lr").get<double>(), 0.25);
+  EXPECT_DOUBLE_EQ(EffectiveLearningRate(given, /*digits=*/true), 1e-4);
+  EXPECT_DOUBLE_EQ(EffectiveLearningRate(given, /*digits=*/false), 1e-4);
+  EXPECT_DOUBLE_EQ(ConfigForTask(given, /*digits=*/true).refine_lr, 0.5);
+  EXPECT_DOUBLE_EQ(ConfigForTask(given, /*digits=*/false).refine_lr, 0.5);
+  EXPECT_DOUBLE_EQ(TrainConfigForTaskJson(small, /*digits=*/true).at("refine_lr").get<double>(),
+                   1.0);
+  EXPECT_DOUBLE_EQ(TrainConfigForTaskJson(small, /*digits=*/false).at("refine_lr").get<double>(),
+                   0.25);
   EXPECT_EQ(Error(R"({"writer_obs":-1})"),
             "cfg.json: field 'writer_obs': expected an integer >= 0, got -1");
 }

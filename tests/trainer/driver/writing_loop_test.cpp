@@ -65,8 +65,8 @@ TEST(WritingInputs, PretrainingAndWriterObservationsAreOtherPeoplesDigits) {
 
 // A robot's writing dataset is named by its cell, not "write": its digit
 // labels alone make the trunk learn digits (the board does not move, so
-// object regression would learn nothing).
-TEST(WritingInputs, DatasetWithDigitLabelsPretrainsDigitsWhateverItsName) {
+// object regression would learn nothing) and set the writing presets.
+TEST(WritingInputs, DatasetWithDigitLabelsTrainsAsWritingWhateverItsName) {
   const std::unique_ptr<Task> task = MakeTask("write");
   const std::string dir = (std::filesystem::path(testing::TempDir()) /
                            ("hndp_board_digits_" + std::to_string(::getpid())))
@@ -82,6 +82,11 @@ TEST(WritingInputs, DatasetWithDigitLabelsPretrainsDigitsWhateverItsName) {
   const TrainingInputs in = InputsFromDataset(ds, c, 1);
   const size_t n = 2 * in.state.region_names.size();  // every observation is labelled
   ASSERT_EQ(in.pretrain.size(), n);
+  // Writing's rates and alpha = 1, as for --task write (the tiny preset's
+  // tabletop ones differ: 3e-3 / 0.25 / 0.5).
+  EXPECT_DOUBLE_EQ(in.state.config.lr, c.lr_write);
+  EXPECT_DOUBLE_EQ(in.state.config.refine_lr, c.refine_lr_write);
+  EXPECT_DOUBLE_EQ(in.state.alpha, 1.0);
   const FileImageSource images;
   HndpTrainer t(in, &images);
   std::vector<std::string> lines;

@@ -98,12 +98,11 @@ std::vector<uint8_t> ReadBytes(const std::string& path) {
 
 // What makes a kept cell the same experiment as the one asked for (the
 // budget is the config's "budget" field).
-nlohmann::json CellSignature(const Table1Options& o, const TrainConfig& cfg,
-                             const std::string& task) {
+nlohmann::json CellSignature(const Table1Options& o, const TrainConfig& cfg, bool digits) {
   return {{"seed", o.seed},
           {"trials", o.trials},
           {"trainer", HNDP_VERSION_STRING},
-          {"config", TrainConfigForTaskJson(cfg, task)}};
+          {"config", TrainConfigForTaskJson(cfg, digits)}};
 }
 
 // First field where `kept` and `want` differ, as "trials 3, this run 4"
@@ -311,13 +310,16 @@ Table1Result RunTable1(const Table1Options& o) {
   const std::string cells_dir = o.out_dir.empty() ? "" : o.out_dir + "/cells";
   if (!cells_dir.empty()) fs::create_directories(cells_dir);
   res.complete = true;
+  std::vector<bool> digits;  // per task: writing presets (WritesDigits)
+  for (const std::string& tn : o.tasks) digits.push_back(WritesDigits(*MakeTask(tn)));
   for (const Table1Method& m : res.methods) {
     const bool wanted =
         o.train && (o.methods.empty() ||
                     std::find(o.methods.begin(), o.methods.end(), m.key) != o.methods.end());
-    for (const std::string& tn : o.tasks) {
+    for (size_t t = 0; t < o.tasks.size(); ++t) {
+      const std::string& tn = o.tasks[t];
       const std::string stem = cells_dir.empty() ? "" : cells_dir + "/" + tn + "-" + m.key;
-      const nlohmann::json signature = CellSignature(o, MethodConfig(m, base), tn);
+      const nlohmann::json signature = CellSignature(o, MethodConfig(m, base), digits[t]);
       Table1Cell cell;
       if (!stem.empty()) cell = LoadCell(stem + ".json", signature);
       if (cell.done) {

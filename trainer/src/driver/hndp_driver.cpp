@@ -205,6 +205,13 @@ TrainingState StateFromJson(const json& j) {
   return s;
 }
 
+bool WritesDigits(const TrainingState& s) {
+  return std::any_of(s.observations.begin(), s.observations.end(),
+                     [](const Observation& o) { return o.label >= 0; });
+}
+
+bool WritesDigits(const Task& task) { return task.GetRegion(Split::kTrain, 0).label >= 0; }
+
 // --------------------------------------------------------------------------- images
 
 cv::Mat SimImageSource::Load(const Observation& o) const {
@@ -237,11 +244,13 @@ cv::Mat FileImageSource::Load(const Observation& o) const {
 TrainingInputs InputsFromTask(const Task& task, const TrainConfig& config, uint64_t seed) {
   TrainingInputs in;
   TrainingState& s = in.state;
-  s.config = ConfigForTask(config, task.Name());
+  // Digit-labelled regions (writing): writing presets, digit pretraining.
+  const bool digits = WritesDigits(task);
+  s.config = ConfigForTask(config, digits);
   s.seed = seed;
   s.task = task.Name();
   s.points = kDemoPoints;
-  s.alpha = EffectiveAlpha(config, s.task);
+  s.alpha = EffectiveAlpha(config, digits);
   in.robot = task.Robot();
   in.robot_name = task.RobotName();
   const ImageSpec im = task.Image();
@@ -251,8 +260,6 @@ TrainingInputs InputsFromTask(const Task& task, const TrainConfig& config, uint6
   int m = task.RegionCount(Split::kTrain);
   if (config.regions > 0) m = std::min(m, config.regions);
   const int d = config.demos_per_region;
-  // Digit-labelled regions (writing) pretrain digits, as in Pretrain().
-  const bool digits = task.GetRegion(Split::kTrain, 0).label >= 0;
   double lo[2] = {1e9, 1e9}, hi[2] = {-1e9, -1e9};
   // An observation of region i in the scene (round, seed), learning `expert`.
   auto observe = [&](int i, int round, uint64_t obs_seed, int expert) {
@@ -316,12 +323,9 @@ TrainingInputs InputsFromTask(const Task& task, const TrainConfig& config, uint6
 TrainingInputs InputsFromDataset(const Dataset& ds, const TrainConfig& config, uint64_t seed) {
   TrainingInputs in;
   TrainingState& s = in.state;
-  s.config = ConfigForTask(config, ds.task_name);
-  s.config.demos_per_region = 1;
   s.seed = seed;
   s.task = ds.task_name;
   s.points = ds.trajectory_points;
-  s.alpha = EffectiveAlpha(config, s.task);
   s.joint_names = ds.joint_names;
   in.robot = ds.robot;
   in.robot_name = ds.robot_name;
@@ -361,6 +365,11 @@ TrainingInputs InputsFromDataset(const Dataset& ds, const TrainConfig& config, u
       if (d.has_object || d.label >= 0) in.pretrain.push_back(o);
     }
   }
+  // Digit labels mean writing, whatever the dataset's task is called.
+  const bool digits = WritesDigits(s);
+  s.config = ConfigForTask(config, digits);
+  s.config.demos_per_region = 1;
+  s.alpha = EffectiveAlpha(config, digits);
   return in;
 }
 
@@ -467,8 +476,8 @@ std::unique_ptr<HndpTrainer> HndpTrainer::Resume(const std::string& path, Traini
   TrainingState saved = StateFromJson(ck.meta.at("state"));
   const TrainingState& fresh = t->inputs_.state;
   if (saved.seed != fresh.seed || saved.task != fresh.task ||
-      TrainConfigForTaskJson(saved.config, saved.task) !=
-          TrainConfigForTaskJson(fresh.config, fresh.task) ||
+      TrainConfigForTaskJson(saved.config, WritesDigits(saved)) !=
+          TrainConfigForTaskJson(fresh.config, WritesDigits(fresh)) ||
       saved.region_names != fresh.region_names)
     throw std::runtime_error(path + ": checkpoint was made with another task, seed or config");
   t->inputs_.state = std::move(saved);
@@ -613,10 +622,8 @@ void HndpTrainer::Pretrain(const RunOptions& o, int* budget) {
   TrainingState& s = inputs_.state;
   const TrainConfig& c = s.config;
   const nn::NetworkSpec policy = PolicySpec();
-  // Digit classification when the pretraining observations are labelled
-  // (writing, or a dataset with digit labels), else object position.
-  const bool digits = std::any_of(inputs_.pretrain.begin(), inputs_.pretrain.end(),
-                                  [](const Observation& x) { return x.label >= 0; });
+  // Digit classification when writing, else object position.
+  const bool digits = WritesDigits(s);
   std::vector<const Observation*> data;
   for (const Observation& x : inputs_.pretrain)
     if (digits ? x.label >= 0 : x.has_object) data.push_back(&x);

@@ -250,16 +250,16 @@ json TrainConfigToJson(const TrainConfig& c) {
   return j;
 }
 
-TrainConfig ConfigForTask(const TrainConfig& c, const std::string& task) {
+TrainConfig ConfigForTask(const TrainConfig& c, bool digits) {
   TrainConfig as_trained = c;
-  as_trained.lr = EffectiveLearningRate(c, task);
-  if (task == "write") as_trained.refine_lr = c.refine_lr_write;
+  as_trained.lr = EffectiveLearningRate(c, digits);
+  if (digits) as_trained.refine_lr = c.refine_lr_write;
   return as_trained;
 }
 
-json TrainConfigForTaskJson(const TrainConfig& c, const std::string& task) {
-  json j = TrainConfigToJson(ConfigForTask(c, task));
-  if (task != "write") j.erase("writer_obs");
+json TrainConfigForTaskJson(const TrainConfig& c, bool digits) {
+  json j = TrainConfigToJson(ConfigForTask(c, digits));
+  if (!digits) j.erase("writer_obs");
   return j;
 }
 
@@ -279,10 +279,10 @@ double DistillImagesLeft(const TrainConfig& c, int round, int epoch, int observa
   return left;
 }
 
-double DefaultAlpha(const std::string& task) { return task == "write" ? 1.0 : 0.5; }
+double DefaultAlpha(bool digits) { return digits ? 1.0 : 0.5; }
 
-double EffectiveLearningRate(const TrainConfig& c, const std::string& task) {
-  return task == "write" ? c.lr_write : c.lr;
+double EffectiveLearningRate(const TrainConfig& c, bool digits) {
+  return digits ? c.lr_write : c.lr;
 }
 
 }  // namespace hndp::trainer::driver

@@ -89,6 +89,13 @@ struct TrainingState {
 nlohmann::json StateToJson(const TrainingState& s);
 TrainingState StateFromJson(const nlohmann::json& j);
 
+// Writing: the observations carry digit labels (a built-in task's regions or
+// a dataset's observations), whatever the task is called. It decides what
+// pretraining learns (digit class, else object position) and the writing
+// presets (ConfigForTask). The Task overload asks its first training region.
+bool WritesDigits(const TrainingState& s);
+bool WritesDigits(const Task& task);
+
 // Supplies observation images (renders simulated scenes, reads files).
 class ImageSource {
  public:

@@ -73,12 +73,15 @@ TrainConfig BudgetPreset(const std::string& budget);
 TrainConfig ParseTrainConfig(const nlohmann::json& j, const std::string& source);
 TrainConfig ReadTrainConfig(const std::string& path);
 nlohmann::json TrainConfigToJson(const TrainConfig& c);
-// The config as `task` trains with it: writing's lr and refine_lr are
-// lr_write and refine_lr_write. What a run's state and model record.
-TrainConfig ConfigForTask(const TrainConfig& c, const std::string& task);
-// Its JSON, what decides whether two runs are the same experiment (writing's
-// writer_obs is left out for the other tasks, which never read it).
-nlohmann::json TrainConfigForTaskJson(const TrainConfig& c, const std::string& task);
+// `digits`: the task writes digits (its regions or observations carry digit
+// labels, WritesDigits in hndp_driver.h), whatever it is called; the writing
+// presets below follow it. A config as such a task trains with it: its lr and
+// refine_lr are lr_write and refine_lr_write. What a run's state and model
+// record.
+TrainConfig ConfigForTask(const TrainConfig& c, bool digits);
+// Its JSON, what decides whether two runs are the same experiment (writer_obs
+// is left out for tasks without digits, which never read it).
+nlohmann::json TrainConfigForTaskJson(const TrainConfig& c, bool digits);
 
 // Adam's rate in distillation epoch `epoch` of round `round`: cosine from the
 // round's peak (lr in round 0, lr * refine_lr after: later rounds fine-tune)
@@ -95,11 +98,11 @@ double DistillLearningRate(const TrainConfig& c, int round, int epoch);
 double DistillImagesLeft(const TrainConfig& c, int round, int epoch, int observations, int regions,
                          int end);
 
-double DefaultAlpha(const std::string& task);  // 1 for "write", 0.5 otherwise
-// lr_write for "write", lr otherwise.
-double EffectiveLearningRate(const TrainConfig& c, const std::string& task);
-inline double EffectiveAlpha(const TrainConfig& c, const std::string& task) {
-  return c.alpha >= 0 ? c.alpha : DefaultAlpha(task);
+double DefaultAlpha(bool digits);  // 1 writing digits, 0.5 otherwise
+// lr_write writing digits, lr otherwise.
+double EffectiveLearningRate(const TrainConfig& c, bool digits);
+inline double EffectiveAlpha(const TrainConfig& c, bool digits) {
+  return c.alpha >= 0 ? c.alpha : DefaultAlpha(digits);
 }
 
 }  // namespace hndp::trainer::driver
