@@ -50,6 +50,7 @@ struct EvalOptions {
   std::string images;
   int trials = 1;
   uint64_t scene_seed = driver::kHeldOutSeed;
+  bool ignore_rate_limits = false;  // diagnostic: judge the motion, not its rates
 };
 
 // Why a scene failed, grouped by the text before the first number.
@@ -145,6 +146,21 @@ void Report(const EvalOptions& o, const Task& task, const std::string& what,
       task.Name().c_str(), what.c_str(), result.successes, result.trials, 100.0 * result.rate(),
       100 * lo, 100 * hi, result.rms_jerk);
   for (const auto& [text, count] : reasons) std::printf("  %3d x %s...\n", count, text.c_str());
+  if (o.ignore_rate_limits) {
+    int over = 0, over_passed = 0;
+    for (const driver::EvalTrial& trial : result.details)
+      for (const auto& [name, value] : trial.verdict.metrics)
+        if (name == "rate_limits_ok" && value == 0) ++over, over_passed += trial.verdict.success;
+    if (over == 0)
+      std::printf(
+          "rate-limit check off: every trajectory is inside the velocity, acceleration "
+          "and jerk limits\n");
+    else
+      std::printf(
+          "rate-limit check off: %d/%d trajectories exceed a velocity, acceleration or jerk "
+          "limit (%d of them succeeded); the runtime and the bridge refuse them\n",
+          over, result.trials, over_passed);
+  }
 }
 
 void EvalModel(const EvalOptions& o, const Task& task, Split split) {
@@ -225,6 +241,7 @@ void RunEval(const EvalOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw hndp::cli::UserError(std::string("--task: ") + e.what());
   }
+  task->SetRateLimitCheck(!o.ignore_rate_limits);
   Split split;
   try {
     split = ParseSplit(o.split);
@@ -263,6 +280,9 @@ hndp::cli::Registrar reg("eval", [](CLI::App& app) {
   s->add_option("--images", o->images,
                 "write: folder of digit images DIR/<digit>/*.png or DIR/<digit>_*.png");
   s->add_option("--plots", o->plots, "write the tool path over each scene as PNG here");
+  s->add_flag("--ignore-rate-limits", o->ignore_rate_limits,
+              "diagnostic: do not fail trajectories for velocity, acceleration or jerk (the "
+              "runtime and the bridge still refuse them)");
   s->callback([o] { RunEval(*o); });
 });
 

@@ -203,6 +203,55 @@ TEST(EvalCli, DigitPhotosFeedEvalImages) {
   EXPECT_NE(r.out.find("write images: 0/160 succeeded"), std::string::npos) << r.out;
 }
 
+// A shaky expert (j2 +-1 mrad every step) is refused for its acceleration;
+// --ignore-rate-limits judges the motion instead and counts what it let through.
+TEST(EvalCli, IgnoreRateLimitsJudgesTheMotionAndSaysWhatItLetThrough) {
+  const fs::path dir = fs::path(HNDP_BINARY_DIR) / "tests" / "eval_cli_rate_limits";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  for (int r = 0; r < 10; ++r) {
+    const fs::path demo = dir / "demo.csv";
+    ASSERT_EQ(RunHndp("sim demo --task scoop --split test --region " + std::to_string(r) +
+                      " --seed " + std::to_string(r) + " --out " + demo.string())
+                  .code,
+              0);
+    std::ifstream in(demo);
+    std::ofstream out(dir / ("test-0" + std::to_string(r) + "-0.csv"));
+    std::string line;
+    for (int row = -1; std::getline(in, line); ++row) {  // header, t = 0, then the points
+      if (row >= 1) {
+        const size_t a = line.find(',', line.find(',') + 1), b = line.find(',', a + 1);
+        const double j2 = std::stod(line.substr(a + 1, b - a - 1)) + (row % 2 ? 1e-3 : -1e-3);
+        char value[32];
+        std::snprintf(value, sizeof value, "%.9f", j2);
+        line = line.substr(0, a + 1) + value + line.substr(b);
+      }
+      out << line << "\n";
+    }
+    out.close();
+    fs::remove(demo);
+  }
+  const std::string args = "eval --task scoop --split test --trajectories " + dir.string();
+  const Result strict = RunHndp(args);
+  EXPECT_EQ(strict.code, 1) << strict.out;
+  EXPECT_NE(strict.out.find("scoop test: 0/10 succeeded"), std::string::npos) << strict.out;
+  EXPECT_NE(strict.out.find("10 x rejected by the joint-limit check: j..."), std::string::npos)
+      << strict.out;
+  EXPECT_NE(strict.out.find("test-04-0.csv, scene seed 4: FAILURE - rejected by the "
+                            "joint-limit check: j2 acceleration"),
+            std::string::npos)
+      << strict.out;
+  EXPECT_EQ(strict.out.find("rate-limit check off"), std::string::npos) << strict.out;
+  const Result loose = RunHndp(args + " --ignore-rate-limits");
+  EXPECT_EQ(loose.code, 0) << loose.out;
+  EXPECT_NE(loose.out.find("scoop test: 10/10 succeeded"), std::string::npos) << loose.out;
+  EXPECT_NE(loose.out.find("rate-limit check off: 10/10 trajectories exceed a velocity, "
+                           "acceleration or jerk limit (10 of them succeeded); the runtime and "
+                           "the bridge refuse them"),
+            std::string::npos)
+      << loose.out;
+}
+
 TEST(EvalCli, ModelAndTrajectoriesAreExclusive) {
   const Result r = RunHndp("eval --task scoop --model a.hndp --trajectories d");
   EXPECT_EQ(r.code, 2);

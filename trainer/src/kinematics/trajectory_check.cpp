@@ -27,20 +27,20 @@ LimitCheck CheckJointLimits(const RobotModel& robot, const double* start_q,
   const int n = robot.dof;
   if (traj.dof != n || traj.points() < 1 ||
       traj.q.size() != static_cast<size_t>(traj.points()) * n) {
-    r.ok = false;
+    r.ok = r.path_ok = false;
     r.violations.push_back("trajectory has " + std::to_string(traj.dof) + " joints and " +
                            std::to_string(traj.q.size()) + " values, expected " +
                            std::to_string(n) + " joints");
     return r;
   }
   if (!(traj.period > 0)) {
-    r.ok = false;
+    r.ok = r.path_ok = false;
     r.violations.push_back("trajectory period must be > 0");
     return r;
   }
   for (size_t i = 0; i < traj.q.size(); ++i) {
     if (!std::isfinite(traj.q[i])) {
-      r.ok = false;
+      r.ok = r.path_ok = false;
       r.violations.push_back("point " + std::to_string(i / n) + " j" + std::to_string(i % n + 1) +
                              " is not finite");
       return r;
@@ -89,11 +89,13 @@ LimitCheck CheckJointLimits(const RobotModel& robot, const double* start_q,
     r.acceleration_ratio = std::max(r.acceleration_ratio, wa.ratio);
     r.jerk_ratio = std::max(r.jerk_ratio, wj.ratio);
     if (wp.ratio > 1) {
+      r.path_ok = false;
       char buf[160];
       std::snprintf(buf, sizeof buf, "j%d position %.4f rad at t=%.2f s is outside [%.4f, %.4f]",
                     j + 1, wp.value, wp.t, l.q_min, l.q_max);
       found.push_back({wp.ratio, buf});
     }
+    if (wv.ratio > 1 || wa.ratio > 1 || wj.ratio > 1) r.rates_ok = false;
     if (wv.ratio > 1) found.push_back({wv.ratio, Line(j, "velocity", "rad/s", wv)});
     if (wa.ratio > 1) found.push_back({wa.ratio, Line(j, "acceleration", "rad/s^2", wa)});
     if (wj.ratio > 1) found.push_back({wj.ratio, Line(j, "jerk", "rad/s^3", wj)});

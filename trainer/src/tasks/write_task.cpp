@@ -218,7 +218,8 @@ class WriteTask final : public Task {
     v.metrics.emplace_back("velocity_ratio", limits.velocity_ratio);
     v.metrics.emplace_back("acceleration_ratio", limits.acceleration_ratio);
     v.metrics.emplace_back("jerk_ratio", limits.jerk_ratio);
-    if (!limits.ok) {
+    v.metrics.emplace_back("rate_limits_ok", limits.rates_ok ? 1 : 0);
+    if (!limits.ok && (check_rate_limits_ || !limits.path_ok)) {
       v.reasons.push_back("rejected by the joint-limit check: " + limits.violations.front());
       return v;
     }

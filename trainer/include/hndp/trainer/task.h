@@ -141,8 +141,18 @@ class Task {
 
   // Executes `executed` (the commanded joints, starting from scene.start_q)
   // in the scene and judges it. Never throws for bad trajectories: wrong
-  // size, NaN or limit violations are failures with a reason.
+  // size, NaN or limit violations are failures with a reason. The metric
+  // "rate_limits_ok" (1/0) says whether velocity, acceleration, jerk and rest
+  // were inside the limits.
   virtual Verdict Judge(const Scene& scene, const JointTrajectory& executed) const = 0;
+
+  // Diagnostic only (`hndp eval --ignore-rate-limits`): off, Judge no longer
+  // fails a trajectory for its velocity, acceleration, jerk or rest, only
+  // for its path (shape, NaN, positions) and the task. It tells whether a
+  // shaky policy had the right motion; the runtime and the bridge refuse
+  // such trajectories whatever this says. On by default.
+  void SetRateLimitCheck(bool on) { check_rate_limits_ = on; }
+  bool RateLimitCheck() const { return check_rate_limits_; }
 
   // A scene for the trunk's pretraining made from `scene`: by default the
   // object moved to (x, y) on the table (the trunk learns where it is); a
@@ -172,6 +182,9 @@ class Task {
   // Task description stored in dataset.json ("task" object): geometry, tool,
   // success thresholds. Must be JSON-serialisable and deterministic.
   virtual nlohmann::json Metadata() const = 0;
+
+ protected:
+  bool check_rate_limits_ = true;
 };
 
 // "scoop" | "pour" | "write" → a new task; throws std::invalid_argument

@@ -17,6 +17,12 @@ namespace hndp::trainer {
 
 struct LimitCheck {
   bool ok = true;
+  // ok = path_ok && rates_ok. The path: right shape, finite, every position
+  // inside its range (what a judge still asks with its rate-limit check off,
+  // Task::SetRateLimitCheck). The rates: velocity, acceleration and jerk,
+  // rest before and after included (not measured, so true, for a path of
+  // the wrong shape or with NaN).
+  bool path_ok = true, rates_ok = true;
   // One line per violated quantity and joint, worst case first, e.g.
   // "j2 acceleration 9.10 rad/s^2 at t=0.46 s exceeds 7.50".
   std::vector<std::string> violations;
