@@ -111,4 +111,16 @@ LimitCheck CheckJointLimits(const RobotModel& robot, const double* start_q,
   return r;
 }
 
+bool PassesJointLimits(const RobotModel& robot, const double* start_q,
+                       const JointTrajectory& trajectory, bool check_rates, Verdict* v) {
+  const LimitCheck limits = CheckJointLimits(robot, start_q, trajectory);
+  v->metrics.emplace_back("velocity_ratio", limits.velocity_ratio);
+  v->metrics.emplace_back("acceleration_ratio", limits.acceleration_ratio);
+  v->metrics.emplace_back("jerk_ratio", limits.jerk_ratio);
+  v->metrics.emplace_back("rate_limits_ok", limits.rates_ok ? 1 : 0);
+  if (limits.ok || (!check_rates && limits.path_ok)) return true;
+  v->reasons.push_back("rejected by the joint-limit check: " + limits.violations.front());
+  return false;
+}
+
 }  // namespace hndp::trainer

@@ -291,15 +291,8 @@ bool TabletopTask::JudgeCommon(const Scene& scene, const JointTrajectory& execut
                          std::to_string(kDemoPoints) + " of " + std::to_string(robot_.dof));
     return false;
   }
-  const LimitCheck limits = CheckJointLimits(robot_, scene.start_q.data(), executed);
-  v->metrics.emplace_back("velocity_ratio", limits.velocity_ratio);
-  v->metrics.emplace_back("acceleration_ratio", limits.acceleration_ratio);
-  v->metrics.emplace_back("jerk_ratio", limits.jerk_ratio);
-  v->metrics.emplace_back("rate_limits_ok", limits.rates_ok ? 1 : 0);
-  if (!limits.ok && (check_rate_limits_ || !limits.path_ok)) {
-    v->reasons.push_back("rejected by the joint-limit check: " + limits.violations.front());
+  if (!PassesJointLimits(robot_, scene.start_q.data(), executed, check_rate_limits_, v))
     return false;
-  }
   double lowest = 1e9;
   int at = 0;
   for (int k = 0; k < executed.points(); ++k) {

@@ -37,4 +37,10 @@ struct LimitCheck {
 LimitCheck CheckJointLimits(const RobotModel& robot, const double* start_q,
                             const JointTrajectory& trajectory);
 
+// Every judge's limit step: CheckJointLimits, its ratios and rate_limits_ok
+// (1/0) added to v->metrics; false, with the worst violation as v's reason,
+// when the trajectory is refused (with check_rates off, only for its path).
+bool PassesJointLimits(const RobotModel& robot, const double* start_q,
+                       const JointTrajectory& trajectory, bool check_rates, Verdict* v);
+
 }  // namespace hndp::trainer
