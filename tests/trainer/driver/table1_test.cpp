@@ -92,7 +92,11 @@ TEST(Table1, TinyBudgetRunsAndTheTableIsWellFormed) {
        {"table1.md", "table1.json", "fig6_success_vs_round.png", "fig4_scoop_joints.png"})
     EXPECT_TRUE(fs::exists(o.out_dir + "/" + f)) << f;
   for (const Table1Method& m : Table1Methods()) {
-    EXPECT_TRUE(fs::exists(o.out_dir + "/cells/scoop-" + m.key + ".json")) << m.key;
+    std::ifstream cell(o.out_dir + "/cells/scoop-" + m.key + ".json");
+    ASSERT_TRUE(cell) << m.key;
+    const nlohmann::json j = nlohmann::json::parse(cell);
+    EXPECT_EQ(j.at("task"), "scoop") << m.key;
+    EXPECT_EQ(j.at("method"), m.name) << m.key;
     EXPECT_TRUE(fs::exists(o.out_dir + "/cells/scoop-" + m.key + ".hndp")) << m.key;
     EXPECT_FALSE(fs::exists(o.out_dir + "/cells/scoop-" + m.key + ".work")) << m.key;
   }

@@ -329,6 +329,7 @@ Table1Result RunTable1(const Table1Options& o) {
         const std::string fig4 =
             ours && !o.out_dir.empty() ? o.out_dir + "/fig4_" + tn + "_joints.png" : "";
         if (!res.stopped) cell = TrainCell(m, tn, base, o, stem, fig4);
+        cell.task = tn, cell.method = m.name;  // its json names them
         if (!cell.done) {
           if (!res.stopped && o.log)
             o.log("stopped " + m.key + " " + tn + " after " + std::to_string(o.max_epochs) +
