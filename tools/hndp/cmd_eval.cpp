@@ -147,11 +147,7 @@ void Report(const EvalOptions& o, const Task& task, const std::string& what,
       100 * lo, 100 * hi, result.rms_jerk);
   for (const auto& [text, count] : reasons) std::printf("  %3d x %s...\n", count, text.c_str());
   if (o.ignore_rate_limits) {
-    int over = 0, over_passed = 0;
-    for (const driver::EvalTrial& trial : result.details)
-      for (const auto& [name, value] : trial.verdict.metrics)
-        if (name == "rate_limits_ok" && value == 0) ++over, over_passed += trial.verdict.success;
-    if (over == 0)
+    if (result.over_rate_limits == 0)
       std::printf(
           "rate-limit check off: every trajectory is inside the velocity, acceleration "
           "and jerk limits\n");
@@ -159,7 +155,7 @@ void Report(const EvalOptions& o, const Task& task, const std::string& what,
       std::printf(
           "rate-limit check off: %d/%d trajectories exceed a velocity, acceleration or jerk "
           "limit (%d of them succeeded); the runtime and the bridge refuse them\n",
-          over, result.trials, over_passed);
+          result.over_rate_limits, result.trials, result.over_rate_limits_succeeded);
   }
 }
 

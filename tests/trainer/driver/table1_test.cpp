@@ -57,6 +57,7 @@ TEST(Table1, TinyBudgetRunsAndTheTableIsWellFormed) {
   const Table1Result r = RunTable1(o);
   ASSERT_EQ(r.cells.size(), 8u);
   EXPECT_TRUE(r.complete);
+  int over = 0, over_passed = 0;
   for (const auto& c : r.cells) {
     EXPECT_TRUE(c.done);
     EXPECT_FALSE(c.reused);
@@ -64,7 +65,14 @@ TEST(Table1, TinyBudgetRunsAndTheTableIsWellFormed) {
     EXPECT_GE(c.test.successes, 0);
     EXPECT_TRUE(std::isfinite(c.test.rms_jerk));
     EXPECT_GT(c.test.rms_jerk, 0);
+    // Off, the check passes what it failed for rates alone, and nothing else.
+    EXPECT_EQ(c.rates_off.trials, 3) << c.method;
+    EXPECT_EQ(c.test.successes, c.rates_off.successes - c.rates_off.over_rate_limits_succeeded)
+        << c.method;
+    over += c.rates_off.over_rate_limits, over_passed += c.rates_off.over_rate_limits_succeeded;
   }
+  EXPECT_GT(over, 0);  // the tiny vanilla heads exceed a limit: the check was off
+  EXPECT_GT(over_passed, 0);
   // Iterative methods report success per round.
   EXPECT_EQ(r.Cell(7, 0)->train_success.size(), size_t(BudgetPreset("tiny").rounds));
   EXPECT_EQ(r.Cell(7, 0)->test_success.size(), size_t(BudgetPreset("tiny").rounds));
@@ -79,7 +87,10 @@ TEST(Table1, TinyBudgetRunsAndTheTableIsWellFormed) {
     if (line.find("| 1x |") != std::string::npos || line.find("| 5x |") != std::string::npos)
       ++method_rows;
   }
-  EXPECT_EQ(method_rows, 16);  // 8 methods, success and jerk tables
+  EXPECT_EQ(method_rows, 24);  // 8 methods: success, jerk and rate-limits-off tables
+  EXPECT_NE(table.find("| Rate-limit check off: success (95% CI), over a limit | #Demos |"),
+            std::string::npos)
+      << table;
   EXPECT_NE(table.find("| **H-NDP (ours)** | 1x | K |"), std::string::npos) << table;
   EXPECT_NE(table.find("| *No local-to-global structure:* |"), std::string::npos);
   EXPECT_EQ(table.find(" - |"), std::string::npos) << table;
@@ -131,6 +142,11 @@ TEST(Table1, KeptCellsAreReusedAndCellsNotRunPrintAsDash) {
   EXPECT_TRUE(again.Cell(0, 0)->reused);
   EXPECT_EQ(again.Cell(0, 0)->test.successes, first.Cell(0, 0)->test.successes);
   EXPECT_EQ(again.Cell(0, 0)->test.rms_jerk, first.Cell(0, 0)->test.rms_jerk);
+  // Measured again on the kept model: what its training run measured.
+  EXPECT_EQ(again.Cell(0, 0)->rates_off.trials, 3);
+  EXPECT_EQ(again.Cell(0, 0)->rates_off.successes, first.Cell(0, 0)->rates_off.successes);
+  EXPECT_EQ(again.Cell(0, 0)->rates_off.over_rate_limits,
+            first.Cell(0, 0)->rates_off.over_rate_limits);
   EXPECT_EQ(FormatTable1(again, 3), table);
 
   // --report: the kept cells of every task asked for, whole, training nothing.

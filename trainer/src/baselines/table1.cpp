@@ -183,6 +183,15 @@ Table1Cell LoadCell(const std::string& path, const nlohmann::json& signature) {
   return c;
 }
 
+// Table1Cell::rates_off of a model.
+EvalResult TestWithRateLimitsOff(Task& task, const std::vector<uint8_t>& model, int trials) {
+  task.SetRateLimitCheck(false);
+  EvalResult r = EvaluateModel(task, model, Split::kTest, trials, kHeldOutSeed);
+  task.SetRateLimitCheck(true);
+  r.details.clear();  // a table keeps the counts only
+  return r;
+}
+
 // Trains one method on one task (continuing from `work`/train.ckpt if it is
 // there), evaluates it and keeps its model in `stem`.hndp. done = false when
 // max_epochs stopped it.
@@ -250,6 +259,7 @@ Table1Cell TrainCell(const Table1Method& m, const std::string& tn, const TrainCo
           EvaluateModel(*task, bytes, Split::kTest, o.trials, kHeldOutSeed).rate());
   const std::vector<uint8_t> bytes = tr->ModelBytes();
   cell.test = EvaluateModel(*task, bytes, Split::kTest, o.trials, kHeldOutSeed);
+  cell.rates_off = TestWithRateLimitsOff(*task, bytes, o.trials);
   if (!fig4_path.empty()) Fig4(*task, *tr, bytes, fig4_path);
   if (!stem.empty()) WriteFileAtomically(stem + ".hndp", std::string(bytes.begin(), bytes.end()));
   cell.seconds = elapsed();
@@ -324,6 +334,9 @@ Table1Result RunTable1(const Table1Options& o) {
       if (!stem.empty()) cell = LoadCell(stem + ".json", signature);
       if (cell.done) {
         if (o.log) o.log("kept " + m.key + " " + tn + " from " + stem + ".json" + KeptNote(cell));
+        if (fs::exists(stem + ".hndp"))
+          cell.rates_off =
+              TestWithRateLimitsOff(*MakeTask(tn), ReadBytes(stem + ".hndp"), o.trials);
       } else if (wanted) {
         const bool ours = m.iterative && m.head == "ndp";
         const std::string fig4 =
@@ -365,6 +378,8 @@ Table1Result RunTable1(const Table1Options& o) {
         if (!c->done) continue;
         double lo, hi;
         WilsonInterval(c->test.successes, c->test.trials, &lo, &hi);
+        double off_lo, off_hi;
+        WilsonInterval(c->rates_off.successes, c->rates_off.trials, &off_lo, &off_hi);
         j.push_back({{"method", res.methods[mi].name},
                      {"key", res.methods[mi].key},
                      {"demos", res.methods[mi].demos},
@@ -374,6 +389,11 @@ Table1Result RunTable1(const Table1Options& o) {
                      {"trials", c->test.trials},
                      {"ci95", {lo, hi}},
                      {"rms_jerk", c->test.rms_jerk},
+                     {"rate_limits_off",
+                      {{"successes", c->rates_off.successes},
+                       {"trials", c->rates_off.trials},
+                       {"ci95", {off_lo, off_hi}},
+                       {"over_rate_limits", c->rates_off.over_rate_limits}}},
                      {"train_success_per_round", c->train_success},
                      {"test_success_per_round", c->test_success},
                      {"seconds", c->seconds},
@@ -395,9 +415,10 @@ std::string FormatTable1(const Table1Result& r, int trials) {
     for (size_t i = 0; i < r.tasks.size(); ++i) out += "---|";
     out += "\n";
   };
-  for (int pass = 0; pass < 2; ++pass) {
-    std::snprintf(b, sizeof b, "%s", pass == 0 ? "Test success (95% CI)" : "RMS jerk [rad/s^3]");
-    header(b);
+  const char* kTables[] = {"Test success (95% CI)", "RMS jerk [rad/s^3]",
+                           "Rate-limit check off: success (95% CI), over a limit"};
+  for (int pass = 0; pass < 3; ++pass) {
+    header(kTables[pass]);
     std::string group;
     for (size_t mi = 0; mi < r.methods.size(); ++mi) {
       const Table1Method& m = r.methods[mi];
@@ -412,15 +433,18 @@ std::string FormatTable1(const Table1Result& r, int trials) {
              (m.demos == 1 ? "1x" : "5x") + " | " + (m.iterative ? "K" : "1") + " |";
       for (size_t ti = 0; ti < r.tasks.size(); ++ti) {
         const Table1Cell* c = r.Cell(int(mi), int(ti));
-        if (!c->done) {
+        const EvalResult& e = pass == 2 ? c->rates_off : c->test;
+        double lo, hi;
+        WilsonInterval(e.successes, e.trials, &lo, &hi);
+        if (!c->done || e.trials == 0)
           std::snprintf(b, sizeof b, " - |");
-        } else if (pass == 0) {
-          double lo, hi;
-          WilsonInterval(c->test.successes, c->test.trials, &lo, &hi);
-          std::snprintf(b, sizeof b, " %.2f [%.2f, %.2f] |", c->test.rate(), lo, hi);
-        } else {
-          std::snprintf(b, sizeof b, " %.1f |", c->test.rms_jerk);
-        }
+        else if (pass == 0)
+          std::snprintf(b, sizeof b, " %.2f [%.2f, %.2f] |", e.rate(), lo, hi);
+        else if (pass == 1)
+          std::snprintf(b, sizeof b, " %.1f |", e.rms_jerk);
+        else
+          std::snprintf(b, sizeof b, " %.2f [%.2f, %.2f], %d/%d over |", e.rate(), lo, hi,
+                        e.over_rate_limits, e.trials);
         out += b;
       }
       out += "\n";
@@ -430,6 +454,10 @@ std::string FormatTable1(const Table1Result& r, int trials) {
   std::snprintf(b, sizeof b, "%d held-out trials per cell; K = rounds of the budget.%s\n", trials,
                 r.complete ? "" : " - = not run (`--methods`, `--report`).");
   out += b;
+  out +=
+      "Rate-limit check off: the same test judging the motion without its velocity, "
+      "acceleration and jerk limits (`hndp eval --ignore-rate-limits`), a diagnostic; "
+      "over = trajectories that exceed one, which the runtime and the bridge refuse.\n";
   // Which code trained the cells (kept cells may be from earlier builds).
   std::vector<std::string> sources;
   for (const Table1Cell& c : r.cells)

@@ -72,6 +72,9 @@ EvalResult JudgeTrials(const Task& task, std::vector<EvalTrial> trials) {
     trial.rms_jerk = RmsJerk(trial.executed, trial.scene.start_q.data());
     jerk += trial.rms_jerk;
     r.successes += trial.verdict.success ? 1 : 0;
+    for (const auto& [name, value] : trial.verdict.metrics)
+      if (name == "rate_limits_ok" && value == 0)
+        ++r.over_rate_limits, r.over_rate_limits_succeeded += trial.verdict.success ? 1 : 0;
     ++r.trials;
     r.details.push_back(std::move(trial));
   }

@@ -47,6 +47,10 @@ struct EvalTrial {
 struct EvalResult {
   int trials = 0, successes = 0;
   double rms_jerk = 0;  // mean over trials
+  // Trials whose trajectory exceeds a velocity, acceleration or jerk limit
+  // (verdict metric rate_limits_ok 0), and how many of them succeeded (only
+  // with the task's rate-limit check off, Task::SetRateLimitCheck).
+  int over_rate_limits = 0, over_rate_limits_succeeded = 0;
   std::vector<EvalTrial> details;
   double rate() const { return trials ? double(successes) / trials : 0.0; }
 };

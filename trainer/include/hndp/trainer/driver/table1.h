@@ -54,6 +54,10 @@ struct Table1Cell {
   // before it was recorded): a table built over weeks shows its code per cell.
   std::string trainer_source;
   EvalResult test;
+  // The same test with the task's rate-limit check off (`hndp eval
+  // --ignore-rate-limits`, a diagnostic): the motion judged alone, and its
+  // over_rate_limits. Measured on the kept model each run (trials 0: no model).
+  EvalResult rates_off;
   std::vector<double> train_success, test_success;  // per round (iterative methods)
   double seconds = 0;
 };
@@ -97,8 +101,9 @@ struct Table1Error : std::runtime_error {
 };
 Table1Result RunTable1(const Table1Options& options);
 // Markdown in the paper's layout: success rate with 95% CI per task, then the
-// same layout for the RMS jerk [rad/s^3], then which trainer source trained
-// the cells (one line when all agree, else one per cell).
+// same layout for the RMS jerk [rad/s^3] and for the success with the
+// rate-limit check off (+ how many trajectories exceed a limit), then which
+// trainer source trained the cells (one line when all agree, else one per cell).
 std::string FormatTable1(const Table1Result& r, int trials);
 
 }  // namespace hndp::trainer::driver
