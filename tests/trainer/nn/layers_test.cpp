@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <vector>
 
@@ -96,6 +97,56 @@ TEST(Gemm, FloatKernelMatchesReference) {
   EXPECT_GE(kernels, 1);
   EXPECT_FALSE(UseGemmKernel("neon"));
 }
+
+// A left operand read from runs (an unpadded convolution's patches) gives the
+// bits of the same operand written out, on every packing kernel: runs shorter
+// and longer than a transpose (8) and than a k block (256), ragged row panels
+// and column blocks, alpha and beta.
+TEST(Gemm, RunRowsGiveTheBitsOfTheOperandWrittenOut) {
+  std::mt19937_64 rng(11);
+  const auto image = RandomVector(200000, rng);
+  const std::vector<float> imf(image.begin(), image.end());
+  struct Shape {
+    int m, n, run, runs;
+    long stride;
+  };
+  const Shape shapes[] = {{13, 5, 21, 7, 690},
+                          {97, 64, 320, 5, 6720},
+                          {50, 33, 3, 3, 9},
+                          {8, 1030, 9, 1, 9},
+                          {163, 32, 160, 5, 3232}};
+  int kernels = 0;
+  for (const char* kernel : {"avx512", "avx2"}) {
+    if (!UseGemmKernel(kernel) || PackedBLayout().nr == 0) continue;
+    ++kernels;
+    for (const Shape& sh : shapes)
+      for (float beta : {0.0f, 1.0f}) {
+        SCOPED_TRACE(std::string(kernel) + " m " + std::to_string(sh.m) + " run " +
+                     std::to_string(sh.run));
+        const int k = sh.run * sh.runs;
+        std::vector<const float*> rows(sh.m);
+        std::vector<float> a(size_t(sh.m) * k);
+        for (int i = 0; i < sh.m; ++i) {
+          rows[i] = imf.data() + (i * 37) % 1000;
+          for (int p = 0; p < k; ++p)
+            a[size_t(i) * k + p] = rows[i][p / sh.run * sh.stride + p % sh.run];
+        }
+        const auto b = RandomVector(size_t(sh.n) * k, rng);
+        const std::vector<float> bf(b.begin(), b.end());
+        const auto c0 = RandomVector(size_t(sh.m) * sh.n, rng);
+        std::vector<float> plain(c0.begin(), c0.end()), runs = plain;
+        Gemm<float>(Op::kNone, Op::kTranspose, sh.m, sh.n, k, 0.75f, a.data(), k, bf.data(), k,
+                    beta, plain.data(), sh.n);
+        GemmRunRows({rows.data(), sh.run, sh.stride}, Op::kTranspose, sh.m, sh.n, k, 0.75f,
+                    bf.data(), k, beta, runs.data(), sh.n);
+        ASSERT_EQ(0, std::memcmp(plain.data(), runs.data(), sizeof(float) * plain.size()));
+      }
+  }
+  UseGemmKernel("");
+  if (kernels == 0)
+    GTEST_SKIP() << "no packing GEMM kernel on this CPU (" << GemmKernelName() << ")";
+}
+
 class Conv2dShapes : public ::testing::TestWithParam<Conv2dShape> {};
 
 TEST_P(Conv2dShapes, ForwardMatchesDirectConvolution) {
@@ -107,10 +158,17 @@ TEST_P(Conv2dShapes, ForwardMatchesDirectConvolution) {
   const auto ref = DirectConv(s, p, in);
   for (size_t i = 0; i < out.size(); ++i) ASSERT_NEAR(out[i], ref[i], 1e-12) << i;
 
-  // Float path (the one training uses) against the double reference.
-  std::vector<float> pf(p.begin(), p.end()), inf(in.begin(), in.end()), outf(s.out_size()), sf;
-  Conv2d<float>(s).Forward(pf.data(), inf.data(), outf.data(), sf);
-  for (size_t i = 0; i < out.size(); ++i) ASSERT_NEAR(outf[i], ref[i], 1e-4) << i;
+  // Float path (the one training uses; unpadded, a packing kernel reads the
+  // patches from the image) against the double reference, on every kernel.
+  const std::vector<float> pf(p.begin(), p.end()), inf(in.begin(), in.end());
+  for (const char* kernel : {"avx512", "avx2", "eigen"}) {
+    if (!UseGemmKernel(kernel)) continue;
+    std::vector<float> outf(s.out_size()), sf;
+    Conv2d<float>(s).Forward(pf.data(), inf.data(), outf.data(), sf);
+    for (size_t i = 0; i < out.size(); ++i)
+      ASSERT_NEAR(outf[i], ref[i], 1e-4) << kernel << " " << i;
+  }
+  UseGemmKernel("");
 }
 
 TEST_P(Conv2dShapes, GradientsMatchFiniteDifferences) {
@@ -138,7 +196,8 @@ INSTANTIATE_TEST_SUITE_P(Shapes, Conv2dShapes,
                                            Conv2dShape{13, 12, 2, 5, 7, 2, 0},
                                            Conv2dShape{8, 8, 3, 2, 5, 1, 2},
                                            Conv2dShape{10, 7, 1, 3, 3, 2, 1},
-                                           Conv2dShape{6, 6, 4, 6, 1, 1, 0}));
+                                           Conv2dShape{6, 6, 4, 6, 1, 1, 0},
+                                           Conv2dShape{80, 80, 3, 5, 7, 2, 0}));  // > 1 block
 
 // Float backward (the one training uses: the weight gradient reads its
 // im2col blocks in the kernel's packed layout) against double, on every GEMM

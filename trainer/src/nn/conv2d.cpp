@@ -160,11 +160,31 @@ void Conv2d<S>::Forward(const S* params, const S* in, S* out, std::vector<S>& sc
   const int positions = s.out_h() * s.out_w(), patch = s.patch();
   const S* weights = params;
   const S* bias = params + s.weight_count();
-  scratch.resize(static_cast<size_t>(block_rows_) * patch);
+  // Unpadded, every patch row lies inside the image: a packing kernel reads it
+  // from there (GemmRunRowsA) instead of from a copy (the same bits).
+  bool from_image = false;
+  if constexpr (std::is_same_v<S, float>) from_image = s.pad == 0 && PackedBLayout().nr > 0;
+  thread_local std::vector<const float*> row_starts;
+  if (from_image)
+    row_starts.resize(size_t(block_rows_));
+  else
+    scratch.resize(static_cast<size_t>(block_rows_) * patch);
   for (int row0 = 0; row0 < positions; row0 += block_rows_) {
     const int rows = std::min(block_rows_, positions - row0);
     S* o = out + static_cast<long>(row0) * s.out_c;
     for (int r = 0; r < rows; ++r) std::memcpy(o + r * s.out_c, bias, sizeof(S) * s.out_c);
+    if constexpr (std::is_same_v<S, float>) {
+      if (from_image) {
+        const int ow = s.out_w();
+        for (int r = 0; r < rows; ++r) {
+          const int p = row0 + r, oy = p / ow, ox = p % ow;
+          row_starts[r] = in + (static_cast<long>(oy) * s.in_w + ox) * s.stride * s.in_c;
+        }
+        GemmRunRows({row_starts.data(), s.kernel * s.in_c, static_cast<long>(s.in_w) * s.in_c},
+                    Op::kTranspose, rows, s.out_c, patch, 1.0f, weights, patch, 1.0f, o, s.out_c);
+        continue;
+      }
+    }
     Im2Col(in, row0, rows, scratch.data());
     // out[rows x O] += col[rows x patch] * W^T, W is O x patch.
     Gemm<S>(Op::kNone, Op::kTranspose, rows, s.out_c, patch, S(1), scratch.data(), patch, weights,

@@ -16,15 +16,15 @@ namespace avx2 {
 int PackASize();
 int PackBSize();
 void PackedBBlocks(int*, int*, int*);
-void Sgemm(bool, bool, int, int, int, float, const float*, int, const float*, int, const float*,
-           bool, float*, int, float*, float*);
+void Sgemm(bool, bool, int, int, int, float, const float*, int, const float* const*, int, long,
+           const float*, int, const float*, bool, float*, int, float*, float*);
 }  // namespace avx2
 namespace avx512 {
 int PackASize();
 int PackBSize();
 void PackedBBlocks(int*, int*, int*);
-void Sgemm(bool, bool, int, int, int, float, const float*, int, const float*, int, const float*,
-           bool, float*, int, float*, float*);
+void Sgemm(bool, bool, int, int, int, float, const float*, int, const float* const*, int, long,
+           const float*, int, const float*, bool, float*, int, float*, float*);
 }  // namespace avx512
 #endif
 
@@ -89,9 +89,10 @@ struct PackBuffers {
 #endif
 
 #if defined(HNDP_TRAINER_SGEMM_X86)
-// The packed kernel on op(b), or on `packed_b` already in its layout.
+// The packed kernel on op(a) or `a_runs`, and op(b) or `packed_b` already in its layout.
 void PackedSgemm(bool ta, bool tb, int m, int n, int k, float alpha, const float* a, int lda,
-                 const float* b, int ldb, const float* packed_b, float beta, float* c, int ldc) {
+                 const GemmRunRowsA* a_runs, const float* b, int ldb, const float* packed_b,
+                 float beta, float* c, int ldc) {
   // beta 0: the kernel stores its first k block instead of zeroing C first.
   const bool overwrite = beta == 0.0f;
   if (!overwrite && beta != 1.0f) {
@@ -100,12 +101,14 @@ void PackedSgemm(bool ta, bool tb, int m, int n, int k, float alpha, const float
   }
   if (g_kernel == Kernel::kAvx512) {
     thread_local PackBuffers buf(avx512::PackASize(), avx512::PackBSize());
-    avx512::Sgemm(ta, tb, m, n, k, alpha, a, lda, b, ldb, packed_b, overwrite, c, ldc, buf.a.get(),
-                  buf.b.get());
+    avx512::Sgemm(ta, tb, m, n, k, alpha, a, lda, a_runs ? a_runs->rows : nullptr,
+                  a_runs ? a_runs->run : 0, a_runs ? a_runs->run_stride : 0, b, ldb, packed_b,
+                  overwrite, c, ldc, buf.a.get(), buf.b.get());
   } else {
     thread_local PackBuffers buf(avx2::PackASize(), avx2::PackBSize());
-    avx2::Sgemm(ta, tb, m, n, k, alpha, a, lda, b, ldb, packed_b, overwrite, c, ldc, buf.a.get(),
-                buf.b.get());
+    avx2::Sgemm(ta, tb, m, n, k, alpha, a, lda, a_runs ? a_runs->rows : nullptr,
+                a_runs ? a_runs->run : 0, a_runs ? a_runs->run_stride : 0, b, ldb, packed_b,
+                overwrite, c, ldc, buf.a.get(), buf.b.get());
   }
 }
 #endif
@@ -160,8 +163,8 @@ void Gemm(Op op_a, Op op_b, int m, int n, int k, S alpha, const S* a, int lda, c
   }
 #if defined(HNDP_TRAINER_SGEMM_X86)
   if constexpr (std::is_same_v<S, float>) {
-    PackedSgemm(op_a == Op::kTranspose, op_b == Op::kTranspose, m, n, k, alpha, a, lda, b, ldb,
-                nullptr, beta, c, ldc);
+    PackedSgemm(op_a == Op::kTranspose, op_b == Op::kTranspose, m, n, k, alpha, a, lda, nullptr, b,
+                ldb, nullptr, beta, c, ldc);
   }
 #endif
 }
@@ -192,10 +195,22 @@ void GemmPackedB(Op op_a, int m, int n, int k, float alpha, const float* a, int 
   if (m <= 0 || n <= 0 || k <= 0)
     return Gemm<float>(op_a, Op::kNone, m, n, 0, alpha, a, lda, packed_b, n, beta, c, ldc);
 #if defined(HNDP_TRAINER_SGEMM_X86)
-  PackedSgemm(op_a == Op::kTranspose, false, m, n, k, alpha, a, lda, nullptr, 0, packed_b, beta, c,
-              ldc);
+  PackedSgemm(op_a == Op::kTranspose, false, m, n, k, alpha, a, lda, nullptr, nullptr, 0, packed_b,
+              beta, c, ldc);
 #else
   (void)op_a, (void)alpha, (void)lda, (void)packed_b, (void)beta, (void)ldc;
+#endif
+}
+
+void GemmRunRows(const GemmRunRowsA& a, Op op_b, int m, int n, int k, float alpha, const float* b,
+                 int ldb, float beta, float* c, int ldc) {
+  if (m <= 0 || n <= 0 || k <= 0)
+    return Gemm<float>(Op::kNone, op_b, m, n, 0, alpha, nullptr, k, b, ldb, beta, c, ldc);
+#if defined(HNDP_TRAINER_SGEMM_X86)
+  PackedSgemm(false, op_b == Op::kTranspose, m, n, k, alpha, nullptr, 0, &a, b, ldb, nullptr, beta,
+              c, ldc);
+#else
+  (void)a, (void)op_b, (void)alpha, (void)b, (void)ldb, (void)beta, (void)ldc;
 #endif
 }
 

@@ -94,6 +94,36 @@ void PackA(bool trans, const float* a, int lda, int i0, int mc, int p0, int kc, 
   }
 }
 
+// PackA's panels of A(i, p) = rows[i][p / run * run_stride + p % run]
+// (gemm.h GemmRunRowsA), read straight from the runs: within a run every row
+// is contiguous, so the same 8x8 transposes apply; the same bits as PackA of
+// A written out.
+void PackARuns(const float* const* rows, int run, long run_stride, int i0, int mc, int p0, int kc,
+               float alpha, float* out) {
+  for (int ir = 0; ir < mc; ir += kMr) {
+    const int nrows = Min(kMr, mc - ir);
+    const float* const* rp = rows + i0 + ir;
+    float* panel = out + ir * kc;
+    for (int p = 0; p < kc;) {
+      const int q = (p0 + p) / run, t = p0 + p - q * run;
+      const int len = Min(kc - p, run - t);  // columns p .. p + len - 1: one run
+      const long off = q * run_stride + t;
+      int s = 0;
+      if (nrows == kMr)
+        for (; s + 8 <= len; s += 8) {
+          V8 r[8], c[8];
+          for (int i = 0; i < 8; ++i) r[i] = i < kMr ? alpha * Load8(rp[i] + off + s) : V8{};
+          Transpose8x8(r, c);
+          for (int j = 0; j < 8; ++j) __builtin_memcpy(panel + (p + s + j) * kMr, &c[j], 4 * kMr);
+        }
+      for (; s < len; ++s)
+        for (int r = 0; r < kMr; ++r)
+          panel[(p + s) * kMr + r] = alpha * (r < nrows ? rp[r][off + s] : 0.0f);
+      p += len;
+    }
+  }
+}
+
 // B(p, j) of op(B) packed in kNr-column panels: panel[p*kNr + c].
 void PackB(bool trans, const float* b, int ldb, int p0, int kc, int j0, int nc, float* out) {
   for (int jr = 0; jr < nc; jr += kNr) {
@@ -177,10 +207,12 @@ int PackBSize() { return kKc * kNc; }
 void PackedBBlocks(int* kc, int* nc, int* nr) { *kc = kKc, *nc = kNc, *nr = kNr; }
 
 // With `packed_b` (op(B) already in the layout PackB gives each (jc, pc)
-// block, blocks one after the other: gemm.h's GemmPackedB) b is not read.
+// block, blocks one after the other: gemm.h's GemmPackedB) b is not read;
+// with `a_rows` (gemm.h's GemmRunRowsA: a_rows, a_run, a_run_stride) a is not.
 void Sgemm(bool trans_a, bool trans_b, int m, int n, int k, float alpha, const float* a, int lda,
-           const float* b, int ldb, const float* packed_b, bool overwrite, float* c, int ldc,
-           float* pack_a, float* pack_b) {
+           const float* const* a_rows, int a_run, long a_run_stride, const float* b, int ldb,
+           const float* packed_b, bool overwrite, float* c, int ldc, float* pack_a,
+           float* pack_b) {
   for (int jc = 0; jc < n; jc += kNc) {
     const int nc = Min(kNc, n - jc);
     const int ncp = (nc + kNr - 1) / kNr * kNr;
@@ -193,7 +225,10 @@ void Sgemm(bool trans_a, bool trans_b, int m, int n, int k, float alpha, const f
         PackB(trans_b, b, ldb, pc, kc, jc, nc, pack_b);
       for (int ic = 0; ic < m; ic += kMc) {
         const int mc = Min(kMc, m - ic);
-        PackA(trans_a, a, lda, ic, mc, pc, kc, alpha, pack_a);
+        if (a_rows)
+          PackARuns(a_rows, a_run, a_run_stride, ic, mc, pc, kc, alpha, pack_a);
+        else
+          PackA(trans_a, a, lda, ic, mc, pc, kc, alpha, pack_a);
         for (int jr = 0; jr < nc; jr += kNr)
           for (int ir = 0; ir < mc; ir += kMr)
             Micro(kc, pack_a + ir * kc, bp + jr * kc, c + long(ic + ir) * ldc + jc + jr, ldc,

@@ -2,7 +2,9 @@
 // [out_c][kernel][kernel][in_c], bias [out_c], output [OH][OW][out_c], zero
 // padding `pad` on all four sides, OH = (H + 2*pad - kernel) / stride + 1.
 // Implemented as blocked im2col + GEMM, so the trainer needs no scratch larger
-// than one block of output rows.
+// than one block of output rows; an unpadded forward on a packing GEMM kernel
+// skips the im2col copy (the kernel packs the patches from the image, gemm.h
+// GemmRunRowsA), with the same bits.
 #ifndef HNDP_TRAINER_NN_CONV2D_H_
 #define HNDP_TRAINER_NN_CONV2D_H_
 

@@ -38,6 +38,21 @@ GemmPackedBLayout PackedBLayout();  // of the current kernel
 void GemmPackedB(Op op_a, int m, int n, int k, float alpha, const float* a, int lda,
                  const float* packed_b, float beta, float* c, int ldc);
 
+// A left-hand operand whose row i is runs of `run` floats `run_stride` apart
+// from rows[i]: A(i, p) = rows[i][p / run * run_stride + p % run]. An
+// unpadded convolution's im2col block is one (a patch row is `kernel` runs of
+// kernel * in_c values, one image row apart), so it is packed straight from
+// the image instead of copied out first.
+struct GemmRunRowsA {
+  const float* const* rows = nullptr;
+  int run = 1;
+  long run_stride = 0;
+};
+// c[m x n] = alpha * A * op(b) + beta * c, A (m x k) as above; the same bits as
+// Gemm with A written out. Only when PackedBLayout().nr > 0 (a packing kernel).
+void GemmRunRows(const GemmRunRowsA& a, Op op_b, int m, int n, int k, float alpha, const float* b,
+                 int ldb, float beta, float* c, int ldc);
+
 // "avx512", "avx2" or "eigen": what Gemm<float> uses.
 const char* GemmKernelName();
 // Tests and benches: run Gemm<float> on kernel `name` ("avx512", "avx2",
