@@ -39,6 +39,16 @@ TEST(LabelsCsv, OptionalRunColumn) {
   EXPECT_EQ(l[0].run, "run-0004");
 }
 
+// What LibreOffice or Excel write as "CSV UTF-8": a byte order mark, CRLF.
+TEST(LabelsCsv, SpreadsheetExportWithByteOrderMarkAndCrlf) {
+  const auto l =
+      ParseLabelsCsv("\xEF\xBB\xBFregion,round,success\r\ntrain-01,2,yes\r\n", "L.csv", kRegions);
+  ASSERT_EQ(l.size(), 1u);
+  EXPECT_EQ(l[0].region, 1);
+  EXPECT_EQ(l[0].round, 2);
+  EXPECT_TRUE(l[0].success);
+}
+
 TEST(LabelsCsv, OneLineErrorsNameFileAndLine) {
   EXPECT_EQ(Error("region,round,success\ntrain-00,1,1\ntrain-09,1,1\n"),
             "L.csv:3: unknown region 'train-09' (known: train-00 .. train-02 or 0..2)");

@@ -31,6 +31,15 @@ TEST(DemoCsv, ParsesHeaderRowsWhitespaceAndCrlf) {
   EXPECT_DOUBLE_EQ(d.duration(), 1.0);
 }
 
+// A spreadsheet's "CSV UTF-8" export: a byte order mark before the header.
+TEST(DemoCsv, SpreadsheetExportWithByteOrderMark) {
+  const Demo d = ParseDemoCsv("\xEF\xBB\xBFt,j1\r\n0,1\r\n0.5,2\r\n1,3\r\n", "d.csv");
+  ASSERT_EQ(d.dof(), 1);
+  EXPECT_EQ(d.joints[0], "j1");
+  ASSERT_EQ(d.rows(), 3);
+  EXPECT_DOUBLE_EQ(d.at(1, 0), 2.0);
+}
+
 TEST(DemoCsv, BadFilesGiveOneLineErrorsNamingFileAndLine) {
   EXPECT_EQ(ErrorOf(""), "d.csv: empty file (expected a header 't,j1,...,jD')");
   EXPECT_EQ(ErrorOf("\n \n"), "d.csv: empty file (expected a header 't,j1,...,jD')");

@@ -5,6 +5,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "hndp/trainer/byte_order_mark.h"
+
 namespace hndp::trainer::driver {
 namespace {
 
@@ -38,7 +40,7 @@ bool ParseInt(const std::string& s, int* v) {
 std::vector<Label> ParseLabelsCsv(const std::string& text, const std::string& source,
                                   const std::vector<std::string>& region_names) {
   std::vector<Label> labels;
-  std::stringstream in(text);
+  std::stringstream in(WithoutByteOrderMark(text));
   std::string line;
   int n = 0;
   bool header = false, has_run = false;

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "hndp/trainer/atomic_file.h"
+#include "hndp/trainer/byte_order_mark.h"
 
 namespace hndp::trainer {
 namespace {
@@ -43,7 +44,7 @@ std::string Fmt(double v) {
 }  // namespace
 
 Demo ParseDemoCsv(const std::string& text, const std::string& source) {
-  std::istringstream in(text);
+  std::istringstream in(WithoutByteOrderMark(text));
   std::string line;
   int line_no = 0;
   // Header: first non-blank line.
