@@ -102,6 +102,20 @@ std::vector<uint8_t> ReadModel(const std::string& path) {
   return std::vector<uint8_t>(model->file_data(), model->file_data() + model->file_bytes());
 }
 
+// The runtime's refusal to run the model on the task's images, naming the
+// model file, and the task the model was trained for when it is another.
+hndp::cli::UserError RunFailure(const EvalOptions& o, const Task& task,
+                                const std::vector<uint8_t>& bytes, const std::exception& e) {
+  std::string msg = o.model + ": " + e.what();
+  hndp::Model model;
+  if (hndp::Model::LoadBytes(bytes.data(), bytes.size(), &model).ok()) {
+    const std::string trained = model.provenance().task;
+    if (!trained.empty() && trained != task.Name())
+      msg += " (the model was trained for task '" + trained + "', --task is '" + task.Name() + "')";
+  }
+  return hndp::cli::UserError(msg);
+}
+
 // "test" or "test, scene seed 7": the summary line's name of the scenes.
 std::string SceneSetName(const EvalOptions& o, Split split) {
   std::string what = SplitName(split);
@@ -166,7 +180,7 @@ void EvalModel(const EvalOptions& o, const Task& task, Split split) {
   try {
     result = driver::EvaluateModel(task, bytes, split, o.trials * regions, o.scene_seed);
   } catch (const std::runtime_error& e) {
-    throw hndp::cli::UserError(o.model + ": " + e.what());
+    throw RunFailure(o, task, bytes, e);
   }
   std::vector<std::string> names;
   for (size_t t = 0; t < result.details.size(); ++t) {
@@ -198,7 +212,7 @@ void EvalImages(const EvalOptions& o, const Task& task) {
   try {
     result = driver::EvaluateScenes(task, bytes, scenes);
   } catch (const std::runtime_error& e) {
-    throw hndp::cli::UserError(o.model + ": " + e.what());
+    throw RunFailure(o, task, bytes, e);
   }
   Report(o, task, "images", result, names);
 }

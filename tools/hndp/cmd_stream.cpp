@@ -322,8 +322,7 @@ void RunStream(const StreamCliOptions& o) {
       throw hndp::cli::ExitWith{hndp::cli::kExitFailure};
     }
     if (!s.ok())
-      throw UserError(std::string("infer: ") + s.message() + " [" + hndp::StatusCodeName(s.code()) +
-                      "]");
+      throw UserError(std::string(s.message()) + " [" + hndp::StatusCodeName(s.code()) + "]");
     report = policy->safety_report();
     std::printf("trajectory: %d points x %d joints at %.0f Hz from %s (infer on %s)\n", traj.points,
                 traj.dof, 1.0 / traj.period, o.model.c_str(), o.image.c_str());

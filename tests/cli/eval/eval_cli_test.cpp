@@ -130,6 +130,22 @@ TEST(EvalCli, BrokenModelIsANamedError) {
       << r.out;
 }
 
+// A writing model (100x100 grey) on scooping's camera (224x224 RGB): the
+// runtime's refusal once, and the task the model was made for.
+TEST(EvalCli, ModelOfAnotherTaskSaysWhichTaskItWasTrainedFor) {
+  const fs::path dir = fs::path(HNDP_BINARY_DIR) / "tests" / "eval_cli_other_task";
+  fs::create_directories(dir);
+  const std::string model = (dir / "w.hndp").string();
+  ASSERT_EQ(RunHndp("model init --task write --seed 3 --out " + model).code, 0);
+  const Result r = RunHndp("eval --task scoop --model " + model + " --split test --trials 1");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("hndp: error: " + model +
+                       ": infer: image has 3 channels, the model expects 1 (gray8) (the model was "
+                       "trained for task 'write', --task is 'scoop')\n"),
+            std::string::npos)
+      << r.out;
+}
+
 // A folder of outside digit images: each is run and judged against the digit
 // its name gives; unlabelled files and other tasks are named errors.
 TEST(EvalCli, ImagesFolderIsJudgedPerImage) {

@@ -28,7 +28,7 @@ JointTrajectory RuntimePolicy::Run(const cv::Mat& image, const double* q) {
   TrajectoryView t;
   Status s = policy_->Infer(v, st, &t);
   if (!s.ok() && s.code() != StatusCode::kUnsafeTrajectory)
-    throw std::runtime_error(std::string("infer: ") + s.message());
+    throw std::runtime_error(s.message());  // the runtime's "infer: ..."
   JointTrajectory out;
   out.dof = t.dof;
   out.period = t.period;
