@@ -198,7 +198,8 @@ EvalResult TestWithRateLimitsOff(Task& task, const std::vector<uint8_t>& model, 
 Table1Cell TrainCell(const Table1Method& m, const std::string& tn, const TrainConfig& base,
                      const Table1Options& o, const std::string& stem,
                      const std::string& fig4_path) {
-  Table1Cell cell;  // task and method names: RunTable1
+  Table1Cell cell;
+  cell.task = tn, cell.method = m.name;  // its json names them
   const auto t0 = std::chrono::steady_clock::now();
   std::unique_ptr<Task> task = MakeTask(tn);
   TrainingInputs in = InputsFromTask(*task, MethodConfig(m, base), o.seed);
@@ -342,7 +343,6 @@ Table1Result RunTable1(const Table1Options& o) {
         const std::string fig4 =
             ours && !o.out_dir.empty() ? o.out_dir + "/fig4_" + tn + "_joints.png" : "";
         if (!res.stopped) cell = TrainCell(m, tn, base, o, stem, fig4);
-        cell.task = tn, cell.method = m.name;  // its json names them
         if (!cell.done) {
           if (!res.stopped && o.log)
             o.log("stopped " + m.key + " " + tn + " after " + std::to_string(o.max_epochs) +
@@ -364,8 +364,7 @@ Table1Result RunTable1(const Table1Options& o) {
       } else {
         res.complete = false;
       }
-      cell.task = tn;
-      cell.method = m.name;
+      cell.task = tn, cell.method = m.name;  // kept and not-run cells too
       res.cells.push_back(std::move(cell));
     }
   }

@@ -99,16 +99,15 @@ void PackedSgemm(bool ta, bool tb, int m, int n, int k, float alpha, const float
     RowMapMut<float> cm(c, m, n, Eigen::OuterStride<>(ldc));
     cm *= beta;
   }
+  const GemmRunRowsA runs = a_runs ? *a_runs : GemmRunRowsA{};  // rows null: a is plain
   if (g_kernel == Kernel::kAvx512) {
     thread_local PackBuffers buf(avx512::PackASize(), avx512::PackBSize());
-    avx512::Sgemm(ta, tb, m, n, k, alpha, a, lda, a_runs ? a_runs->rows : nullptr,
-                  a_runs ? a_runs->run : 0, a_runs ? a_runs->run_stride : 0, b, ldb, packed_b,
-                  overwrite, c, ldc, buf.a.get(), buf.b.get());
+    avx512::Sgemm(ta, tb, m, n, k, alpha, a, lda, runs.rows, runs.run, runs.run_stride, b, ldb,
+                  packed_b, overwrite, c, ldc, buf.a.get(), buf.b.get());
   } else {
     thread_local PackBuffers buf(avx2::PackASize(), avx2::PackBSize());
-    avx2::Sgemm(ta, tb, m, n, k, alpha, a, lda, a_runs ? a_runs->rows : nullptr,
-                a_runs ? a_runs->run : 0, a_runs ? a_runs->run_stride : 0, b, ldb, packed_b,
-                overwrite, c, ldc, buf.a.get(), buf.b.get());
+    avx2::Sgemm(ta, tb, m, n, k, alpha, a, lda, runs.rows, runs.run, runs.run_stride, b, ldb,
+                packed_b, overwrite, c, ldc, buf.a.get(), buf.b.get());
   }
 }
 #endif
