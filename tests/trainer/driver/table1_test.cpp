@@ -174,6 +174,20 @@ TEST(Table1, KeptCellsAreReusedAndCellsNotRunPrintAsDash) {
   report.out_dir = "";
   EXPECT_EQ(Table1ErrorOf(report),
             "a table of the kept cells needs the folder they are kept in (out_dir)");
+  // No finished cell there for the tasks asked: an error, and the table the
+  // folder has is left as it was (not replaced by an empty one).
+  report.out_dir = o.out_dir;
+  report.tasks = {"write", "pour"};
+  EXPECT_EQ(Table1ErrorOf(report),
+            o.out_dir +
+                "/cells: no finished cell for tasks write,pour; nothing written (the table "
+                "comes from the --out its cells were trained in)");
+  EXPECT_EQ(ReadAll(o.out_dir + "/table1.md"), whole);
+  report.out_dir = o.out_dir + "/elsewhere";
+  report.tasks = {"scoop"};
+  EXPECT_NE(Table1ErrorOf(report).find("/elsewhere/cells: no finished cell for tasks scoop;"),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(report.out_dir));
 
   // A cell another build trained is reused (same experiment), and says so.
   const std::string kept = o.out_dir + "/cells/scoop-ndp-1x.json";

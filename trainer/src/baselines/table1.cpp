@@ -319,7 +319,7 @@ Table1Result RunTable1(const Table1Options& o) {
     throw Table1Error("a table of the kept cells needs the folder they are kept in (out_dir)");
   const TrainConfig base = o.config ? *o.config : BudgetPreset(o.budget);
   const std::string cells_dir = o.out_dir.empty() ? "" : o.out_dir + "/cells";
-  if (!cells_dir.empty()) fs::create_directories(cells_dir);
+  if (!cells_dir.empty() && o.train) fs::create_directories(cells_dir);
   res.complete = true;
   std::vector<bool> digits;  // per task: writing presets (WritesDigits)
   for (const std::string& tn : o.tasks) digits.push_back(WritesDigits(*MakeTask(tn)));
@@ -367,6 +367,16 @@ Table1Result RunTable1(const Table1Options& o) {
       cell.task = tn, cell.method = m.name;  // kept and not-run cells too
       res.cells.push_back(std::move(cell));
     }
+  }
+  // A table of nothing would replace the table1.md of the run that kept its
+  // cells elsewhere (a --report without --out reads the default folder).
+  if (!o.train && std::none_of(res.cells.begin(), res.cells.end(),
+                               [](const Table1Cell& c) { return c.done; })) {
+    std::string tasks;
+    for (const std::string& tn : o.tasks) tasks += (tasks.empty() ? "" : ",") + tn;
+    throw Table1Error(cells_dir + ": no finished cell for tasks " + tasks +
+                      "; nothing written (the table comes from the --out its cells were "
+                      "trained in)");
   }
   if (!o.out_dir.empty()) {
     Fig6(res, o.out_dir + "/fig6_success_vs_round.png");
