@@ -19,3 +19,9 @@ target_include_directories(hndp_test_command INTERFACE ${CMAKE_CURRENT_SOURCE_DI
 # MeanAbsDiff() for tests that compare renderings.
 add_library(hndp_test_images INTERFACE)
 target_include_directories(hndp_test_images INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+
+# ScratchDir: a fresh temporary folder per test (suite), removed afterwards.
+add_library(hndp_test_scratch_dir INTERFACE)
+target_include_directories(hndp_test_scratch_dir INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+hndp_add_gtest(NAME scratch_dir_test SOURCES scratch_dir_test.cpp LIBS hndp_test_scratch_dir
+               LABELS runtime)

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "run_command.h"
+#include "scratch_dir.h"
 
 #include "bus_spec.h"
 #include "hndp/bridge/candump_log.h"
@@ -97,11 +98,12 @@ BusTraffic ReadTraffic(const std::string& log_path) {
 class HndpRun : public ::testing::Test {
  protected:
   static std::string dir_;
+  static hndp::test::ScratchDir* scratch_;
   static hndp::deploy::Image image_;
 
   static void SetUpTestSuite() {
-    dir_ = ::testing::TempDir() + "/hndp_run_test_" + std::to_string(::getpid());
-    ::mkdir(dir_.c_str(), 0755);
+    scratch_ = new hndp::test::ScratchDir("hndp_run_test");
+    dir_ = scratch_->path();
     hndp::ModelSpec spec = hndp::SmallModelSpec(hndp::PandaRobotSpec());
     hndp::FillRandomWeights(&spec, 3);
     ASSERT_TRUE(hndp::WriteModelFile(spec, dir_ + "/m.hndp").ok());
@@ -126,9 +128,12 @@ class HndpRun : public ::testing::Test {
     std::fclose(f);
   }
 
+  static void TearDownTestSuite() { delete scratch_; }
+
   static std::string Path(const std::string& name) { return dir_ + "/" + name; }
 };
 std::string HndpRun::dir_;
+hndp::test::ScratchDir* HndpRun::scratch_ = nullptr;
 hndp::deploy::Image HndpRun::image_;
 
 TEST_F(HndpRun, InfersStreamsAndRecords) {

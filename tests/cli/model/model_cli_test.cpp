@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 #include "run_command.h"
+#include "scratch_dir.h"
 
 #include <cinttypes>
 #include <cmath>
@@ -38,14 +39,15 @@ const char* kHome = "0,-0.785398163,0,-2.35619449,0,1.570796327,0.785398163";
 class ModelCli : public ::testing::Test {
  protected:
   static std::string dir_;
+  static hndp::test::ScratchDir* scratch_;
   static std::string P(const std::string& n) { return dir_ + "/" + n; }
   static Result Hndp(const std::string& args) {
     return Shell("SOURCE_DATE_EPOCH=1765576800 " + std::string(HNDP_EXE) + " " + args);
   }
 
   static void SetUpTestSuite() {
-    dir_ = ::testing::TempDir() + "/hndp_model_cli_test_" + std::to_string(::getpid());
-    ASSERT_EQ(Shell("rm -rf '" + dir_ + "' && mkdir -p '" + dir_ + "'").code, 0);
+    scratch_ = new hndp::test::ScratchDir("hndp_model_cli_test");
+    dir_ = scratch_->path();
     // A camera-sized test image: gradient + a bright disc.
     cv::Mat img(240, 320, CV_8UC3);
     for (int y = 0; y < img.rows; ++y)
@@ -56,9 +58,10 @@ class ModelCli : public ::testing::Test {
       }
     ASSERT_TRUE(cv::imwrite(P("scene.png"), img));
   }
-  static void TearDownTestSuite() { Shell("rm -rf '" + dir_ + "'"); }
+  static void TearDownTestSuite() { delete scratch_; }
 };
 std::string ModelCli::dir_;
+hndp::test::ScratchDir* ModelCli::scratch_ = nullptr;
 
 TEST_F(ModelCli, InitThenInspectShowsTheNetwork) {
   Result r = Hndp("model init --task scoop --seed 3 --out " + P("scoop.hndp"));

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "run_command.h"
+#include "scratch_dir.h"
 
 #include "hndp/model_builder.h"
 #include "hndp/recording.h"
@@ -29,14 +30,15 @@ Result Shell(const std::string& cmd) { return hndp::test::RunCommand(cmd); }
 class Replay : public ::testing::Test {
  protected:
   static std::string dir_;
+  static hndp::test::ScratchDir* scratch_;
 
   static std::string Path(const std::string& n) { return dir_ + "/" + n; }
 
   static Result Hndp(const std::string& args) { return Shell(std::string(HNDP_EXE) + " " + args); }
 
   static void SetUpTestSuite() {
-    dir_ = ::testing::TempDir() + "/hndp_replay_test_" + std::to_string(::getpid());
-    ASSERT_EQ(Shell("rm -rf '" + dir_ + "' && mkdir -p '" + dir_ + "'").code, 0);
+    scratch_ = new hndp::test::ScratchDir("hndp_replay_test");
+    dir_ = scratch_->path();
     hndp::ModelSpec spec = hndp::SmallModelSpec(hndp::PandaRobotSpec());
     hndp::FillRandomWeights(&spec, 5);
     ASSERT_TRUE(hndp::WriteModelFile(spec, Path("m.hndp")).ok());
@@ -61,6 +63,7 @@ class Replay : public ::testing::Test {
   static void WritePng(const std::string& path, int variant);
 };
 std::string Replay::dir_;
+hndp::test::ScratchDir* Replay::scratch_ = nullptr;
 
 void Replay::WritePng(const std::string& path, int variant) {
   // 32x24 RGB: a bright blob (left or right) on a gradient.

@@ -14,6 +14,7 @@
 #include "hndp/model.h"
 #include "hndp/model_builder.h"
 #include "model_test_util.h"
+#include "scratch_dir.h"
 
 namespace hndp {
 namespace {
@@ -128,8 +129,8 @@ TEST(ModelLoad, ContentHashIsFnv1aOverFileWithHashZeroed) {
 }
 
 TEST(ModelLoad, FromFileAndMissingFile) {
-  const auto dir = std::filesystem::temp_directory_path() / "hndp_model_load_test";
-  std::filesystem::create_directories(dir);
+  const test::ScratchDir scratch("hndp_model_load_test");
+  const std::filesystem::path dir = scratch.path();
   const std::string path = (dir / "small.hndp").string();
   Status s = WriteModelFile(test::SmallSpec(), path);
   ASSERT_TRUE(s.ok()) << s.message();
@@ -151,19 +152,17 @@ TEST(ModelLoad, FromFileAndMissingFile) {
   s = Model::Load(dir.string().c_str(), &m);
   EXPECT_EQ(s.code(), StatusCode::kIoError);
   EXPECT_NE(std::string(s.message()).find("not a regular file"), std::string::npos) << s.message();
-  std::filesystem::remove_all(dir);
 }
 
 TEST(ModelLoad, WriterRefusesAModelItsRuntimeWouldRefuse) {
-  const auto dir = std::filesystem::temp_directory_path() / "hndp_model_refuse_test";
-  std::filesystem::create_directories(dir);
+  const test::ScratchDir scratch("hndp_model_refuse_test");
+  const std::filesystem::path dir = scratch.path();
   ModelSpec spec = test::SmallSpec();
   spec.layers[0].weights[3] = NAN;
   const std::string path = (dir / "bad.hndp").string();
   Status s = WriteModelFile(spec, path);
   EXPECT_EQ(s.code(), StatusCode::kNonFiniteWeight);
   EXPECT_FALSE(std::filesystem::exists(path));
-  std::filesystem::remove_all(dir);
 }
 
 // A model written by schema version 1, checked in: every later runtime must

@@ -14,15 +14,16 @@
 
 #include <gtest/gtest.h>
 
+#include "scratch_dir.h"
+
 namespace hndp {
 namespace {
 
 using Code = RecordingErrorCode;
 
 std::string FreshDir(const std::string& name) {
-  const std::string base = ::testing::TempDir() + "/hndp_recording_" + std::to_string(::getpid());
-  ::mkdir(base.c_str(), 0755);
-  const std::string dir = base + "/" + name;
+  static const hndp::test::ScratchDir base("hndp_recording");  // removed at exit
+  const std::string dir = base / name;
   std::system(("rm -rf '" + dir + "'").c_str());
   return dir;
 }

@@ -16,6 +16,7 @@
 #include "hndp/trainer/driver/evaluate.h"
 #include "hndp/trainer/driver/hndp_driver.h"
 #include "hndp/trainer/task.h"
+#include "scratch_dir.h"
 
 namespace hndp::trainer::driver {
 namespace {
@@ -56,10 +57,9 @@ struct Fixture {
 };
 
 std::string TempPath(const std::string& name) {
-  const fs::path p =
-      fs::path(testing::TempDir()) / ("hndp_driver_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(p);
-  return p.string();
+  static const hndp::test::ScratchDir dir("hndp_driver");  // removed at exit
+  fs::remove_all(dir / name);
+  return dir / name;
 }
 
 TEST(HndpLoop, SameInputsAndSeedGiveIdenticalModelBytes) {

@@ -14,6 +14,7 @@
 
 #include "hndp/trainer/driver/table1.h"
 #include "hndp/trainer/source_fingerprint.h"
+#include "scratch_dir.h"
 
 namespace hndp::trainer::driver {
 namespace {
@@ -21,9 +22,9 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string FreshDir(const std::string& name) {
-  const std::string d = (fs::path(testing::TempDir()) / name).string();
-  fs::remove_all(d);
-  return d;
+  static const hndp::test::ScratchDir dir("hndp_table1");  // removed at exit
+  fs::remove_all(dir / name);
+  return dir / name;
 }
 
 // Table I at the tiny budget on scooping only, into a fresh folder.
@@ -332,7 +333,6 @@ TEST(Table1, StoppedCellContinuesToTheUninterruptedModel) {
   EXPECT_GT(b->seconds, after_epoch);
   EXPECT_FALSE(fs::exists(o.out_dir + "/cells/scoop-hndp-1x-k.work"));
   fs::remove_all(o.out_dir);
-  fs::remove_all((fs::path(testing::TempDir()) / "hndp_table1_whole").string());
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include "hndp/trainer/driver/hndp_driver.h"
 #include "hndp/trainer/task.h"
 #include "image_compare.h"
+#include "scratch_dir.h"
 
 namespace hndp::trainer::driver {
 namespace {
@@ -68,9 +69,8 @@ TEST(WritingInputs, PretrainingAndWriterObservationsAreOtherPeoplesDigits) {
 // object regression would learn nothing) and set the writing presets.
 TEST(WritingInputs, DatasetWithDigitLabelsTrainsAsWritingWhateverItsName) {
   const std::unique_ptr<Task> task = MakeTask("write");
-  const std::string dir = (std::filesystem::path(testing::TempDir()) /
-                           ("hndp_board_digits_" + std::to_string(::getpid())))
-                              .string();
+  const hndp::test::ScratchDir scratch("hndp_board_digits");
+  const std::string dir = scratch / "dataset";
   DatasetRequest request;
   request.observations_per_region = 2;
   WriteSimulatedDataset(*task, request, dir);
@@ -104,7 +104,6 @@ TEST(WritingInputs, DatasetWithDigitLabelsTrainsAsWritingWhateverItsName) {
   ASSERT_EQ(std::sscanf(lines[0].c_str() + at + score.size(), "%lf%%", &classified), 1);
   EXPECT_GE(classified, 90.0) << lines[0];
   std::printf("%s\n", lines[0].c_str());
-  std::filesystem::remove_all(dir);
 }
 
 // Two rounds of the small budget (under two minutes on 2 cores). With the
