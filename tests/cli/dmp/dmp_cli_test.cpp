@@ -6,12 +6,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
 
 #include "hndp/dmp.h"
 #include "hndp/trainer/demo_csv.h"
 #include "hndp/trainer/dmp_params_json.h"
+#include "scratch_dir.h"
 
 namespace hndp::trainer {
 namespace {
@@ -26,13 +28,12 @@ struct CliResult {
 class DmpCli : public testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("hndp_dmp_cli_" +
-            std::string(testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    scratch_ = std::make_unique<hndp::test::ScratchDir>(
+        "hndp_dmp_cli_" +
+        std::string(testing::UnitTest::GetInstance()->current_test_info()->name()));
+    dir_ = scratch_->path();
   }
-  void TearDown() override { fs::remove_all(dir_); }
+  void TearDown() override { scratch_.reset(); }
 
   std::string P(const std::string& name) const { return (dir_ / name).string(); }
   void Write(const std::string& name, const std::string& text) const {
@@ -50,6 +51,7 @@ class DmpCli : public testing::Test {
     const int status = std::system(cmd.c_str());
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, Slurp(out), Slurp(err)};
   }
+  std::unique_ptr<hndp::test::ScratchDir> scratch_;
   fs::path dir_;
 };
 

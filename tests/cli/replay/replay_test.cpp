@@ -60,6 +60,8 @@ class Replay : public ::testing::Test {
     }
   }
 
+  static void TearDownTestSuite() { delete scratch_; }
+
   static void WritePng(const std::string& path, int variant);
 };
 std::string Replay::dir_;

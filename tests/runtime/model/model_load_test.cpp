@@ -129,7 +129,7 @@ TEST(ModelLoad, ContentHashIsFnv1aOverFileWithHashZeroed) {
 }
 
 TEST(ModelLoad, FromFileAndMissingFile) {
-  const test::ScratchDir scratch("hndp_model_load_test");
+  const hndp::test::ScratchDir scratch("hndp_model_load_test");
   const std::filesystem::path dir = scratch.path();
   const std::string path = (dir / "small.hndp").string();
   Status s = WriteModelFile(test::SmallSpec(), path);
@@ -155,7 +155,7 @@ TEST(ModelLoad, FromFileAndMissingFile) {
 }
 
 TEST(ModelLoad, WriterRefusesAModelItsRuntimeWouldRefuse) {
-  const test::ScratchDir scratch("hndp_model_refuse_test");
+  const hndp::test::ScratchDir scratch("hndp_model_refuse_test");
   const std::filesystem::path dir = scratch.path();
   ModelSpec spec = test::SmallSpec();
   spec.layers[0].weights[3] = NAN;

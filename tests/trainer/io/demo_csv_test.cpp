@@ -7,6 +7,7 @@
 
 #include "hndp/trainer/atomic_file.h"
 #include "hndp/trainer/demo_csv.h"
+#include "scratch_dir.h"
 
 namespace hndp::trainer {
 namespace {
@@ -95,9 +96,8 @@ TEST(DemoCsv, ReadsRolloutCsvPositions) {
 }
 
 TEST(DemoCsv, WriteThenReadRoundTripsAndIsAtomic) {
-  const auto dir = std::filesystem::temp_directory_path() / "hndp_demo_csv_test";
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
+  const hndp::test::ScratchDir scratch("hndp_demo_csv_test");
+  const std::filesystem::path dir = scratch.path();
   const std::string path = (dir / "demo.csv").string();
   WriteDemoCsv(path, {"j1", "j2"}, {0, 0.1, 0.2}, {0.1, -0.2, 0.3, 0.4, 0.123456789, 1e-9});
   const Demo d = ReadDemoCsv(path);
@@ -108,7 +108,6 @@ TEST(DemoCsv, WriteThenReadRoundTripsAndIsAtomic) {
   for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++files;
   EXPECT_EQ(files, 1u) << "temp file left behind";
   EXPECT_THROW(WriteFileAtomically((dir / "no" / "x.csv").string(), "x"), std::runtime_error);
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "hndp/trainer/plot.h"
+#include "scratch_dir.h"
 
 namespace hndp::trainer {
 namespace {
@@ -85,13 +86,13 @@ TEST(Plot, DashedSeriesIsDashedAlongEverySegment) {
 }
 
 TEST(Plot, SavesAReadablePng) {
-  const auto path = std::filesystem::temp_directory_path() / "hndp_plot_test.png";
+  const hndp::test::ScratchDir scratch("hndp_plot_test");
+  const std::string path = scratch / "plot.png";
   Figure fig;
   fig.panels.push_back({"empty", "", "", {}});
-  SaveFigurePng(fig, path.string());
-  const cv::Mat back = cv::imread(path.string());
+  SaveFigurePng(fig, path);
+  const cv::Mat back = cv::imread(path);
   EXPECT_EQ(back.cols, fig.panel_width);
-  std::filesystem::remove(path);
   EXPECT_THROW(SaveFigurePng(fig, "/nonexistent/dir/x.png"), std::runtime_error);
 }
 

@@ -15,6 +15,7 @@
 #include "hndp/trainer/writing/digit_strokes.h"
 #include "hndp/trainer/writing/font_digits.h"
 #include "image_compare.h"
+#include "scratch_dir.h"
 
 namespace hndp::trainer::writing {
 namespace {
@@ -112,7 +113,8 @@ TEST(DigitPhoto, BlankOrTinyImageIsAnErrorSayingWhy) {
   }
   EXPECT_THROW(DigitObservationFromImage(cv::Mat(4, 4, CV_8UC1, cv::Scalar(0))),
                std::invalid_argument);
-  const std::string path = (fs::path(testing::TempDir()) / "not_an_image.png").string();
+  const hndp::test::ScratchDir scratch("hndp_digit_photo_test");
+  const std::string path = scratch / "not_an_image.png";
   std::ofstream(path) << "text";
   try {
     LoadDigitObservation(path);
@@ -123,8 +125,8 @@ TEST(DigitPhoto, BlankOrTinyImageIsAnErrorSayingWhy) {
 }
 
 TEST(DigitImages, FolderOrNamePrefixTellsTheDigit) {
-  const fs::path dir = fs::path(testing::TempDir()) / "hndp_digit_images";
-  fs::remove_all(dir);
+  const hndp::test::ScratchDir scratch("hndp_digit_images");
+  const fs::path dir = scratch.path();
   fs::create_directories(dir / "3");
   const cv::Mat img = RenderDigitImage(DigitTemplate(3));
   cv::imwrite((dir / "3" / "board.png").string(), img);
@@ -154,12 +156,12 @@ TEST(DigitImages, FolderOrNamePrefixTellsTheDigit) {
   fs::create_directories(dir / "empty");
   EXPECT_THROW(ListDigitImages((dir / "empty").string()), std::runtime_error);
   EXPECT_THROW(ListDigitImages((dir / "none").string()), std::runtime_error);
-  fs::remove_all(dir);
 }
 
 TEST(DigitImages, WriteSceneFromAnImageShowsItAndJudgesItsDigit) {
   const std::unique_ptr<Task> task = MakeTask("write");
-  const std::string path = (fs::path(testing::TempDir()) / "hndp_photo_5.png").string();
+  const hndp::test::ScratchDir scratch("hndp_photo_test");
+  const std::string path = scratch / "photo_5.png";
   cv::imwrite(path, PhotoOfDigit(5, 3));
   const Scene s = task->SceneFromImage(path, 5);
   EXPECT_EQ(s.split, Split::kTest);
@@ -170,7 +172,6 @@ TEST(DigitImages, WriteSceneFromAnImageShowsItAndJudgesItsDigit) {
   EXPECT_FALSE(task->Judge(s, task->ExpertDemo(task->SceneFromImage(path, 3))).success);
   EXPECT_THROW(task->SceneFromImage(path, 10), std::invalid_argument);
   EXPECT_THROW(MakeTask("scoop")->SceneFromImage(path, 5), std::invalid_argument);
-  fs::remove(path);
 }
 
 }  // namespace
