@@ -97,16 +97,14 @@ BusTraffic ReadTraffic(const std::string& log_path) {
 
 class HndpRun : public ::testing::Test {
  protected:
-  static std::string dir_;
-  static hndp::test::ScratchDir* scratch_;
+  static inline std::unique_ptr<hndp::test::ScratchDir> scratch_;
   static hndp::deploy::Image image_;
 
   static void SetUpTestSuite() {
-    scratch_ = new hndp::test::ScratchDir("hndp_run_test");
-    dir_ = scratch_->path();
+    scratch_ = std::make_unique<hndp::test::ScratchDir>("hndp_run_test");
     hndp::ModelSpec spec = hndp::SmallModelSpec(hndp::PandaRobotSpec());
     hndp::FillRandomWeights(&spec, 3);
-    ASSERT_TRUE(hndp::WriteModelFile(spec, dir_ + "/m.hndp").ok());
+    ASSERT_TRUE(hndp::WriteModelFile(spec, Path("m.hndp")).ok());
     // A 64x48 scene: a bright blob on a gradient, so the spatial softmax has something to find.
     image_.width = 64;
     image_.height = 48;
@@ -122,18 +120,16 @@ class HndpRun : public ::testing::Test {
     std::vector<uint8_t> png;
     std::string error;
     ASSERT_TRUE(hndp::deploy::EncodePng(image_, &png, &error)) << error;
-    FILE* f = std::fopen((dir_ + "/scene.png").c_str(), "wb");
+    FILE* f = std::fopen(Path("scene.png").c_str(), "wb");
     ASSERT_NE(f, nullptr);
     std::fwrite(png.data(), 1, png.size(), f);
     std::fclose(f);
   }
 
-  static void TearDownTestSuite() { delete scratch_; }
+  static void TearDownTestSuite() { scratch_.reset(); }
 
-  static std::string Path(const std::string& name) { return dir_ + "/" + name; }
+  static std::string Path(const std::string& name) { return *scratch_ / name; }
 };
-std::string HndpRun::dir_;
-hndp::test::ScratchDir* HndpRun::scratch_ = nullptr;
 hndp::deploy::Image HndpRun::image_;
 
 TEST_F(HndpRun, InfersStreamsAndRecords) {

@@ -31,11 +31,10 @@ class DmpCli : public testing::Test {
     scratch_ = std::make_unique<hndp::test::ScratchDir>(
         "hndp_dmp_cli_" +
         std::string(testing::UnitTest::GetInstance()->current_test_info()->name()));
-    dir_ = scratch_->path();
   }
   void TearDown() override { scratch_.reset(); }
 
-  std::string P(const std::string& name) const { return (dir_ / name).string(); }
+  std::string P(const std::string& name) const { return *scratch_ / name; }
   void Write(const std::string& name, const std::string& text) const {
     std::ofstream(P(name)) << text;
   }
@@ -52,7 +51,6 @@ class DmpCli : public testing::Test {
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, Slurp(out), Slurp(err)};
   }
   std::unique_ptr<hndp::test::ScratchDir> scratch_;
-  fs::path dir_;
 };
 
 TEST_F(DmpCli, RolloutOfAGoldenFileMatchesTheReference) {

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
@@ -38,16 +39,14 @@ const char* kHome = "0,-0.785398163,0,-2.35619449,0,1.570796327,0.785398163";
 
 class ModelCli : public ::testing::Test {
  protected:
-  static std::string dir_;
-  static hndp::test::ScratchDir* scratch_;
-  static std::string P(const std::string& n) { return dir_ + "/" + n; }
+  static inline std::unique_ptr<hndp::test::ScratchDir> scratch_;
+  static std::string P(const std::string& n) { return *scratch_ / n; }
   static Result Hndp(const std::string& args) {
     return Shell("SOURCE_DATE_EPOCH=1765576800 " + std::string(HNDP_EXE) + " " + args);
   }
 
   static void SetUpTestSuite() {
-    scratch_ = new hndp::test::ScratchDir("hndp_model_cli_test");
-    dir_ = scratch_->path();
+    scratch_ = std::make_unique<hndp::test::ScratchDir>("hndp_model_cli_test");
     // A camera-sized test image: gradient + a bright disc.
     cv::Mat img(240, 320, CV_8UC3);
     for (int y = 0; y < img.rows; ++y)
@@ -58,10 +57,8 @@ class ModelCli : public ::testing::Test {
       }
     ASSERT_TRUE(cv::imwrite(P("scene.png"), img));
   }
-  static void TearDownTestSuite() { delete scratch_; }
+  static void TearDownTestSuite() { scratch_.reset(); }
 };
-std::string ModelCli::dir_;
-hndp::test::ScratchDir* ModelCli::scratch_ = nullptr;
 
 TEST_F(ModelCli, InitThenInspectShowsTheNetwork) {
   Result r = Hndp("model init --task scoop --seed 3 --out " + P("scoop.hndp"));

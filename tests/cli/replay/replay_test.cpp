@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -29,16 +30,14 @@ Result Shell(const std::string& cmd) { return hndp::test::RunCommand(cmd); }
 
 class Replay : public ::testing::Test {
  protected:
-  static std::string dir_;
-  static hndp::test::ScratchDir* scratch_;
+  static inline std::unique_ptr<hndp::test::ScratchDir> scratch_;
 
-  static std::string Path(const std::string& n) { return dir_ + "/" + n; }
+  static std::string Path(const std::string& n) { return *scratch_ / n; }
 
   static Result Hndp(const std::string& args) { return Shell(std::string(HNDP_EXE) + " " + args); }
 
   static void SetUpTestSuite() {
-    scratch_ = new hndp::test::ScratchDir("hndp_replay_test");
-    dir_ = scratch_->path();
+    scratch_ = std::make_unique<hndp::test::ScratchDir>("hndp_replay_test");
     hndp::ModelSpec spec = hndp::SmallModelSpec(hndp::PandaRobotSpec());
     hndp::FillRandomWeights(&spec, 5);
     ASSERT_TRUE(hndp::WriteModelFile(spec, Path("m.hndp")).ok());
@@ -60,12 +59,10 @@ class Replay : public ::testing::Test {
     }
   }
 
-  static void TearDownTestSuite() { delete scratch_; }
+  static void TearDownTestSuite() { scratch_.reset(); }
 
   static void WritePng(const std::string& path, int variant);
 };
-std::string Replay::dir_;
-hndp::test::ScratchDir* Replay::scratch_ = nullptr;
 
 void Replay::WritePng(const std::string& path, int variant) {
   // 32x24 RGB: a bright blob (left or right) on a gradient.
