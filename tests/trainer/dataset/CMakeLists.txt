@@ -1,1 +1,2 @@
-hndp_add_gtest(NAME trainer_dataset_test SOURCES dataset_test.cpp LIBS hndp::trainer LABELS trainer)
+hndp_add_gtest(NAME trainer_dataset_test SOURCES dataset_test.cpp
+               LIBS hndp::trainer hndp_test_scratch_dir LABELS trainer)

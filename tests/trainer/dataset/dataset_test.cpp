@@ -1,13 +1,14 @@
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 
 #include "hndp/kinematics.h"
 #include "hndp/trainer/dataset.h"
 #include "hndp/trainer/task.h"
+#include "scratch_dir.h"
 
 namespace {
 
@@ -25,14 +26,6 @@ void Spit(const fs::path& p, const std::string& text) {
   std::ofstream(p, std::ios::binary) << text;
 }
 
-// CTest runs each test in its own process, several at once: one folder per process.
-fs::path Fresh(const std::string& name) {
-  const fs::path p =
-      fs::path(HNDP_BINARY_DIR) / "test_out" / (name + "." + std::to_string(::getpid()));
-  fs::remove_all(p);
-  return p;
-}
-
 std::string LoadError(const fs::path& dir) {
   try {
     LoadDataset(dir.string());
@@ -45,6 +38,7 @@ std::string LoadError(const fs::path& dir) {
 class DatasetFiles : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
+    scratch_ = std::make_unique<hndp::test::ScratchDir>("dataset_test");
     dir_ = Fresh("dataset_scoop_test");
     task_ = MakeTask("scoop").release();
     DatasetRequest req;
@@ -54,13 +48,19 @@ class DatasetFiles : public ::testing::Test {
     req.seed = 9;
     summary_ = WriteSimulatedDataset(*task_, req, dir_.string());
   }
-  static void TearDownTestSuite() { delete task_; }
+  static void TearDownTestSuite() {
+    delete task_;
+    scratch_.reset();
+  }
+  // A folder of this suite's scratch, removed with it.
+  static fs::path Fresh(const std::string& name) { return fs::path(*scratch_ / name); }
   // A copy of the dataset to break.
   fs::path Copy(const std::string& name) {
     const fs::path p = Fresh(name);
     fs::copy(dir_, p, fs::copy_options::recursive);
     return p;
   }
+  static inline std::unique_ptr<hndp::test::ScratchDir> scratch_;
   static fs::path dir_;
   static Task* task_;
   static DatasetSummary summary_;

@@ -3,7 +3,6 @@
 // spatial softmax, FK tool position, dense layers and both trajectory heads.
 #include <gtest/gtest.h>
 
-#include <unistd.h>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -17,6 +16,7 @@
 #include "hndp/trainer/export/model_export.h"
 #include "hndp/trainer/nn/image_input.h"
 #include "hndp/trainer/nn/network.h"
+#include "scratch_dir.h"
 
 namespace hndp::trainer {
 namespace {
@@ -40,10 +40,6 @@ NetworkSpec ExportSpec(const Case& c) {
   return s;
 }
 
-std::string TempPath(const std::string& name) {
-  return std::string(HNDP_BINARY_DIR) + "/" + name + "_" + std::to_string(::getpid()) + ".hndp";
-}
-
 class ExportParity : public ::testing::TestWithParam<Case> {};
 
 TEST_P(ExportParity, RuntimeReproducesTrainerForward) {
@@ -51,14 +47,14 @@ TEST_P(ExportParity, RuntimeReproducesTrainerForward) {
   nn::Network<float> net(spec);
   net.Initialize(21, /*head_gain=*/1.0);
   net.parameters()[net.temperature_offset()] = 0.35f;  // a trained-looking temperature
-  const std::string path = TempPath(std::string("export_") + nn::HeadTypeName(spec.head));
+  const hndp::test::ScratchDir dir("export_test");
+  const std::string path = dir / (std::string("export_") + nn::HeadTypeName(spec.head) + ".hndp");
   ExportInfo info;
   info.task = "test";
   ExportModel(net, info, path);
 
   auto model = std::make_shared<Model>();
   const Status load = Model::Load(path.c_str(), model.get());
-  std::remove(path.c_str());
   ASSERT_TRUE(load.ok()) << load.message();
   std::unique_ptr<Policy> policy;
   PolicyOptions options;

@@ -3,4 +3,4 @@ hndp_add_gtest(NAME trainer_nn_layers_test
                LIBS hndp::trainer LABELS trainer)
 hndp_add_gtest(NAME trainer_nn_network_test
                SOURCES network_test.cpp checkpoint_test.cpp
-               LIBS hndp::trainer LABELS trainer)
+               LIBS hndp::trainer hndp_test_scratch_dir LABELS trainer)

@@ -2,7 +2,6 @@
 // gives the same bytes as not stopping, and damaged files are refused with a
 // message naming the file.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cstdio>
 #include <cstring>
@@ -13,13 +12,10 @@
 
 #include "hndp/kinematics.h"
 #include "hndp/trainer/nn/checkpoint.h"
+#include "scratch_dir.h"
 
 namespace hndp::trainer::nn {
 namespace {
-
-std::string Temp(const std::string& name) {
-  return std::string(HNDP_BINARY_DIR) + "/" + name + "_" + std::to_string(::getpid()) + ".ckpt";
-}
 
 NetworkSpec Spec() {
   NetworkSpec s = DefaultNetworkSpec(PandaRobot(), 12, 12, 1, 10, 3);
@@ -42,7 +38,8 @@ TEST(Checkpoint, RoundTripAndResumeAreExact) {
   a.Initialize(3);
   Adam adam_a(a.parameter_count(), AdamOptions{1e-2});
   Steps(a, adam_a, 5);
-  const std::string path = Temp("roundtrip");
+  const hndp::test::ScratchDir dir("checkpoint_test");
+  const std::string path = dir / "roundtrip.ckpt";
   SaveCheckpoint(path, MakeCheckpoint(a, &adam_a, {{"epoch", 5}, {"round", 2}}));
   const Checkpoint c = LoadCheckpoint(path);
   EXPECT_EQ(c.meta.at("epoch"), 5);
@@ -55,15 +52,13 @@ TEST(Checkpoint, RoundTripAndResumeAreExact) {
   EXPECT_EQ(0, std::memcmp(a.parameters().data(), b.parameters().data(),
                            a.parameters().size() * sizeof(float)));
   // Saving the same state twice gives the same bytes.
-  const std::string again = Temp("again");
+  const std::string again = dir / "again.ckpt";
   SaveCheckpoint(path, MakeCheckpoint(a, &adam_a, {{"epoch", 9}}));
   SaveCheckpoint(again, MakeCheckpoint(b, &adam_b, {{"epoch", 9}}));
   std::ifstream f1(path, std::ios::binary), f2(again, std::ios::binary);
   const std::string s1((std::istreambuf_iterator<char>(f1)), {}),
       s2((std::istreambuf_iterator<char>(f2)), {});
   EXPECT_EQ(s1, s2);
-  std::remove(path.c_str());
-  std::remove(again.c_str());
 }
 
 void ExpectLoadError(const std::string& path, const std::string& bytes, const std::string& what) {
@@ -84,7 +79,8 @@ void ExpectLoadError(const std::string& path, const std::string& bytes, const st
 TEST(Checkpoint, RefusesDamagedFiles) {
   Network<float> net(Spec());
   net.Initialize(1);
-  const std::string path = Temp("damaged");
+  const hndp::test::ScratchDir dir("checkpoint_test");
+  const std::string path = dir / "damaged.ckpt";
   SaveCheckpoint(path, MakeCheckpoint(net, nullptr));
   std::ifstream in(path, std::ios::binary);
   const std::string good((std::istreambuf_iterator<char>(in)), {});
@@ -94,7 +90,7 @@ TEST(Checkpoint, RefusesDamagedFiles) {
   std::string flipped = good;
   flipped[good.size() / 2] ^= 0x10;
   ExpectLoadError(path, flipped, "checksum");
-  std::remove(path.c_str());
+  std::remove(path.c_str());  // a missing file is named too
   try {
     LoadCheckpoint(path);
     ADD_FAILURE();
