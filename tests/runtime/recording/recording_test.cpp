@@ -21,11 +21,10 @@ namespace {
 
 using Code = RecordingErrorCode;
 
+// Not yet created; every test asks for its own name.
 std::string FreshDir(const std::string& name) {
   static const hndp::test::ScratchDir base("hndp_recording");  // removed at exit
-  const std::string dir = base / name;
-  std::system(("rm -rf '" + dir + "'").c_str());
-  return dir;
+  return base / name;
 }
 
 std::set<std::string> List(const std::string& dir) {
