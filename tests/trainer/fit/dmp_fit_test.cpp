@@ -124,7 +124,12 @@ TEST(DmpFit, StartEqualsGoalJointFitsInUnscaledModeButNotInScaled) {
   o.bounds = goal_near_end(1e-6);  // the goal is where the motion ends
   const DmpFitResult pinned = FitDmpToDemo(demo, o);
   EXPECT_GT(pinned.rmse[j3], 0.05) << "scaled j3 with g = y0 has no shape";
-  EXPECT_LT(pinned.rmse[0], 1e-3) << "joints that move are fine";
+  // Each joint is its own problem, so the stuck joint does not stall the rest.
+  for (int d = 0; d < 7; ++d) {
+    if (d == j3) continue;
+    EXPECT_LT(pinned.rmse[d], 1e-3) << "joint " << d << " moves and fits";
+  }
+  EXPECT_NE(pinned.brief_report.find("7 joint fits"), std::string::npos) << pinned.brief_report;
 
   o.bounds = goal_near_end(0.05);  // |g - y0| <= 0.05 rad
   const DmpFitResult near = FitDmpToDemo(demo, o);

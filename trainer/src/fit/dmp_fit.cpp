@@ -186,12 +186,31 @@ DmpFitResult FitDmp(const std::vector<double>& target, const std::vector<double>
   p.w.assign(static_cast<size_t>(D) * N, 0.0);
   p.goal.assign(D, 0.0);
 
+  // Each DoF is its own Ceres problem: the DoFs share no parameter, and in
+  // one problem the step-size and termination tests are over all of them, so
+  // one ill-conditioned joint (scaled forcing with g ~ y0) stalls the others.
   const bool coupled = !o.couple.empty() && o.couple_weight > 0;
-  ceres::Problem::Options po;
-  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(po);
   const std::unique_ptr<ceres::LossFunction> loss = MakeLoss(o.loss);
+  ceres::Solver::Options so;
+  so.minimizer_type = ceres::TRUST_REGION;
+  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = o.max_iterations;
+  so.function_tolerance = 1e-10;
+  so.gradient_tolerance = 1e-12;
+  so.parameter_tolerance = 1e-10;
+  so.num_threads = std::max(1, o.threads);
+  so.logging_type = ceres::SILENT;
+  so.minimizer_progress_to_stdout = false;
+  res.converged = true;
+  int worst_dof = -1;  // the brief report names the worst joint fit
+  bool worst_ok = true;
+  double worst_cost = 0;
+  std::string worst_brief;
   for (int d = 0; d < D; ++d) {
+    ceres::Problem::Options po;
+    po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    ceres::Problem problem(po);
     double* w = p.w.data() + static_cast<size_t>(d) * N;
     double* g = &p.goal[d];
     const double inf = std::numeric_limits<double>::infinity();
@@ -214,24 +233,22 @@ DmpFitResult FitDmp(const std::vector<double>& target, const std::vector<double>
       problem.SetParameterLowerBound(g, 0, o.bounds.q_min[d]);
       problem.SetParameterUpperBound(g, 0, o.bounds.q_max[d]);
     }
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    const bool ok = summary.termination_type == ceres::CONVERGENCE;
+    res.converged = res.converged && ok;
+    res.full_report += "joint " + std::to_string(d) + ":\n" + summary.FullReport() + "\n";
+    // A joint that did not converge outranks any that did.
+    if (worst_dof < 0 || (!ok && worst_ok) || (ok == worst_ok && summary.final_cost > worst_cost)) {
+      worst_dof = d;
+      worst_ok = ok;
+      worst_cost = summary.final_cost;
+      worst_brief = summary.BriefReport();
+    }
   }
-
-  ceres::Solver::Options so;
-  so.minimizer_type = ceres::TRUST_REGION;
-  so.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = o.max_iterations;
-  so.function_tolerance = 1e-10;
-  so.gradient_tolerance = 1e-12;
-  so.parameter_tolerance = 1e-10;
-  so.num_threads = std::max(1, o.threads);
-  so.logging_type = ceres::SILENT;
-  so.minimizer_progress_to_stdout = false;
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
-  res.converged = summary.termination_type == ceres::CONVERGENCE;
-  res.brief_report = summary.BriefReport();
-  res.full_report = summary.FullReport();
+  res.brief_report = std::to_string(D) + " joint fits, " +
+                     (res.converged ? "all converged" : "not all converged") + "; worst, joint " +
+                     std::to_string(worst_dof) + ": " + worst_brief;
 
   res.target = target;
   res.fitted.assign(TD, 0.0);

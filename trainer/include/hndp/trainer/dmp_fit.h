@@ -64,8 +64,8 @@ struct DmpFitResult {
   std::vector<double> fitted;  // [T][dof] rollout of params
   std::vector<double> rmse;    // [dof] rad, fitted vs target
   bool converged = false;
-  std::string brief_report;  // ceres::Solver::Summary::BriefReport
-  std::string full_report;   // ceres::Solver::Summary::FullReport
+  std::string brief_report;  // "7 joint fits, ...; worst, joint d: " + its BriefReport
+  std::string full_report;   // every joint's FullReport, "joint d:" before each
 };
 
 // Fits to `target` [T][dof] with the given start state. Throws
