@@ -163,7 +163,8 @@ void RunFit(const FitArgs& a) {
                 r.params.goal[d]);
     worst = std::max(worst, r.rmse[d]);
   }
-  std::printf("worst rmse %.3e rad; ceres: %s\n", worst, r.brief_report.c_str());
+  std::printf("worst rmse %.3e rad; ceres, worst of %d fits (%s): %s\n", worst, s.dof,
+              demo.joints[r.worst_dof].c_str(), r.brief_report.c_str());
   if (a.report) std::printf("%s\n", r.full_report.c_str());
   if (!r.converged) {
     std::fprintf(stderr, "hndp: warning: Ceres did not report convergence (see --report)\n");

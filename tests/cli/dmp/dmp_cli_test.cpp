@@ -75,7 +75,10 @@ TEST_F(DmpCli, FitWritesParamsThatRollOutToTheDemoAndAPlot) {
                            " --plot " + P("fit.png") + " --report");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("rmse [rad]"), std::string::npos);
-  EXPECT_NE(r.out.find("Solver Summary"), std::string::npos) << "--report prints FullReport";
+  EXPECT_NE(r.out.find("ceres, worst of 7 fits (j"), std::string::npos) << r.out;
+  const size_t last = r.out.find("joint 6:\n");  // --report: every joint's FullReport
+  ASSERT_NE(last, std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Solver Summary", last), std::string::npos) << r.out;
   ASSERT_TRUE(fs::exists(P("fit.png")));
   const DmpParams p = ReadDmpParamsJson(P("p.json"));
   EXPECT_EQ(p.settings.points, 200);

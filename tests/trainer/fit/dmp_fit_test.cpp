@@ -129,12 +129,28 @@ TEST(DmpFit, StartEqualsGoalJointFitsInUnscaledModeButNotInScaled) {
     if (d == j3) continue;
     EXPECT_LT(pinned.rmse[d], 1e-3) << "joint " << d << " moves and fits";
   }
-  EXPECT_NE(pinned.brief_report.find("7 joint fits"), std::string::npos) << pinned.brief_report;
 
   o.bounds = goal_near_end(0.05);  // |g - y0| <= 0.05 rad
   const DmpFitResult near = FitDmpToDemo(demo, o);
   EXPECT_LT(near.rmse[j3], 1e-3);
   EXPECT_GT(MaxAbsWeight(near, j3), 20 * MaxAbsWeight(un, j3)) << "weights blow up as 1/|g-y0|";
+}
+
+// Each DoF is reported: the brief report is the joint that fits worst.
+TEST(DmpFit, ReportsEveryJointAndNamesTheWorst) {
+  Truth t = KnownDmp(3, 8, 200, ForcingMode::kUnscaled, 7, false);
+  for (int k = 0; k < 200; ++k) t.y[k * 3 + 1] += (k % 2 ? 0.01 : -0.01);  // joint 1 is noisy
+  DmpFitOptions o;
+  o.settings = t.s;
+  const DmpFitResult r = FitDmp(t.y, t.y0, t.dy0, o);
+  EXPECT_TRUE(r.converged) << r.full_report;
+  EXPECT_EQ(r.worst_dof, 1) << r.brief_report;
+  EXPECT_NE(r.brief_report.find("CONVERGENCE"), std::string::npos) << r.brief_report;
+  size_t at = 0;
+  for (int d = 0; d < 3; ++d) {
+    at = r.full_report.find("joint " + std::to_string(d) + ":\n", at);
+    ASSERT_NE(at, std::string::npos) << "joint " << d << " missing from the full report";
+  }
 }
 
 TEST(DmpFit, IsolatedSpikesBarelyMoveARobustFit) {

@@ -203,7 +203,7 @@ DmpFitResult FitDmp(const std::vector<double>& target, const std::vector<double>
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
   res.converged = true;
-  int worst_dof = -1;  // the brief report names the worst joint fit
+  int worst_dof = -1;
   bool worst_ok = true;
   double worst_cost = 0;
   std::string worst_brief;
@@ -246,9 +246,8 @@ DmpFitResult FitDmp(const std::vector<double>& target, const std::vector<double>
       worst_brief = summary.BriefReport();
     }
   }
-  res.brief_report = std::to_string(D) + " joint fits, " +
-                     (res.converged ? "all converged" : "not all converged") + "; worst, joint " +
-                     std::to_string(worst_dof) + ": " + worst_brief;
+  res.worst_dof = worst_dof;
+  res.brief_report = worst_brief;
 
   res.target = target;
   res.fitted.assign(TD, 0.0);

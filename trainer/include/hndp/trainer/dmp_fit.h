@@ -63,9 +63,11 @@ struct DmpFitResult {
   std::vector<double> target;  // [T][dof] resampled demo
   std::vector<double> fitted;  // [T][dof] rollout of params
   std::vector<double> rmse;    // [dof] rad, fitted vs target
-  bool converged = false;
-  std::string brief_report;  // "7 joint fits, ...; worst, joint d: " + its BriefReport
-  std::string full_report;   // every joint's FullReport, "joint d:" before each
+  // Each DoF is fitted as its own Ceres problem (docs/DMP.md).
+  bool converged = false;    // every DoF's fit converged
+  int worst_dof = 0;         // a DoF that did not converge, else the highest final cost
+  std::string brief_report;  // worst_dof's ceres::Solver::Summary::BriefReport
+  std::string full_report;   // every DoF's FullReport, "joint d:" (0-based) before each
 };
 
 // Fits to `target` [T][dof] with the given start state. Throws
