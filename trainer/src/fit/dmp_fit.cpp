@@ -8,6 +8,7 @@
 #include <limits>
 #include <memory>
 #include <stdexcept>
+#include <utility>
 
 namespace hndp::trainer {
 namespace {
@@ -202,11 +203,12 @@ DmpFitResult FitDmp(const std::vector<double>& target, const std::vector<double>
   so.num_threads = std::max(1, o.threads);
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
+  // The worst fit: one that did not converge, then the highest final cost.
+  const auto badness = [](const ceres::Solver::Summary& sum) {
+    return std::pair(sum.termination_type != ceres::CONVERGENCE, sum.final_cost);
+  };
+  ceres::Solver::Summary worst;
   res.converged = true;
-  int worst_dof = -1;
-  bool worst_ok = true;
-  double worst_cost = 0;
-  std::string worst_brief;
   for (int d = 0; d < D; ++d) {
     ceres::Problem::Options po;
     po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -235,19 +237,14 @@ DmpFitResult FitDmp(const std::vector<double>& target, const std::vector<double>
     }
     ceres::Solver::Summary summary;
     ceres::Solve(so, &problem, &summary);
-    const bool ok = summary.termination_type == ceres::CONVERGENCE;
-    res.converged = res.converged && ok;
+    res.converged = res.converged && summary.termination_type == ceres::CONVERGENCE;
     res.full_report += "joint " + std::to_string(d) + ":\n" + summary.FullReport() + "\n";
-    // A joint that did not converge outranks any that did.
-    if (worst_dof < 0 || (!ok && worst_ok) || (ok == worst_ok && summary.final_cost > worst_cost)) {
-      worst_dof = d;
-      worst_ok = ok;
-      worst_cost = summary.final_cost;
-      worst_brief = summary.BriefReport();
+    if (d == 0 || badness(summary) > badness(worst)) {
+      worst = summary;
+      res.worst_dof = d;
     }
   }
-  res.worst_dof = worst_dof;
-  res.brief_report = worst_brief;
+  res.brief_report = worst.BriefReport();
 
   res.target = target;
   res.fitted.assign(TD, 0.0);
