@@ -1,7 +1,7 @@
 // `hndp train`: H-NDP (Algorithm 1) end to end, docs/HNDP.md.
 //   hndp train (--task scoop | --data DIR) [--config cfg.json] --out model.hndp
 //              [--checkpoint-dir D [--resume]] [--seed S] [--progress] [--max-epochs N]
-//              [--models-dir D]
+//              [--models-dir D] [--pretrained-dir D]
 //   hndp train --round k --recordings DIR --labels L.csv --checkpoint-dir D
 //              (--task T | --data DIR) [--config cfg.json] --out model-k+1.hndp
 #include <unistd.h>
@@ -25,7 +25,7 @@ using namespace hndp::trainer::driver;
 namespace fs = std::filesystem;
 
 struct TrainOptions {
-  std::string task, data, config, out, checkpoint_dir, models_dir;
+  std::string task, data, config, out, checkpoint_dir, models_dir, pretrained_dir;
   std::string recordings, labels;
   int round = -1;
   bool resume = false, progress = false;
@@ -118,6 +118,7 @@ void RunTrain(const TrainOptions& o) {
   ro.checkpoint_path = ckpt;
   ro.progress = o.progress || isatty(STDERR_FILENO);
   ro.max_epochs = o.max_epochs;
+  ro.pretrained_dir = o.pretrained_dir;
   ro.log = [](const std::string& line) { std::printf("%s\n", line.c_str()), std::fflush(stdout); };
   if (!o.models_dir.empty()) {
     fs::create_directories(o.models_dir);
@@ -184,6 +185,9 @@ hndp::cli::Registrar reg("train", [](CLI::App& app) {
   t->add_flag("--progress", o->progress, "progress bar on stderr even when not a terminal");
   t->add_option("--max-epochs", o->max_epochs, "stop after N epochs (continue with --resume)");
   t->add_option("--models-dir", o->models_dir, "also write every round's model-<k>.hndp here");
+  t->add_option("--pretrained-dir", o->pretrained_dir,
+                "keep the pretrained trunk in D; a run with the same pretraining inputs "
+                "(another method or round count) starts from it");
   t->add_option("--eval-trials", o->eval_trials,
                 "simulated task: evaluate the final model on N held-out scenes");
   t->add_option("--round", o->round, "robot: refine with round k's recordings -> model k+1");

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -71,6 +72,31 @@ TEST(TrainCli, DatasetTrainsAModelOfTheDatasetsRobot) {
   EXPECT_TRUE(Contains(bad.out, (data / "dataset.json").string() + ": robot.name: missing"))
       << bad.out;
   EXPECT_FALSE(fs::exists(dir / "bad.hndp"));
+  fs::remove_all(dir);
+}
+
+// --pretrained-dir: a run of another head and round count starts from the
+// trunk the first run kept, and says so.
+TEST(TrainCli, PretrainedDirIsSharedByRunsOfOtherMethods) {
+  const fs::path dir = fs::path(HNDP_BINARY_DIR) / "tests" / "train_cli_pretrained";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  WriteJson(dir / "ndp.json", {{"budget", "tiny"}});
+  WriteJson(dir / "vanilla.json", {{"budget", "tiny"}, {"head", "vanilla"}, {"rounds", 1}});
+  const std::string kept = (dir / "pretrained").string();
+  const Result first =
+      RunHndp("train --task scoop --config " + (dir / "ndp.json").string() + " --pretrained-dir " +
+              kept + " --out " + (dir / "ndp.hndp").string());
+  ASSERT_EQ(first.code, 0) << first.out;
+  EXPECT_TRUE(Contains(first.out, "pretrain: ")) << first.out;
+  EXPECT_FALSE(Contains(first.out, "(kept in ")) << first.out;
+  ASSERT_EQ(std::distance(fs::directory_iterator(kept), fs::directory_iterator()), 1);
+  const std::string trunk = fs::directory_iterator(kept)->path().string();
+  const Result second =
+      RunHndp("train --task scoop --config " + (dir / "vanilla.json").string() +
+              " --pretrained-dir " + kept + " --out " + (dir / "vanilla.hndp").string());
+  ASSERT_EQ(second.code, 0) << second.out;
+  EXPECT_TRUE(Contains(second.out, " (kept in " + trunk + ")")) << second.out;
   fs::remove_all(dir);
 }
 

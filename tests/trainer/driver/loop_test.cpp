@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -116,6 +117,67 @@ TEST(HndpLoop, ResumeAfterInterruptionsGivesTheUninterruptedBytes) {
   other.writer_obs += 3;
   other.lr_write *= 2;
   EXPECT_NO_THROW(f.Resume(o.checkpoint_path, other, 3));
+  fs::remove_all(dir);
+}
+
+// A kept pretrained trunk stands in for pretraining bit-exactly, whatever the
+// head or rounds of the run that kept it; other pretraining inputs are another
+// trunk, and a damaged one is refused by name.
+TEST(HndpLoop, KeptPretrainingGivesThePretrainedBytes) {
+  Fixture f;
+  const TrainConfig c = TestConfig();
+  auto whole = f.Fresh(c, 3);
+  ASSERT_TRUE(whole->Run(f.Sim(), {}));
+  const std::vector<uint8_t> expected = whole->ModelBytes();
+
+  const std::string dir = TempPath("pretrained");
+  std::vector<std::string> log;
+  RunOptions o;
+  o.pretrained_dir = dir;
+  o.log = [&](const std::string& l) { log.push_back(l); };
+  TrainConfig vanilla = c;  // another head, one round
+  vanilla.head = "vanilla";
+  vanilla.rounds = 1;
+  ASSERT_TRUE(f.Fresh(vanilla, 3)->Run(f.Sim(), o));
+  auto files = [&] {
+    std::vector<std::string> v;
+    for (const auto& e : fs::directory_iterator(dir)) v.push_back(e.path().string());
+    std::sort(v.begin(), v.end());
+    return v;
+  };
+  const std::vector<std::string> one = files();
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_EQ(fs::path(one[0]).filename().string().rfind("pretrain-", 0), 0u) << one[0];
+  ASSERT_FALSE(log.empty());
+  EXPECT_EQ(log[0].rfind("pretrain: 6 images, 1 epochs, position MSE", 0), 0u) << log[0];
+  const std::string summary = log[0];
+
+  log.clear();
+  auto reused = f.Fresh(c, 3);
+  ASSERT_TRUE(reused->Run(f.Sim(), o));
+  EXPECT_EQ(reused->ModelBytes(), expected);
+  ASSERT_FALSE(log.empty());
+  EXPECT_EQ(log[0], summary + " (kept in " + one[0] + ")");
+  EXPECT_EQ(files(), one);
+
+  // Another seed pretrains anew (and keeps a second trunk).
+  ASSERT_TRUE(f.Fresh(c, 4)->Run(f.Sim(), o));
+  EXPECT_EQ(files().size(), 2u);
+
+  // A damaged trunk: the run stops, naming the file.
+  {
+    std::fstream damage(one[0], std::ios::in | std::ios::out | std::ios::binary);
+    damage.seekg(200);
+    const char b = char(damage.get() ^ 0xff);
+    damage.seekp(200);
+    damage.put(b);
+  }
+  try {
+    f.Fresh(c, 3)->Run(f.Sim(), o);
+    ADD_FAILURE() << "a damaged trunk was used";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(one[0] + ": ", 0), 0u) << e.what();
+  }
   fs::remove_all(dir);
 }
 

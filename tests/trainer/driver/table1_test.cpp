@@ -55,8 +55,22 @@ std::string Table1ErrorOf(const Table1Options& o) {
 
 TEST(Table1, TinyBudgetRunsAndTheTableIsWellFormed) {
   Table1Options o = TinyScoop(3, {}, "hndp_table1_tiny");
+  std::vector<std::string> log;
+  o.log = [&](const std::string& l) { log.push_back(l); };
   const Table1Result r = RunTable1(o);
   ASSERT_EQ(r.cells.size(), 8u);
+  // The eight cells pretrain one trunk: the first trains and keeps it, the
+  // other seven start from it.
+  std::vector<std::string> kept;
+  for (const auto& f : fs::directory_iterator(o.out_dir + "/pretrained"))
+    kept.push_back(f.path().string());
+  ASSERT_EQ(kept.size(), 1u);
+  int pretrained = 0, reused = 0;
+  for (const std::string& l : log)
+    if (l.find(" scoop pretrain: ") != std::string::npos)
+      ++(l.find(" (kept in " + kept[0] + ")") != std::string::npos ? reused : pretrained);
+  EXPECT_EQ(pretrained, 1);
+  EXPECT_EQ(reused, 7);
   EXPECT_TRUE(r.complete);
   int over = 0, over_passed = 0;
   for (const auto& c : r.cells) {

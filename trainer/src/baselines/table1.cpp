@@ -232,6 +232,8 @@ Table1Cell TrainCell(const Table1Method& m, const std::string& tn, const TrainCo
   if (o.log) ro.log = [&](const std::string& line) { o.log(m.key + " " + tn + " " + line); };
   ro.checkpoint_path = ckpt;
   ro.max_epochs = o.max_epochs;
+  // One task's cells pretrain the same trunk: the first leaves it here.
+  if (!o.out_dir.empty()) ro.pretrained_dir = o.out_dir + "/pretrained";
   const auto save_seconds = [&] {
     if (!work.empty()) WriteFileAtomically(work + "/seconds", std::to_string(elapsed()) + "\n");
   };

@@ -15,6 +15,7 @@
 #include "hndp/recording.h"
 #include "hndp/trainer/dmp_fit.h"
 #include "hndp/trainer/driver/evaluate.h"
+#include "hndp/trainer/driver/pretrain_cache.h"
 #include "hndp/trainer/export/model_export.h"
 #include "hndp/trainer/hndp/distill.h"
 #include "hndp/trainer/nn/checkpoint.h"
@@ -22,10 +23,12 @@
 #include "hndp/trainer/nn/losses.h"
 #include "hndp/trainer/nn/minibatch.h"
 #include "hndp/trainer/nn/parallel.h"
+#include "hndp/trainer/source_fingerprint.h"
 
 namespace hndp::trainer::driver {
 
 using nlohmann::json;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -662,65 +665,101 @@ void HndpTrainer::Pretrain(const RunOptions& o, int* budget) {
     targets.push_back(t);
     qs.push_back(ToFloat(x->q));
   }
-  nn::AdamOptions ao;
-  ao.learning_rate = c.pretrain_lr;
-  ao.max_grad_norm = c.max_grad_norm;
-  nn::MinibatchTrainer<float> mt(net_.get(), c.threads);
-  Progress bar(o.progress, c.pretrain_epochs);
-  int here = 0;  // epochs in this call (a resumed run starts at s.epoch > 0)
-  while (s.epoch < c.pretrain_epochs) {
-    if (o.max_epochs > 0 && *budget <= 0) return;
-    nn::Adam adam(net_->parameter_count(), ao);
-    if (adam_steps_ > 0) adam.Restore(adam_steps_, adam_m_, adam_v_);
-    std::mt19937_64 rng(Mix(s.seed, 0x5EED, 0, uint64_t(s.epoch)));
-    std::vector<int> order(data.size());
-    for (size_t i = 0; i < order.size(); ++i) order[i] = int(i);
-    for (size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[rng() % i]);
-    double loss = 0;
-    for (size_t start = 0; start < order.size(); start += c.batch) {
-      const int n = int(std::min<size_t>(c.batch, order.size() - start));
-      auto input = [&](int i) {
-        const int k = order[start + i];
-        return nn::SampleInput<float>{pretrain_prepared_[k].data(), qs[k].data(), nullptr};
-      };
-      auto lossf = [&](int i, nn::Network<float>::Workspace& ws) -> double {
-        const int k = order[start + i];
-        if (digits)
-          return nn::CrossEntropy(ws.head_output().data(), ps.classes, data[k]->label,
-                                  ws.d_head.data());
-        return nn::Mse(ws.head_output().data(), targets[k].data(), 3, ws.d_head.data());
-      };
-      loss += mt.ComputeGradient(n, input, lossf) * n;
-      adam.Step(net_->parameters().data(), mt.gradient().data());
+  // Everything pretraining reads, hashed: a run with the same inputs finds
+  // the trunk it would train in o.pretrained_dir.
+  std::string kept;
+  if (!o.pretrained_dir.empty()) {
+    PretrainKey key;
+    key.Add(json(PretrainedPart(ps)).dump());
+    const uint64_t seed = s.seed;
+    const double settings[] = {double(c.pretrain_epochs), c.pretrain_lr, double(c.batch),
+                               c.max_grad_norm};
+    key.Add(&seed, sizeof seed);
+    key.Add(settings, sizeof settings);
+    for (size_t k = 0; k < data.size(); ++k) {
+      key.Add(pretrain_prepared_[k]);
+      key.Add(qs[k]);
+      key.Add(targets[k].data(), sizeof targets[k]);
+      key.Add(&data[k]->label, sizeof data[k]->label);
     }
-    adam_steps_ = adam.steps();
-    adam_m_ = adam.first_moment();
-    adam_v_ = adam.second_moment();
-    ++s.epoch;
-    --*budget;
-    ++here;
-    bar.Update(s.epoch, "pretrain", loss / double(data.size()), double(here) * data.size(),
-               double(c.pretrain_epochs - s.epoch) * data.size());
-    if (o.log && s.epoch == c.pretrain_epochs) {
-      char b[160];
-      std::snprintf(b, sizeof b, "pretrain: %zu images, %d epochs, %s loss %.4f", data.size(),
-                    c.pretrain_epochs, digits ? "cross-entropy" : "position MSE (normalised)",
-                    loss / double(data.size()));
-      bar.Newline();
-      o.log(b + PretrainScore(ps, digits, mean, scale));
-    }
-    if (s.epoch < c.pretrain_epochs) Save(o);
+    kept = PretrainedTrunkPath(o.pretrained_dir, key);
   }
-  // Pretraining leaves the features at whatever scale its head liked (RMS ~5
-  // after digit classification); unit scale makes the policy head's steps the
-  // same in every task. With the lower rates of the presets it took held-out
-  // writing 3/10 -> 9/10, scooping 22/30 -> 28/30, pouring 14/30 -> 21/30
-  // (docs/HNDP.md, "What the presets are tuned for").
-  {
-    std::vector<nn::SampleInput<float>> inputs;
-    for (size_t k = 0; k < data.size(); ++k)
-      inputs.push_back({pretrain_prepared_[k].data(), qs[k].data(), nullptr});
-    net_->UnitScaleLastHiddenLayer(inputs);
+  if (!kept.empty() && fs::exists(kept)) {
+    const nn::Checkpoint ck = nn::LoadCheckpoint(kept);
+    if (json(PretrainedPart(ck.spec)) != json(PretrainedPart(ps)))
+      throw std::runtime_error(kept + ": pretrained trunk of another network spec");
+    net_ = std::make_unique<nn::Network<float>>(nn::NetworkFromCheckpoint(ck));
+    if (o.log) o.log(ck.meta.value("summary", std::string("pretrain")) + " (kept in " + kept + ")");
+  } else {
+    nn::AdamOptions ao;
+    ao.learning_rate = c.pretrain_lr;
+    ao.max_grad_norm = c.max_grad_norm;
+    nn::MinibatchTrainer<float> mt(net_.get(), c.threads);
+    Progress bar(o.progress, c.pretrain_epochs);
+    int here = 0;         // epochs in this call (a resumed run starts at s.epoch > 0)
+    std::string summary;  // pretraining's log line
+    while (s.epoch < c.pretrain_epochs) {
+      if (o.max_epochs > 0 && *budget <= 0) return;
+      nn::Adam adam(net_->parameter_count(), ao);
+      if (adam_steps_ > 0) adam.Restore(adam_steps_, adam_m_, adam_v_);
+      std::mt19937_64 rng(Mix(s.seed, 0x5EED, 0, uint64_t(s.epoch)));
+      std::vector<int> order(data.size());
+      for (size_t i = 0; i < order.size(); ++i) order[i] = int(i);
+      for (size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[rng() % i]);
+      double loss = 0;
+      for (size_t start = 0; start < order.size(); start += c.batch) {
+        const int n = int(std::min<size_t>(c.batch, order.size() - start));
+        auto input = [&](int i) {
+          const int k = order[start + i];
+          return nn::SampleInput<float>{pretrain_prepared_[k].data(), qs[k].data(), nullptr};
+        };
+        auto lossf = [&](int i, nn::Network<float>::Workspace& ws) -> double {
+          const int k = order[start + i];
+          if (digits)
+            return nn::CrossEntropy(ws.head_output().data(), ps.classes, data[k]->label,
+                                    ws.d_head.data());
+          return nn::Mse(ws.head_output().data(), targets[k].data(), 3, ws.d_head.data());
+        };
+        loss += mt.ComputeGradient(n, input, lossf) * n;
+        adam.Step(net_->parameters().data(), mt.gradient().data());
+      }
+      adam_steps_ = adam.steps();
+      adam_m_ = adam.first_moment();
+      adam_v_ = adam.second_moment();
+      ++s.epoch;
+      --*budget;
+      ++here;
+      bar.Update(s.epoch, "pretrain", loss / double(data.size()), double(here) * data.size(),
+                 double(c.pretrain_epochs - s.epoch) * data.size());
+      if ((o.log || !kept.empty()) && s.epoch == c.pretrain_epochs) {
+        char b[160];
+        std::snprintf(b, sizeof b, "pretrain: %zu images, %d epochs, %s loss %.4f", data.size(),
+                      c.pretrain_epochs, digits ? "cross-entropy" : "position MSE (normalised)",
+                      loss / double(data.size()));
+        summary = b + PretrainScore(ps, digits, mean, scale);
+        bar.Newline();
+        if (o.log) o.log(summary);
+      }
+      if (s.epoch < c.pretrain_epochs) Save(o);
+    }
+    // Pretraining leaves the features at whatever scale its head liked (RMS ~5
+    // after digit classification); unit scale makes the policy head's steps the
+    // same in every task. With the lower rates of the presets it took held-out
+    // writing 3/10 -> 9/10, scooping 22/30 -> 28/30, pouring 14/30 -> 21/30
+    // (docs/HNDP.md, "What the presets are tuned for").
+    {
+      std::vector<nn::SampleInput<float>> inputs;
+      for (size_t k = 0; k < data.size(); ++k)
+        inputs.push_back({pretrain_prepared_[k].data(), qs[k].data(), nullptr});
+      net_->UnitScaleLastHiddenLayer(inputs);
+    }
+    if (!kept.empty()) {
+      fs::create_directories(o.pretrained_dir);
+      nn::SaveCheckpoint(
+          kept, nn::MakeCheckpoint(
+                    *net_, nullptr,
+                    {{"summary", summary}, {"trainer_source", TrainerSourceFingerprint()}}));
+    }
   }
   net_ = std::make_unique<nn::Network<float>>(net_->WithHead(policy, Mix(s.seed, 0x4EAD)));
   StartHeadAtMeanExpert(*net_, s);

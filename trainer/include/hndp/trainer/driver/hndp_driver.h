@@ -186,6 +186,11 @@ struct RunOptions {
   // Called after every checkpoint written (each epoch): a caller's own
   // bookkeeping (Table I's wall time) stays as fresh as the checkpoint.
   std::function<void()> on_checkpoint;
+  // Folder of pretrained trunks shared between runs ("" = none): a run whose
+  // pretraining inputs match a trunk there starts from it instead of
+  // pretraining (the same bytes), one that pretrains leaves its trunk there
+  // (pretrain_cache.h). Table I's cells share <out>/pretrained/.
+  std::string pretrained_dir;
 };
 
 class HndpTrainer {
