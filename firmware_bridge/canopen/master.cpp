@@ -66,64 +66,62 @@ bool CanopenMaster::Send(const CanFrame& f) {
 
 // SDO client -----------------------------------------------------------------
 
-bool CanopenMaster::SdoWrite(int j, uint16_t index, uint8_t sub, uint32_t value, int bytes) {
+// Waits for the drive's reply on index:sub, handling every other frame that
+// arrives meanwhile (heartbeats, EMCY); stale replies to earlier requests are
+// skipped. False (a kSdoTimeout fault) if none came within sdo_timeout_ms.
+bool CanopenMaster::AwaitSdoReply(int j, uint16_t index, uint8_t sub, const char* doing,
+                                  SdoReply* reply, CanFrame* frame) {
   const uint8_t node = cfg_.joint[j].node_id;
-  if (!Send(SdoDownloadRequest(node, index, sub, value, bytes))) return false;
   const int64_t deadline = clock_.Now() + cfg_.sdo_timeout_ms * kNsPerMs;
-  CanFrame f;
-  while (port_.Receive(&f, deadline, clock_)) {
-    const SdoReply r = ParseSdoReply(f, node);
-    if (r.kind == SdoReplyKind::kNotSdo) {
-      Handle(f);
+  while (port_.Receive(frame, deadline, clock_)) {
+    *reply = ParseSdoReply(*frame, node);
+    if (reply->kind == SdoReplyKind::kNotSdo) {
+      Handle(*frame);
       continue;
     }
-    if (r.index != index || r.sub != sub) continue;  // stale reply
-    if (r.kind == SdoReplyKind::kDownloadOk) return true;
-    if (r.kind == SdoReplyKind::kAbort) {
-      Fail(FaultCause::kSdoAbort, j, "SDO write 0x%04X:%02X = 0x%X aborted: 0x%08X %s", index, sub,
-           value, r.value, SdoAbortText(r.value));
-      fault_.sdo_abort = r.value;
-      return false;
-    }
-    Fail(FaultCause::kSdoAbort, j, "SDO write 0x%04X:%02X: unexpected reply 0x%02X", index, sub,
-         f.data[0]);
+    if (reply->index == index && reply->sub == sub) return true;
+  }
+  Fail(FaultCause::kSdoTimeout, j, "no SDO reply within %u ms %s 0x%04X:%02X", cfg_.sdo_timeout_ms,
+       doing, index, sub);
+  return false;
+}
+
+bool CanopenMaster::SdoWrite(int j, uint16_t index, uint8_t sub, uint32_t value, int bytes) {
+  if (!Send(SdoDownloadRequest(cfg_.joint[j].node_id, index, sub, value, bytes))) return false;
+  SdoReply r;
+  CanFrame f;
+  if (!AwaitSdoReply(j, index, sub, "writing", &r, &f)) return false;
+  if (r.kind == SdoReplyKind::kDownloadOk) return true;
+  if (r.kind == SdoReplyKind::kAbort) {
+    Fail(FaultCause::kSdoAbort, j, "SDO write 0x%04X:%02X = 0x%X aborted: 0x%08X %s", index, sub,
+         value, r.value, SdoAbortText(r.value));
+    fault_.sdo_abort = r.value;
     return false;
   }
-  Fail(FaultCause::kSdoTimeout, j, "no SDO reply within %u ms writing 0x%04X:%02X",
-       cfg_.sdo_timeout_ms, index, sub);
+  Fail(FaultCause::kSdoAbort, j, "SDO write 0x%04X:%02X: unexpected reply 0x%02X", index, sub,
+       f.data[0]);
   return false;
 }
 
 bool CanopenMaster::SdoRead(int j, uint16_t index, uint8_t sub, uint32_t* value) {
-  const uint8_t node = cfg_.joint[j].node_id;
-  if (!Send(SdoUploadRequest(node, index, sub))) return false;
-  const int64_t deadline = clock_.Now() + cfg_.sdo_timeout_ms * kNsPerMs;
+  if (!Send(SdoUploadRequest(cfg_.joint[j].node_id, index, sub))) return false;
+  SdoReply r;
   CanFrame f;
-  while (port_.Receive(&f, deadline, clock_)) {
-    const SdoReply r = ParseSdoReply(f, node);
-    if (r.kind == SdoReplyKind::kNotSdo) {
-      Handle(f);
-      continue;
-    }
-    if (r.index != index || r.sub != sub) continue;
-    if (r.kind == SdoReplyKind::kUploadOk) {
-      *value = r.value;
-      return true;
-    }
-    if (r.kind == SdoReplyKind::kAbort) {
-      Fail(FaultCause::kSdoAbort, j, "SDO read 0x%04X:%02X aborted: 0x%08X %s", index, sub, r.value,
-           SdoAbortText(r.value));
-      fault_.sdo_abort = r.value;
-      return false;
-    }
-    Fail(FaultCause::kSdoAbort, j,
-         "SDO read 0x%04X:%02X: unexpected reply 0x%02X (segmented "
-         "transfers are not supported)",
-         index, sub, f.data[0]);
+  if (!AwaitSdoReply(j, index, sub, "reading", &r, &f)) return false;
+  if (r.kind == SdoReplyKind::kUploadOk) {
+    *value = r.value;
+    return true;
+  }
+  if (r.kind == SdoReplyKind::kAbort) {
+    Fail(FaultCause::kSdoAbort, j, "SDO read 0x%04X:%02X aborted: 0x%08X %s", index, sub, r.value,
+         SdoAbortText(r.value));
+    fault_.sdo_abort = r.value;
     return false;
   }
-  Fail(FaultCause::kSdoTimeout, j, "no SDO reply within %u ms reading 0x%04X:%02X",
-       cfg_.sdo_timeout_ms, index, sub);
+  Fail(FaultCause::kSdoAbort, j,
+       "SDO read 0x%04X:%02X: unexpected reply 0x%02X (segmented "
+       "transfers are not supported)",
+       index, sub, f.data[0]);
   return false;
 }
 

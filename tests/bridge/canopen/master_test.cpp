@@ -1,5 +1,6 @@
 // CANopen master bring-up against 7 simulated drives: the exact frames on
-// the bus, SDO aborts, boot-up timeout, fault reset, bus-load refusal.
+// the bus, SDO aborts and timeouts, boot-up timeout, fault reset, bus-load
+// refusal.
 #include "hndp/bridge/master.h"
 
 #include <gtest/gtest.h>
@@ -111,6 +112,33 @@ TEST(MasterBringUp, DecodesSdoAbortCodes) {
   ASSERT_TRUE(rig3->master->BringUp());
   EXPECT_FALSE(rig3->master->SdoWrite(0, 0x6041, 0, 0, 2));
   EXPECT_EQ(rig3->master->fault().sdo_abort, 0x06010002u);
+}
+
+TEST(MasterBringUp, SdoTimeoutNamesTheObjectAndALateReplyIsNotTakenForTheNext) {
+  Rig rig;
+  ASSERT_TRUE(rig.master->BringUp()) << rig.master->fault().message;
+  // Node 2's SDO replies reach the master 150 ms late (timeout 100 ms).
+  LinkFaults late;
+  late.id_mask = 0x7FF;
+  late.id_match = 0x582;
+  late.delay_ns = 150 * kNsPerMs;
+  rig.bus.SetFaults(rig.port, late);
+  const int64_t t0 = rig.clock.Now();
+  uint32_t v = 0;
+  EXPECT_FALSE(rig.master->SdoRead(1, 0x6041, 0, &v));
+  EXPECT_EQ(rig.master->fault().cause, FaultCause::kSdoTimeout);
+  EXPECT_EQ(rig.master->fault().node, 2);
+  EXPECT_STREQ(rig.master->fault().message,
+               "node 2 (j2): no SDO reply within 100 ms reading 0x6041:00");
+  EXPECT_GE(rig.clock.Now() - t0, 100 * kNsPerMs);
+  EXPECT_LT(rig.clock.Now() - t0, 110 * kNsPerMs);
+  // The statusword reply arrives while nobody waits; the next read (position
+  // actual) must skip it and return its own object's value.
+  rig.clock.SleepUntil(rig.clock.Now() + 100 * kNsPerMs);
+  rig.bus.ClearFaults(rig.port);
+  ASSERT_TRUE(rig.master->SdoRead(1, 0x6064, 0, &v));
+  ASSERT_NE(rig.drives->drive(1).position(), 0);  // j2 rests at -pi/4
+  EXPECT_EQ(static_cast<int32_t>(v), rig.drives->drive(1).position());
 }
 
 TEST(MasterBringUp, NamedErrorWhenANodeNeverBootsUp) {

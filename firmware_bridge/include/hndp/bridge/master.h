@@ -28,6 +28,10 @@
 
 namespace hndp::bridge {
 
+namespace canopen {
+struct SdoReply;  // canopen.h
+}  // namespace canopen
+
 class CanopenMaster {
  public:
   // `limits` has config.joints entries (same order as config.joint).
@@ -81,6 +85,8 @@ class CanopenMaster {
   bool ConfigurePdo(int j, uint16_t comm, uint16_t map, uint32_t cob, const uint32_t* entries,
                     int n);
   bool WaitBootUp(int j, int64_t deadline);
+  bool AwaitSdoReply(int j, uint16_t index, uint8_t sub, const char* doing,
+                     canopen::SdoReply* reply, CanFrame* frame);
   bool Expect(int j, uint16_t cw, cia402::State want);
   void Drain();
   void Handle(const CanFrame& f);
