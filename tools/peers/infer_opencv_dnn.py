@@ -81,24 +81,17 @@ def main():
         dnn = cv2.dnn.readNetFromONNX(path)
     dnn.setPreferableBackend(cv2.dnn.DNN_BACKEND_OPENCV)
     dnn.setPreferableTarget(cv2.dnn.DNN_TARGET_CPU)
-    dnn.setInput(image)
-    out = dnn.forward()
-    for _ in range(20):
+
+    def run():
         dnn.setInput(image)
-        dnn.forward()
-    wall, cpu = [], []
-    for _ in range(args.runs):
-        w0, c0 = time.perf_counter_ns(), time.thread_time_ns()
-        dnn.setInput(image)
-        dnn.forward()
-        cpu.append((time.thread_time_ns() - c0) * 1e-6)
-        wall.append((time.perf_counter_ns() - w0) * 1e-6)
+        return dnn.forward()
+
+    out = run()
+    timing = infer_torch.time_calls(run, args.runs)
     print(json.dumps({
         "peer": f"OpenCV DNN {cv2.__version__}",
         "net": args.net.rsplit("/", 1)[-1],
-        "runs": args.runs,
-        "p50_ms": float(np.median(wall)), "p99_ms": float(np.percentile(wall, 99)),
-        "cpu_p50_ms": float(np.median(cpu)), "cpu_p99_ms": float(np.percentile(cpu, 99)),
+        **timing,
         "gflop": t["flops"] * 1e-9,
         "output_err": infer_torch.rel_err(out, t["expected.output"]),
     }))

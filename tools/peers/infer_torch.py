@@ -81,6 +81,21 @@ def rel_err(a, b):
     return float(np.max(np.abs(a - b)) / max(1.0, np.max(np.abs(b))))
 
 
+def time_calls(call, runs, warmup=20):
+    """Wall-clock and thread-CPU milliseconds of `runs` calls, after `warmup` unmeasured ones."""
+    for _ in range(warmup):
+        call()
+    wall, cpu = [], []
+    for _ in range(runs):
+        w0, c0 = time.perf_counter_ns(), time.thread_time_ns()
+        call()
+        cpu.append((time.thread_time_ns() - c0) * 1e-6)
+        wall.append((time.perf_counter_ns() - w0) * 1e-6)
+    return {"runs": runs,
+            "p50_ms": float(np.median(wall)), "p99_ms": float(np.percentile(wall, 99)),
+            "cpu_p50_ms": float(np.median(cpu)), "cpu_p99_ms": float(np.percentile(cpu, 99))}
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("net", help="path prefix of the exported net (without .txt/.bin)")
@@ -100,20 +115,11 @@ def main():
     img = torch.tensor(t["image"]).round().to(torch.uint8).permute(2, 0, 1).unsqueeze(0).contiguous()
     with torch.inference_mode():
         feat, out = net(img)
-        for _ in range(20):
-            net(img)
-        wall, cpu = [], []
-        for _ in range(args.runs):
-            w0, c0 = time.perf_counter_ns(), time.thread_time_ns()
-            net(img)
-            cpu.append((time.thread_time_ns() - c0) * 1e-6)
-            wall.append((time.perf_counter_ns() - w0) * 1e-6)
+        timing = time_calls(lambda: net(img), args.runs)
     print(json.dumps({
         "peer": f"PyTorch {torch.__version__} {args.mode}",
         "net": args.net.rsplit("/", 1)[-1],
-        "runs": args.runs,
-        "p50_ms": float(np.median(wall)), "p99_ms": float(np.percentile(wall, 99)),
-        "cpu_p50_ms": float(np.median(cpu)), "cpu_p99_ms": float(np.percentile(cpu, 99)),
+        **timing,
         "gflop": t["flops"] * 1e-9,
         "features_err": rel_err(feat.numpy(), t["expected.features"]),
         "output_err": rel_err(out.numpy(), t["expected.output"]),
