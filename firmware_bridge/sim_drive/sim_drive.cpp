@@ -282,6 +282,11 @@ uint32_t SimDrive::CheckMapping(const Pdo& pdo, bool receive) const {
 uint32_t SimDrive::Write(uint16_t index, uint8_t sub, uint32_t value, int bytes, int64_t now_ns) {
   // `bytes` = 0 means the client did not indicate the size.
   auto size_ok = [&](int expected) { return bytes == 0 || bytes == expected; };
+  // A scalar object (sub-index 0 only) of `expected` bytes: 0, or the abort code.
+  auto scalar = [&](int expected) -> uint32_t {
+    if (sub != 0) return kAbortNoSubindex;
+    return size_ok(expected) ? 0u : kAbortLength;
+  };
   auto pdo_write = [&](Pdo& pdo, bool map, bool receive) -> uint32_t {
     const bool enabled = !(pdo.cob_id & 0x80000000u);
     if (map) {
@@ -328,13 +333,11 @@ uint32_t SimDrive::Write(uint16_t index, uint8_t sub, uint32_t value, int bytes,
     case cia402::kPositionActual:
       return sub == 0 ? kAbortReadOnly : kAbortNoSubindex;
     case cia402::kCyclePeriod:
-      if (sub != 0) return kAbortNoSubindex;
-      if (!size_ok(4)) return kAbortLength;
+      if (const uint32_t a = scalar(4)) return a;
       cycle_us_ = value;
       return 0;
     case cia402::kHeartbeatTime:
-      if (sub != 0) return kAbortNoSubindex;
-      if (!size_ok(2)) return kAbortLength;
+      if (const uint32_t a = scalar(2)) return a;
       heartbeat_ms_ = static_cast<uint16_t>(value);
       next_heartbeat_ = now_ns;
       return 0;
@@ -347,37 +350,31 @@ uint32_t SimDrive::Write(uint16_t index, uint8_t sub, uint32_t value, int bytes,
     case cia402::kTpdo1Map:
       return pdo_write(tpdo_, true, false);
     case cia402::kControlword:
-      if (sub != 0) return kAbortNoSubindex;
-      if (!size_ok(2)) return kAbortLength;
+      if (const uint32_t a = scalar(2)) return a;
       WriteControlword(static_cast<uint16_t>(value), now_ns);
       return 0;
     case cia402::kModesOfOperation: {
-      if (sub != 0) return kAbortNoSubindex;
-      if (!size_ok(1)) return kAbortLength;
+      if (const uint32_t a = scalar(1)) return a;
       const int8_t m = static_cast<int8_t>(value);
       if (m != 0 && m != cia402::kModeCyclicSyncPosition) return kAbortValueRange;  // only CSP here
       mode_ = m;
       return 0;
     }
     case cia402::kFollowingErrorWindow:
-      if (sub != 0) return kAbortNoSubindex;
-      if (!size_ok(4)) return kAbortLength;
+      if (const uint32_t a = scalar(4)) return a;
       fe_window_ = value;
       return 0;
     case cia402::kFollowingErrorTimeout:
-      if (sub != 0) return kAbortNoSubindex;
-      if (!size_ok(2)) return kAbortLength;
+      if (const uint32_t a = scalar(2)) return a;
       fe_timeout_ms_ = static_cast<uint16_t>(value);
       return 0;
     case cia402::kTargetPosition:
-      if (sub != 0) return kAbortNoSubindex;
-      if (!size_ok(4)) return kAbortLength;
+      if (const uint32_t a = scalar(4)) return a;
       target_ = static_cast<int32_t>(value);
       if (state_ != State::kOperationEnabled) active_target_ = target_;
       return 0;
     case cia402::kQuickStopDeceleration:
-      if (sub != 0) return kAbortNoSubindex;
-      if (!size_ok(4)) return kAbortLength;
+      if (const uint32_t a = scalar(4)) return a;
       if (value == 0) return kAbortValueRange;
       qs_decel_ = value;
       return 0;

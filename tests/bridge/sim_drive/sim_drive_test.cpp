@@ -112,6 +112,40 @@ TEST(SimDrive, AbortsWhatItDoesNotSupportWithTheRightCodes) {
   EXPECT_EQ(d.Sdo(SdoDownloadRequest(9, 0x1600, 1, 0x60640020, 4)), "589#8000160141000406");
 }
 
+// Every writable scalar object: sub-index 0 only, its own size only (or unsized),
+// and the value lands where an upload reads it back.
+TEST(SimDrive, WritableScalarsCheckSubIndexAndSizeAndReadBack) {
+  struct Object {
+    uint16_t index;
+    int bytes;
+    uint32_t value;
+  };
+  const Object objects[] = {{0x1006, 4, 10000}, {0x1017, 2, 50},    {0x6040, 2, 0x06},
+                            {0x6060, 1, 8},     {0x6065, 4, 1234},  {0x6066, 2, 77},
+                            {0x607A, 4, 4321},  {0x6085, 4, 300000}};
+  auto reply = [](uint8_t cmd, uint16_t index, uint8_t sub, uint32_t data) {
+    char s[32];
+    std::snprintf(s, sizeof s, "589#%02X%02X%02X%02X%02X%02X%02X%02X", cmd, index & 0xFF,
+                  index >> 8, sub, data & 0xFF, (data >> 8) & 0xFF, (data >> 16) & 0xFF,
+                  data >> 24);
+    return std::string(s);
+  };
+  const uint8_t upload_cmd[] = {0, 0x4F, 0x4B, 0, 0x43};  // expedited upload, by size
+  for (const Object& o : objects) {
+    SCOPED_TRACE(o.index);
+    Drive d;
+    EXPECT_EQ(d.Sdo(SdoDownloadRequest(9, o.index, 1, o.value, o.bytes)),
+              reply(0x80, o.index, 1, kAbortNoSubindex));
+    const int wrong = o.bytes == 4 ? 2 : 4;
+    EXPECT_EQ(d.Sdo(SdoDownloadRequest(9, o.index, 0, o.value, wrong)),
+              reply(0x80, o.index, 0, kAbortLength));
+    EXPECT_EQ(d.Sdo(SdoDownloadRequest(9, o.index, 0, o.value, o.bytes)),
+              reply(0x60, o.index, 0, 0));
+    EXPECT_EQ(d.Sdo(SdoUploadRequest(9, o.index, 0)),
+              reply(upload_cmd[o.bytes], o.index, 0, o.value));
+  }
+}
+
 TEST(SimDrive, FollowsCspTargetsWithinItsLimitsAndReportsBySync) {
   Drive d;
   d.Enable();
