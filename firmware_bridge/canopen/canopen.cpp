@@ -45,6 +45,28 @@ CanFrame SdoUploadRequest(uint8_t node, uint16_t index, uint8_t sub) {
   return f;
 }
 
+CanFrame SdoDownloadResponse(uint8_t node, uint16_t index, uint8_t sub) {
+  CanFrame f;
+  f.id = kSdoTxBase + node;
+  f.len = 8;
+  f.data[0] = 0x60;  // scs=3
+  PutU16(f.data + 1, index);
+  f.data[3] = sub;
+  return f;
+}
+
+CanFrame SdoUploadResponse(uint8_t node, uint16_t index, uint8_t sub, uint32_t value, int bytes) {
+  CanFrame f;
+  f.id = kSdoTxBase + node;
+  f.len = 8;
+  // scs=2, n = 4-bytes unused, e=1 expedited, s=1 size indicated.
+  f.data[0] = static_cast<uint8_t>(0x40 | ((4 - bytes) << 2) | 0x03);
+  PutU16(f.data + 1, index);
+  f.data[3] = sub;
+  for (int i = 0; i < bytes; ++i) f.data[4 + i] = static_cast<uint8_t>(value >> (8 * i));
+  return f;
+}
+
 CanFrame SdoAbort(uint32_t cob_id, uint16_t index, uint8_t sub, uint32_t code) {
   CanFrame f;
   f.id = cob_id;

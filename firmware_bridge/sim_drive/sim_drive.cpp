@@ -170,13 +170,7 @@ void SimDrive::HandleSdo(const CanFrame& f, int64_t now_ns) {
       Emit(SdoAbort(tx, index, sub, abort));
       return;
     }
-    CanFrame r;
-    r.id = tx;
-    r.len = 8;
-    r.data[0] = 0x60;
-    PutU16(r.data + 1, index);
-    r.data[3] = sub;
-    Emit(r);
+    Emit(SdoDownloadResponse(p_.node_id, index, sub));
   } else if (ccs == 2) {  // initiate upload
     uint32_t value = 0;
     int bytes = 0;
@@ -185,14 +179,7 @@ void SimDrive::HandleSdo(const CanFrame& f, int64_t now_ns) {
       Emit(SdoAbort(tx, index, sub, abort));
       return;
     }
-    CanFrame r;
-    r.id = tx;
-    r.len = 8;
-    r.data[0] = static_cast<uint8_t>(0x43 | ((4 - bytes) << 2));
-    PutU16(r.data + 1, index);
-    r.data[3] = sub;
-    PutU32(r.data + 4, value);
-    Emit(r);
+    Emit(SdoUploadResponse(p_.node_id, index, sub, value, bytes));
   } else {
     Emit(SdoAbort(tx, index, sub, kAbortCommand));
   }

@@ -40,6 +40,27 @@ TEST(CanopenFrames, ParsesSdoRepliesAndAborts) {
   EXPECT_EQ(ParseSdoReply(CanFrame::Classic(0x583, seg, 8), 3).kind, SdoReplyKind::kUnexpected);
 }
 
+TEST(CanopenFrames, SdoServerResponsesHaveTheCia301BytesAndParseBack) {
+  EXPECT_EQ(Text(SdoDownloadResponse(3, 0x6040, 0)), "583#6040600000000000");
+  // Size indicated by n; the unused bytes are zero, not the value's upper bytes.
+  EXPECT_EQ(Text(SdoUploadResponse(3, 0x6061, 0, 0xAABBCC08u, 1)), "583#4F61600008000000");
+  EXPECT_EQ(Text(SdoUploadResponse(3, 0x6041, 0, 0x1237, 2)), "583#4B41600037120000");
+  EXPECT_EQ(Text(SdoUploadResponse(3, 0x1018, 4, 0x123456, 3)), "583#4718100456341200");
+  EXPECT_EQ(Text(SdoUploadResponse(3, 0x6064, 0, 0x12345678u, 4)), "583#4364600078563412");
+  for (int bytes = 1; bytes <= 4; ++bytes) {
+    const SdoReply r = ParseSdoReply(SdoUploadResponse(7, 0x607A, 2, 0xFFFFFFFFu, bytes), 7);
+    EXPECT_EQ(r.kind, SdoReplyKind::kUploadOk) << bytes;
+    EXPECT_EQ(r.index, 0x607A);
+    EXPECT_EQ(r.sub, 2);
+    EXPECT_EQ(r.bytes, bytes);
+    EXPECT_EQ(r.value, bytes == 4 ? 0xFFFFFFFFu : (1u << (8 * bytes)) - 1);
+  }
+  const SdoReply ok = ParseSdoReply(SdoDownloadResponse(7, 0x6060, 0), 7);
+  EXPECT_EQ(ok.kind, SdoReplyKind::kDownloadOk);
+  EXPECT_EQ(ok.index, 0x6060);
+  EXPECT_EQ(ParseSdoReply(SdoDownloadResponse(7, 0x6060, 0), 8).kind, SdoReplyKind::kNotSdo);
+}
+
 TEST(CanopenFrames, EmcyRoundTripAndText) {
   Emcy e;
   e.node = 4;

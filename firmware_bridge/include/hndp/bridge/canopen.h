@@ -44,6 +44,10 @@ CanFrame SyncFrame();
 // upload request 0x40, response 0x4F/0x4B/0x47/0x43; abort 0x80.
 CanFrame SdoDownloadRequest(uint8_t node, uint16_t index, uint8_t sub, uint32_t value, int bytes);
 CanFrame SdoUploadRequest(uint8_t node, uint16_t index, uint8_t sub);
+// Server (drive) side: acknowledge a download; answer an upload with `bytes`
+// (1..4) of `value`, size indicated, unused bytes zero.
+CanFrame SdoDownloadResponse(uint8_t node, uint16_t index, uint8_t sub);
+CanFrame SdoUploadResponse(uint8_t node, uint16_t index, uint8_t sub, uint32_t value, int bytes);
 CanFrame SdoAbort(uint32_t cob_id, uint16_t index, uint8_t sub, uint32_t code);
 
 enum class SdoReplyKind { kNotSdo, kDownloadOk, kUploadOk, kAbort, kUnexpected };
