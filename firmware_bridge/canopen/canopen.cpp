@@ -23,57 +23,48 @@ CanFrame NmtFrame(NmtCommand cs, uint8_t node) {
 
 CanFrame SyncFrame() { return CanFrame::Classic(kSync, nullptr, 0); }
 
-CanFrame SdoDownloadRequest(uint8_t node, uint16_t index, uint8_t sub, uint32_t value, int bytes) {
-  CanFrame f;
-  f.id = kSdoRxBase + node;
-  f.len = 8;
-  // ccs=1, n = 4-bytes unused, e=1 expedited, s=1 size indicated.
-  f.data[0] = static_cast<uint8_t>(0x20 | ((4 - bytes) << 2) | 0x03);
-  PutU16(f.data + 1, index);
-  f.data[3] = sub;
-  for (int i = 0; i < bytes; ++i) f.data[4 + i] = static_cast<uint8_t>(value >> (8 * i));
-  return f;
-}
+namespace {
 
-CanFrame SdoUploadRequest(uint8_t node, uint16_t index, uint8_t sub) {
-  CanFrame f;
-  f.id = kSdoRxBase + node;
-  f.len = 8;
-  f.data[0] = 0x40;
-  PutU16(f.data + 1, index);
-  f.data[3] = sub;
-  return f;
-}
-
-CanFrame SdoDownloadResponse(uint8_t node, uint16_t index, uint8_t sub) {
-  CanFrame f;
-  f.id = kSdoTxBase + node;
-  f.len = 8;
-  f.data[0] = 0x60;  // scs=3
-  PutU16(f.data + 1, index);
-  f.data[3] = sub;
-  return f;
-}
-
-CanFrame SdoUploadResponse(uint8_t node, uint16_t index, uint8_t sub, uint32_t value, int bytes) {
-  CanFrame f;
-  f.id = kSdoTxBase + node;
-  f.len = 8;
-  // scs=2, n = 4-bytes unused, e=1 expedited, s=1 size indicated.
-  f.data[0] = static_cast<uint8_t>(0x40 | ((4 - bytes) << 2) | 0x03);
-  PutU16(f.data + 1, index);
-  f.data[3] = sub;
-  for (int i = 0; i < bytes; ++i) f.data[4 + i] = static_cast<uint8_t>(value >> (8 * i));
-  return f;
-}
-
-CanFrame SdoAbort(uint32_t cob_id, uint16_t index, uint8_t sub, uint32_t code) {
+// Every SDO frame is 8 bytes: command specifier, index (LE), sub-index, data.
+CanFrame SdoFrame(uint32_t cob_id, uint8_t cs, uint16_t index, uint8_t sub) {
   CanFrame f;
   f.id = cob_id;
   f.len = 8;
-  f.data[0] = 0x80;
+  f.data[0] = cs;
   PutU16(f.data + 1, index);
   f.data[3] = sub;
+  return f;
+}
+
+// Expedited, size indicated: n = 4 - bytes unused (bits 3-2), e = 1, s = 1.
+CanFrame SdoExpedited(uint32_t cob_id, uint8_t cs_base, uint16_t index, uint8_t sub, uint32_t value,
+                      int bytes) {
+  CanFrame f =
+      SdoFrame(cob_id, static_cast<uint8_t>(cs_base | ((4 - bytes) << 2) | 0x03), index, sub);
+  for (int i = 0; i < bytes; ++i) f.data[4 + i] = static_cast<uint8_t>(value >> (8 * i));
+  return f;
+}
+
+}  // namespace
+
+CanFrame SdoDownloadRequest(uint8_t node, uint16_t index, uint8_t sub, uint32_t value, int bytes) {
+  return SdoExpedited(kSdoRxBase + node, 0x20, index, sub, value, bytes);  // ccs = 1
+}
+
+CanFrame SdoUploadRequest(uint8_t node, uint16_t index, uint8_t sub) {
+  return SdoFrame(kSdoRxBase + node, 0x40, index, sub);  // ccs = 2
+}
+
+CanFrame SdoDownloadResponse(uint8_t node, uint16_t index, uint8_t sub) {
+  return SdoFrame(kSdoTxBase + node, 0x60, index, sub);  // scs = 3
+}
+
+CanFrame SdoUploadResponse(uint8_t node, uint16_t index, uint8_t sub, uint32_t value, int bytes) {
+  return SdoExpedited(kSdoTxBase + node, 0x40, index, sub, value, bytes);  // scs = 2
+}
+
+CanFrame SdoAbort(uint32_t cob_id, uint16_t index, uint8_t sub, uint32_t code) {
+  CanFrame f = SdoFrame(cob_id, 0x80, index, sub);
   PutU32(f.data + 4, code);
   return f;
 }
