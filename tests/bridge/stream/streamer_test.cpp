@@ -26,6 +26,14 @@ struct StreamRig : Rig {
   TrajectoryView view;
 };
 
+// Brings the drives up, starts the stream and runs `cycles` healthy cycles:
+// the state every fault test starts from.
+void StartAndRun(StreamRig& rig, Streamer& s, const TrajectoryFeed& feed, int cycles) {
+  ASSERT_TRUE(rig.master->BringUp()) << rig.master->fault().message;
+  s.Start(feed);
+  for (int c = 0; c < cycles; ++c) ASSERT_EQ(s.Step(), StreamState::kRunning) << "cycle " << c;
+}
+
 TEST(Streamer, BringUpAndStream350PointsEndsAtFinalTargetWithinOneCount) {
   StreamRig rig;
   ASSERT_TRUE(rig.master->BringUp()) << rig.master->fault().message;
@@ -79,10 +87,9 @@ TEST(Streamer, InterpolatesAt1kHzAndReachesTheSameFinalTarget) {
 
 TEST(Streamer, CycleDoesNotAllocate) {
   StreamRig rig;
-  ASSERT_TRUE(rig.master->BringUp());
   TrajectoryFeed feed(rig.view);
   Streamer s(*rig.master, rig.clock);
-  s.Start(feed);
+  ASSERT_NO_FATAL_FAILURE(StartAndRun(rig, s, feed, 0));
   hndp::test::AllocationScope scope;
   for (int i = 0; i < 100; ++i) ASSERT_EQ(s.Step(), StreamState::kRunning);
   EXPECT_EQ(scope.Count(), 0u);
@@ -90,12 +97,9 @@ TEST(Streamer, CycleDoesNotAllocate) {
 
 TEST(StreamerFaults, EmcyEndsInQuickStopWithinTwoCycles) {
   StreamRig rig;
-  ASSERT_TRUE(rig.master->BringUp());
   TrajectoryFeed feed(rig.view);
   Streamer s(*rig.master, rig.clock, {0.5, 0});  // no extra stop cycles: observe the first one
-  s.Start(feed);
-  int c = 0;
-  for (; c < 100; ++c) ASSERT_EQ(s.Step(), StreamState::kRunning);
+  ASSERT_NO_FATAL_FAILURE(StartAndRun(rig, s, feed, 100));
   rig.drives->drive(2).InjectEmcy(canopen::kEmcyOverCurrent, rig.clock.Now());
   const uint64_t inject_cycle = s.cycle();
   StreamState st = s.Step();
@@ -110,13 +114,11 @@ TEST(StreamerFaults, EmcyEndsInQuickStopWithinTwoCycles) {
 }
 
 // Helper for the remaining faults: steps until faulted; returns cycles used.
-template <typename Rig>
-uint64_t StepUntilFault(Rig& rig, Streamer& s, int limit) {
+uint64_t StepUntilFault(Streamer& s, int limit) {
   const uint64_t start = s.cycle();
   for (int i = 0; i < limit; ++i)
     if (s.Step() != StreamState::kRunning) break;
   EXPECT_EQ(s.state(), StreamState::kStopping);
-  (void)rig;
   return s.cycle() - start;
 }
 
@@ -131,14 +133,12 @@ void ExpectQuickStopped(StreamRig& rig, int except) {
 
 TEST(StreamerFaults, HeartbeatLossEndsInQuickStopWithinTwoCyclesOfTheTimeout) {
   StreamRig rig;
-  ASSERT_TRUE(rig.master->BringUp());
   TrajectoryFeed feed(rig.view);
   Streamer s(*rig.master, rig.clock, {0.5, 2});
-  s.Start(feed);
-  for (int c = 0; c < 50; ++c) ASSERT_EQ(s.Step(), StreamState::kRunning);
+  ASSERT_NO_FATAL_FAILURE(StartAndRun(rig, s, feed, 50));
   rig.drives->drive(4).InjectStopHeartbeat(true);
   const int64_t stopped_at = rig.clock.Now();
-  StepUntilFault(rig, s, 100);
+  StepUntilFault(s, 100);
   const FaultReport& f = rig.master->fault();
   EXPECT_EQ(f.cause, FaultCause::kHeartbeatLost);
   EXPECT_EQ(f.node, 5);
@@ -154,11 +154,9 @@ TEST(StreamerFaults, HeartbeatLossEndsInQuickStopWithinTwoCyclesOfTheTimeout) {
 
 TEST(StreamerFaults, FollowingErrorEndsInQuickStopWithinTwoCycles) {
   StreamRig rig;
-  ASSERT_TRUE(rig.master->BringUp());
   TrajectoryFeed feed(rig.view);
   Streamer s(*rig.master, rig.clock, {0.5, 2});
-  s.Start(feed);
-  for (int c = 0; c < 120; ++c) ASSERT_EQ(s.Step(), StreamState::kRunning);
+  ASSERT_NO_FATAL_FAILURE(StartAndRun(rig, s, feed, 120));
   rig.drives->drive(3).InjectFreezePosition(true);
   const double window = rig.cfg.following_error_rad * rig.cfg.joint[3].counts_per_rad;
   // Step while watching the true error of the frozen drive.
@@ -179,15 +177,13 @@ TEST(StreamerFaults, FollowingErrorEndsInQuickStopWithinTwoCycles) {
 
 TEST(StreamerFaults, BusOffEndsInQuickStopWithinTwoCycles) {
   StreamRig rig;
-  ASSERT_TRUE(rig.master->BringUp());
   TrajectoryFeed feed(rig.view);
   Streamer s(*rig.master, rig.clock, {0.5, 3});
-  s.Start(feed);
-  for (int c = 0; c < 80; ++c) ASSERT_EQ(s.Step(), StreamState::kRunning);
+  ASSERT_NO_FATAL_FAILURE(StartAndRun(rig, s, feed, 80));
   // Controller off the bus for one cycle, then restarted (restart-ms 20).
   rig.bus.InjectBusOff(rig.port, 20 * kNsPerMs);
   const uint64_t at = s.cycle();
-  StepUntilFault(rig, s, 10);
+  StepUntilFault(s, 10);
   const FaultReport& f = rig.master->fault();
   EXPECT_EQ(f.cause, FaultCause::kBusOff);
   EXPECT_EQ(f.node, 0);
@@ -202,11 +198,9 @@ TEST(StreamerFaults, BusOffEndsInQuickStopWithinTwoCycles) {
 
 TEST(StreamerFaults, DroppedFramesEndInQuickStopWithinTwoCycles) {
   StreamRig rig;
-  ASSERT_TRUE(rig.master->BringUp());
   TrajectoryFeed feed(rig.view);
   Streamer s(*rig.master, rig.clock, {0.5, 2});
-  s.Start(feed);
-  for (int c = 0; c < 60; ++c) ASSERT_EQ(s.Step(), StreamState::kRunning);
+  ASSERT_NO_FATAL_FAILURE(StartAndRun(rig, s, feed, 60));
   // Everything node 6 sends is lost on the way to the master.
   LinkFaults lf;
   lf.id_mask = 0x7F;
@@ -214,7 +208,7 @@ TEST(StreamerFaults, DroppedFramesEndInQuickStopWithinTwoCycles) {
   lf.loss_probability = 1.0;
   rig.bus.SetFaults(rig.port, lf);
   const uint64_t at = s.cycle();
-  StepUntilFault(rig, s, 10);
+  StepUntilFault(s, 10);
   const FaultReport& f = rig.master->fault();
   EXPECT_EQ(f.cause, FaultCause::kNoFeedback);
   EXPECT_EQ(f.node, 6);
@@ -225,11 +219,10 @@ TEST(StreamerFaults, DroppedFramesEndInQuickStopWithinTwoCycles) {
 
 TEST(StreamerFaults, StalledProducerEndsInQuickStopWithinTwoCycles) {
   StreamRig rig;
-  ASSERT_TRUE(rig.master->BringUp());
   TrajectoryFeed feed(rig.view, 100);  // the producer published 100 of 350 points, then stalls
   Streamer s(*rig.master, rig.clock, {0.5, 2});
-  s.Start(feed);
-  StepUntilFault(rig, s, 400);
+  ASSERT_NO_FATAL_FAILURE(StartAndRun(rig, s, feed, 0));
+  StepUntilFault(s, 400);
   const FaultReport& f = rig.master->fault();
   EXPECT_EQ(f.cause, FaultCause::kProducerStalled);
   // Cycle k needs knots up to k+2 (Hermite tangent): the stall shows at cycle 99.
@@ -240,11 +233,9 @@ TEST(StreamerFaults, StalledProducerEndsInQuickStopWithinTwoCycles) {
 
 TEST(StreamerFaults, OperatorStopQuickStopsAndDisables) {
   StreamRig rig;
-  ASSERT_TRUE(rig.master->BringUp());
   TrajectoryFeed feed(rig.view);
   Streamer s(*rig.master, rig.clock, {0.5, 3});
-  s.Start(feed);
-  for (int c = 0; c < 30; ++c) ASSERT_EQ(s.Step(), StreamState::kRunning);
+  ASSERT_NO_FATAL_FAILURE(StartAndRun(rig, s, feed, 30));
   s.RequestStop();
   EXPECT_EQ(s.Step(), StreamState::kStopping);
   EXPECT_EQ(rig.master->fault().cause, FaultCause::kOperatorStop);
