@@ -27,7 +27,7 @@ struct StreamRig : Rig {
 };
 
 // Brings the drives up, starts the stream and runs `cycles` healthy cycles:
-// the state every fault test starts from.
+// where the allocation and fault tests start from.
 void StartAndRun(StreamRig& rig, Streamer& s, const TrajectoryFeed& feed, int cycles) {
   ASSERT_TRUE(rig.master->BringUp()) << rig.master->fault().message;
   s.Start(feed);
@@ -113,13 +113,12 @@ TEST(StreamerFaults, EmcyEndsInQuickStopWithinTwoCycles) {
   EXPECT_EQ(rig.drives->drive(2).state(), State::kFault);
 }
 
-// Helper for the remaining faults: steps until faulted; returns cycles used.
-uint64_t StepUntilFault(Streamer& s, int limit) {
-  const uint64_t start = s.cycle();
+// Helper for the remaining faults: steps (at most `limit` cycles) until the
+// stream leaves kRunning, which must be for a quick stop.
+void StepUntilFault(Streamer& s, int limit) {
   for (int i = 0; i < limit; ++i)
     if (s.Step() != StreamState::kRunning) break;
   EXPECT_EQ(s.state(), StreamState::kStopping);
-  return s.cycle() - start;
 }
 
 // Quick stop reached the healthy drives: they are in Quick stop active (the
