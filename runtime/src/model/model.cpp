@@ -12,6 +12,7 @@
 #include <new>
 #include <stdexcept>
 
+#include "hndp/fnv1a.h"
 #include "hndp/model.h"
 #include "hndp_model_generated.h"
 #include "model/model_impl.h"
@@ -27,10 +28,10 @@ AlignedBytes AllocateAligned(size_t bytes) {
 }
 
 uint64_t ModelContentHash(const uint8_t* data, size_t size, size_t hole) noexcept {
-  uint64_t h = 0xcbf29ce484222325ull;
+  uint64_t h = kFnv1a64OffsetBasis;
   for (size_t i = 0; i < size; ++i) {
     const uint8_t byte = (i >= hole && i < hole + 8) ? 0 : data[i];
-    h = (h ^ byte) * 0x100000001b3ull;
+    h = Fnv1a64(&byte, 1, h);
   }
   return h;
 }

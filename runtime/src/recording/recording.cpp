@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "hndp/fnv1a.h"
 #include "hndp/version.h"
 
 namespace hndp {
@@ -557,15 +558,7 @@ const char* RecordingErrorName(RecordingErrorCode code) noexcept {
   return "unknown";
 }
 
-uint64_t RecordingFileHash(const void* data, size_t size) noexcept {
-  uint64_t h = 0xcbf29ce484222325ull;
-  const auto* p = static_cast<const uint8_t*>(data);
-  for (size_t i = 0; i < size; ++i) {
-    h ^= p[i];
-    h *= 0x100000001b3ull;
-  }
-  return h;
-}
+uint64_t RecordingFileHash(const void* data, size_t size) noexcept { return Fnv1a64(data, size); }
 
 std::string UtcNowIso8601() {
   timespec ts;

@@ -1,6 +1,6 @@
 // Checkpoints: exact round trip (parameters, Adam state, metadata), resuming
-// gives the same bytes as not stopping, and damaged files are refused with a
-// message naming the file.
+// gives the same bytes as not stopping, the checksum is the one kept files
+// carry, and damaged files are refused with a message naming the file.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -85,6 +85,12 @@ TEST(Checkpoint, RefusesDamagedFiles) {
   std::ifstream in(path, std::ios::binary);
   const std::string good((std::istreambuf_iterator<char>(in)), {});
   in.close();
+  // The trailing checksum is FNV-1a 64 from the basis version 1 has always
+  // used (a digit short of FNV's): the files kept so far must go on loading.
+  uint64_t h = 1469598103934665603ull, stored = 0;
+  for (size_t i = 0; i + 8 < good.size(); ++i) h = (h ^ uint8_t(good[i])) * 1099511628211ull;
+  std::memcpy(&stored, good.data() + good.size() - 8, 8);
+  EXPECT_EQ(stored, h);
   ExpectLoadError(path, "PNG....", "bad magic");
   ExpectLoadError(path, good.substr(0, good.size() / 2), "checksum");
   std::string flipped = good;

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "hndp/kinematics.h"
+#include "hndp/trainer/tabletop.h"
 #include "hndp/trainer/task.h"
 #include "hndp/trainer/trajectory_check.h"
 
@@ -131,5 +132,15 @@ TEST_P(TabletopTask, ScenesAreDeterministicBySeedAndPerturbedWithinBounds) {
 
 INSTANTIATE_TEST_SUITE_P(Tasks, TabletopTask, ::testing::Values("scoop", "pour"),
                          [](const auto& info) { return info.param; });
+
+// Every scene (and so every kept Table I cell) is drawn from these seeds: a
+// change to the hash would silently make another experiment. Reference values
+// from an independent implementation of the hash as first written.
+TEST(SceneSeed, StaysWhatTheKeptCellsWereDrawnFrom) {
+  using hndp::trainer::MixSeed;
+  EXPECT_EQ(MixSeed("scoop", Split::kTrain, 0, 0, 1), 0x95dc0bf30d40e723ull);
+  EXPECT_EQ(MixSeed("pour", Split::kTest, 7, 3, 1), 0x9a72159f023ec1fcull);
+  EXPECT_EQ(MixSeed("write", Split::kTrain, -1, 2, 0xdeadbeef), 0x0934265e4c57facbull);
+}
 
 }  // namespace

@@ -2,16 +2,14 @@
 
 #include <cstdio>
 
+#include "hndp/fnv1a.h"
 #include "hndp/trainer/source_fingerprint.h"
 
 namespace hndp::trainer::driver {
 
-PretrainKey::PretrainKey() : hash_(0xcbf29ce484222325ull) { Add(TrainerSourceFingerprint()); }
+PretrainKey::PretrainKey() : hash_(kFnv1a64OffsetBasis) { Add(TrainerSourceFingerprint()); }
 
-void PretrainKey::Add(const void* data, size_t bytes) {
-  const unsigned char* p = static_cast<const unsigned char*>(data);
-  for (size_t i = 0; i < bytes; ++i) hash_ = (hash_ ^ p[i]) * 0x100000001b3ull;
-}
+void PretrainKey::Add(const void* data, size_t bytes) { hash_ = Fnv1a64(data, bytes, hash_); }
 
 std::string PretrainKey::Hex() const {
   char b[17];

@@ -5,6 +5,7 @@
 #include <iterator>
 #include <stdexcept>
 
+#include "hndp/fnv1a.h"
 #include "hndp/trainer/atomic_file.h"
 
 namespace hndp::trainer::nn {
@@ -14,14 +15,11 @@ namespace {
 constexpr char kMagic[8] = {'H', 'N', 'D', 'P', 'C', 'K', 'P', 'T'};
 constexpr uint32_t kVersion = 1;
 
-uint64_t Fnv1a(const char* data, size_t n) {
-  uint64_t h = 1469598103934665603ull;
-  for (size_t i = 0; i < n; ++i) {
-    h ^= uint8_t(data[i]);
-    h *= 1099511628211ull;
-  }
-  return h;
-}
+// The checksum's start is the FNV offset basis short of its last digit: a
+// slip in version 1, kept so every checkpoint written since still loads.
+constexpr uint64_t kChecksumBasis = 1469598103934665603ull;
+
+uint64_t Checksum(const char* data, size_t n) { return Fnv1a64(data, n, kChecksumBasis); }
 
 template <typename T>
 void Put(std::string& out, const T& v) {
@@ -93,7 +91,7 @@ void SaveCheckpoint(const std::string& path, const Checkpoint& c) {
     PutFloats(out, c.adam_m);
     PutFloats(out, c.adam_v);
   }
-  Put(out, Fnv1a(out.data(), out.size()));
+  Put(out, Checksum(out.data(), out.size()));
   WriteFileAtomically(path, out);
 }
 
@@ -107,7 +105,7 @@ Checkpoint LoadCheckpoint(const std::string& path) {
     throw std::runtime_error(path + ": truncated checkpoint");
   uint64_t stored;
   std::memcpy(&stored, data.data() + data.size() - sizeof stored, sizeof stored);
-  if (Fnv1a(data.data(), data.size() - sizeof stored) != stored)
+  if (Checksum(data.data(), data.size() - sizeof stored) != stored)
     throw std::runtime_error(path + ": checkpoint checksum mismatch (corrupted or truncated)");
   Reader r{data, path, sizeof kMagic};
   const uint32_t version = r.Get<uint32_t>("version");

@@ -5,6 +5,7 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "hndp/fnv1a.h"
 #include "hndp/kinematics.h"
 #include "hndp/trainer/trajectory_check.h"
 
@@ -32,19 +33,15 @@ double SceneRng::Normal() {
 }
 
 uint64_t MixSeed(std::string_view task, Split split, int region, int round, uint64_t seed) {
-  uint64_t h = 1469598103934665603ull;  // FNV-1a over the parts
-  auto mix = [&h](uint64_t v) {
-    for (int i = 0; i < 8; ++i) {
-      h ^= (v >> (8 * i)) & 0xff;
-      h *= 1099511628211ull;
-    }
-  };
-  for (char c : task) mix(static_cast<unsigned char>(c));
-  mix(split == Split::kTrain ? 1 : 2);
-  mix(static_cast<uint64_t>(region));
-  mix(static_cast<uint64_t>(round));
-  mix(seed);
-  return h;
+  // FNV-1a over the parts, each as 8 bytes, from the offset basis short of
+  // its last digit: a slip kept because every scene, and so every kept
+  // Table I cell, is drawn from these seeds (test SceneSeed.* pins them).
+  uint64_t h = 1469598103934665603ull;
+  for (char c : task) h = Fnv1a64Le(static_cast<unsigned char>(c), h);
+  h = Fnv1a64Le(split == Split::kTrain ? 1 : 2, h);
+  h = Fnv1a64Le(static_cast<uint64_t>(region), h);
+  h = Fnv1a64Le(static_cast<uint64_t>(round), h);
+  return Fnv1a64Le(seed, h);
 }
 
 std::vector<Eigen::Vector2d> ScoopTrainLocations() {

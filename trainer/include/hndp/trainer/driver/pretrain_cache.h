@@ -3,7 +3,7 @@
 // Pretraining depends on the trunk, the seed, its own settings and the
 // images, states and targets it sees, not on the method's head or the
 // rounds, so Table I's cells of one task can share it (20 epochs over 1000
-// scenes at the paper budget: 6-25 min per cell on 2 cores). A kept trunk is
+// scenes at the paper budget: up to 30 min per cell on 2 cores). A kept trunk is
 // named by a hash of all of that and of the trainer's source fingerprint:
 // another build or another input is another file, never a wrong trunk.
 #ifndef HNDP_TRAINER_DRIVER_PRETRAIN_CACHE_H_
