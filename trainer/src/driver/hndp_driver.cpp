@@ -1,11 +1,9 @@
 #include "hndp/trainer/driver/hndp_driver.h"
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
@@ -15,40 +13,23 @@
 #include "hndp/recording.h"
 #include "hndp/trainer/dmp_fit.h"
 #include "hndp/trainer/driver/evaluate.h"
-#include "hndp/trainer/driver/pretrain_cache.h"
 #include "hndp/trainer/export/model_export.h"
 #include "hndp/trainer/hndp/distill.h"
 #include "hndp/trainer/nn/checkpoint.h"
 #include "hndp/trainer/nn/image_input.h"
-#include "hndp/trainer/nn/losses.h"
-#include "hndp/trainer/nn/minibatch.h"
 #include "hndp/trainer/nn/parallel.h"
-#include "hndp/trainer/source_fingerprint.h"
+
+#include "driver/driver_steps.h"
 
 namespace hndp::trainer::driver {
 
 using nlohmann::json;
-namespace fs = std::filesystem;
 
 namespace {
-
-// splitmix64 over a few values: independent streams per (purpose, round, region, k).
-uint64_t Mix(uint64_t a, uint64_t b, uint64_t c = 0, uint64_t d = 0) {
-  uint64_t x = a;
-  for (uint64_t v : {b, c, d}) {
-    x += 0x9E3779B97F4A7C15ull + v;
-    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-    x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-    x ^= x >> 31;
-  }
-  return x;
-}
 
 // Round of the scenes of the pretraining stream: the object anywhere over the
 // training area; writing: the digit in other people's handwriting.
 constexpr int kPretrainRound = 1000;
-
-std::vector<float> ToFloat(const std::vector<double>& v) { return {v.begin(), v.end()}; }
 
 double Rms(const std::vector<double>& a, const std::vector<double>& b) {
   double s = 0;
@@ -64,46 +45,6 @@ DmpSettings Settings(const TrainConfig& c, int dof, int points) {
   s.forcing = c.forcing == "scaled" ? ForcingMode::kScaled : ForcingMode::kUnscaled;
   return s;
 }
-
-std::string FormatDuration(double s) {
-  char b[32];
-  if (s < 0 || !std::isfinite(s)) return "?";
-  if (s >= 3600)
-    std::snprintf(b, sizeof b, "%dh%02dm", int(s / 3600), int(s / 60) % 60);
-  else if (s >= 60)
-    std::snprintf(b, sizeof b, "%dm%02ds", int(s / 60), int(s) % 60);
-  else
-    std::snprintf(b, sizeof b, "%ds", int(s));
-  return b;
-}
-
-// "\r[round 2/5 distill] [#####     ] 12/40 epochs  loss 0.00123  ETA 1m20s" on stderr.
-class Progress {
- public:
-  Progress(bool on, int total) : on_(on), total_(std::max(total, 1)), start_(Clock::now()) {}
-  // ETA from the work (images through the network) done since this bar was
-  // made and the work still to do, in the same unit.
-  void Update(int done_total, const std::string& what, double loss, double work_done,
-              double work_left) {
-    if (!on_) return;
-    const double el = std::chrono::duration<double>(Clock::now() - start_).count();
-    const double eta = work_done > 0 ? el / work_done * work_left : -1;
-    const int w = 24, fill = std::min(w, w * done_total / total_);
-    std::fprintf(stderr, "\r[%s] [%s%s] %d/%d epochs  loss %.5f  ETA %s   ", what.c_str(),
-                 std::string(fill, '#').c_str(), std::string(w - fill, ' ').c_str(), done_total,
-                 total_, loss, FormatDuration(eta).c_str());
-    std::fflush(stderr);
-  }
-  void Newline() {
-    if (on_) std::fprintf(stderr, "\n");
-  }
-
- private:
-  using Clock = std::chrono::steady_clock;
-  bool on_;
-  int total_;
-  Clock::time_point start_;
-};
 
 json ExpertToJson(const Expert& e) {
   return {{"region", e.region}, {"y0", e.y0},     {"demo", e.demo},       {"w", e.w},
@@ -560,7 +501,19 @@ nn::NetworkSpec HndpTrainer::PolicySpec() const {
   return spec;
 }
 
-namespace {
+// ------------------------------------------------------------------ shared steps
+
+std::string FormatDuration(double s) {
+  char b[32];
+  if (s < 0 || !std::isfinite(s)) return "?";
+  if (s >= 3600)
+    std::snprintf(b, sizeof b, "%dh%02dm", int(s / 3600), int(s / 60) % 60);
+  else if (s >= 60)
+    std::snprintf(b, sizeof b, "%dm%02ds", int(s / 60), int(s) % 60);
+  else
+    std::snprintf(b, sizeof b, "%ds", int(s));
+  return b;
+}
 
 std::vector<float> PrepareFor(const cv::Mat& img, const nn::NetworkSpec& spec) {
   cv::Mat m = img;
@@ -569,12 +522,7 @@ std::vector<float> PrepareFor(const cv::Mat& img, const nn::NetworkSpec& spec) {
   return nn::PrepareImage(m.data, m.cols, m.rows, m.channels(), m.step[0], spec);
 }
 
-// The head's layer starts with zero weights and its bias at the mean local
-// expert (its DMP goal offset and weights, or its trajectory at the vanilla
-// knots, in the head's normalised units), so the first policy is the mean
-// trajectory for every image. A random head on a pretrained trunk (whose
-// activations grow large, classification especially) makes the DMP diverge
-// by metres and the first epochs only undo that.
+// The first policy is the mean expert (driver_steps.h).
 void StartHeadAtMeanExpert(nn::Network<float>& net, const TrainingState& s) {
   const nn::NetworkSpec& spec = net.spec();
   if (!spec.trajectory_head() || s.experts.empty()) return;
@@ -609,8 +557,6 @@ void StartHeadAtMeanExpert(nn::Network<float>& net, const TrainingState& s) {
   for (int i = 0; i < head.out(); ++i) bias[i] = float(mean[size_t(i)]);
 }
 
-}  // namespace
-
 void HndpTrainer::Save(const RunOptions& o) const {
   if (o.checkpoint_path.empty() || !net_) return;
   nn::Adam adam(net_->parameter_count(), {});
@@ -619,192 +565,6 @@ void HndpTrainer::Save(const RunOptions& o) const {
   nn::SaveCheckpoint(o.checkpoint_path,
                      nn::MakeCheckpoint(*net_, adam_steps_ > 0 ? &adam : nullptr, meta));
   if (o.on_checkpoint) o.on_checkpoint();
-}
-
-void HndpTrainer::Pretrain(const RunOptions& o, int* budget) {
-  TrainingState& s = inputs_.state;
-  const TrainConfig& c = s.config;
-  const nn::NetworkSpec policy = PolicySpec();
-  // Digit classification when writing, else object position.
-  const bool digits = WritesDigits(s);
-  std::vector<const Observation*> data;
-  for (const Observation& x : inputs_.pretrain)
-    if (digits ? x.label >= 0 : x.has_object) data.push_back(&x);
-  if (data.empty() || c.pretrain_epochs == 0) {
-    net_ = std::make_unique<nn::Network<float>>(policy);
-    net_->Initialize(Mix(s.seed, 0x1417));
-    StartHeadAtMeanExpert(*net_, s);
-    s.phase = "distill";
-    s.epoch = 0;
-    return;
-  }
-  nn::NetworkSpec ps = policy;
-  ps.head = digits ? nn::HeadType::kDigitClass : nn::HeadType::kObjectPosition;
-  if (!net_) {
-    net_ = std::make_unique<nn::Network<float>>(ps);
-    net_->Initialize(Mix(s.seed, 0x1417));
-  }
-  if (pretrain_prepared_.size() != data.size()) {
-    pretrain_prepared_.clear();
-    for (const Observation* x : data)
-      pretrain_prepared_.push_back(PrepareFor(images_->Load(*x), ps));
-  }
-  // Object position targets normalised over the set (the head is discarded).
-  double mean[3] = {0, 0, 0}, scale[3] = {0, 0, 0};
-  for (const Observation* x : data)
-    for (int i = 0; i < 3; ++i) mean[i] += x->object[i] / double(data.size());
-  for (const Observation* x : data)
-    for (int i = 0; i < 3; ++i)
-      scale[i] += std::pow(x->object[i] - mean[i], 2) / double(data.size());
-  for (int i = 0; i < 3; ++i) scale[i] = std::max(0.01, std::sqrt(scale[i]));  // SD, >= 1 cm
-  std::vector<std::array<float, 3>> targets;
-  std::vector<std::vector<float>> qs;
-  for (const Observation* x : data) {
-    std::array<float, 3> t{};
-    for (int i = 0; i < 3; ++i) t[i] = float((x->object[i] - mean[i]) / scale[i]);
-    targets.push_back(t);
-    qs.push_back(ToFloat(x->q));
-  }
-  // Everything pretraining reads, hashed: a run with the same inputs finds
-  // the trunk it would train in o.pretrained_dir.
-  std::string kept;
-  if (!o.pretrained_dir.empty()) {
-    PretrainKey key;
-    key.Add(json(PretrainedPart(ps)).dump());
-    const uint64_t seed = s.seed;
-    const double settings[] = {double(c.pretrain_epochs), c.pretrain_lr, double(c.batch),
-                               c.max_grad_norm};
-    key.Add(&seed, sizeof seed);
-    key.Add(settings, sizeof settings);
-    for (size_t k = 0; k < data.size(); ++k) {
-      key.Add(pretrain_prepared_[k]);
-      key.Add(qs[k]);
-      key.Add(targets[k].data(), sizeof targets[k]);
-      key.Add(&data[k]->label, sizeof data[k]->label);
-    }
-    kept = PretrainedTrunkPath(o.pretrained_dir, key);
-  }
-  if (!kept.empty() && fs::exists(kept)) {
-    const nn::Checkpoint ck = nn::LoadCheckpoint(kept);
-    if (json(PretrainedPart(ck.spec)) != json(PretrainedPart(ps)))
-      throw std::runtime_error(kept + ": pretrained trunk of another network spec");
-    net_ = std::make_unique<nn::Network<float>>(nn::NetworkFromCheckpoint(ck));
-    if (o.log) o.log(ck.meta.value("summary", std::string("pretrain")) + " (kept in " + kept + ")");
-  } else {
-    nn::AdamOptions ao;
-    ao.learning_rate = c.pretrain_lr;
-    ao.max_grad_norm = c.max_grad_norm;
-    nn::MinibatchTrainer<float> mt(net_.get(), c.threads);
-    Progress bar(o.progress, c.pretrain_epochs);
-    int here = 0;         // epochs in this call (a resumed run starts at s.epoch > 0)
-    std::string summary;  // pretraining's log line
-    while (s.epoch < c.pretrain_epochs) {
-      if (o.max_epochs > 0 && *budget <= 0) return;
-      nn::Adam adam(net_->parameter_count(), ao);
-      if (adam_steps_ > 0) adam.Restore(adam_steps_, adam_m_, adam_v_);
-      std::mt19937_64 rng(Mix(s.seed, 0x5EED, 0, uint64_t(s.epoch)));
-      std::vector<int> order(data.size());
-      for (size_t i = 0; i < order.size(); ++i) order[i] = int(i);
-      for (size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[rng() % i]);
-      double loss = 0;
-      for (size_t start = 0; start < order.size(); start += c.batch) {
-        const int n = int(std::min<size_t>(c.batch, order.size() - start));
-        auto input = [&](int i) {
-          const int k = order[start + i];
-          return nn::SampleInput<float>{pretrain_prepared_[k].data(), qs[k].data(), nullptr};
-        };
-        auto lossf = [&](int i, nn::Network<float>::Workspace& ws) -> double {
-          const int k = order[start + i];
-          if (digits)
-            return nn::CrossEntropy(ws.head_output().data(), ps.classes, data[k]->label,
-                                    ws.d_head.data());
-          return nn::Mse(ws.head_output().data(), targets[k].data(), 3, ws.d_head.data());
-        };
-        loss += mt.ComputeGradient(n, input, lossf) * n;
-        adam.Step(net_->parameters().data(), mt.gradient().data());
-      }
-      adam_steps_ = adam.steps();
-      adam_m_ = adam.first_moment();
-      adam_v_ = adam.second_moment();
-      ++s.epoch;
-      --*budget;
-      ++here;
-      bar.Update(s.epoch, "pretrain", loss / double(data.size()), double(here) * data.size(),
-                 double(c.pretrain_epochs - s.epoch) * data.size());
-      if ((o.log || !kept.empty()) && s.epoch == c.pretrain_epochs) {
-        char b[160];
-        std::snprintf(b, sizeof b, "pretrain: %zu images, %d epochs, %s loss %.4f", data.size(),
-                      c.pretrain_epochs, digits ? "cross-entropy" : "position MSE (normalised)",
-                      loss / double(data.size()));
-        summary = b + PretrainScore(ps, digits, mean, scale);
-        bar.Newline();
-        if (o.log) o.log(summary);
-      }
-      if (s.epoch < c.pretrain_epochs) Save(o);
-    }
-    // Pretraining leaves the features at whatever scale its head liked (RMS ~5
-    // after digit classification); unit scale makes the policy head's steps the
-    // same in every task. With the lower rates of the presets it took held-out
-    // writing 3/10 -> 9/10, scooping 22/30 -> 28/30, pouring 14/30 -> 21/30
-    // (docs/HNDP.md, "What the presets are tuned for").
-    {
-      std::vector<nn::SampleInput<float>> inputs;
-      for (size_t k = 0; k < data.size(); ++k)
-        inputs.push_back({pretrain_prepared_[k].data(), qs[k].data(), nullptr});
-      net_->UnitScaleLastHiddenLayer(inputs);
-    }
-    if (!kept.empty()) {
-      fs::create_directories(o.pretrained_dir);
-      nn::SaveCheckpoint(
-          kept, nn::MakeCheckpoint(
-                    *net_, nullptr,
-                    {{"summary", summary}, {"trainer_source", TrainerSourceFingerprint()}}));
-    }
-  }
-  net_ = std::make_unique<nn::Network<float>>(net_->WithHead(policy, Mix(s.seed, 0x4EAD)));
-  StartHeadAtMeanExpert(*net_, s);
-  adam_steps_ = 0;
-  adam_m_.clear();
-  adam_v_.clear();
-  s.phase = "distill";
-  s.epoch = 0;
-  Save(o);
-}
-
-// Held-out score of the pretrained trunk on inputs_.pretrain_check: can it
-// see what the policy needs? A dataset holds no images out (a small one needs
-// all it has), so there the training images are scored: that still shows
-// labels or poses the trunk could not learn.
-std::string HndpTrainer::PretrainScore(const nn::NetworkSpec& ps, bool digits, const double* mean,
-                                       const double* scale) const {
-  const bool held_out = !inputs_.pretrain_check.empty();
-  const std::vector<Observation>& scored = held_out ? inputs_.pretrain_check : inputs_.pretrain;
-  int checked = 0, right = 0;
-  double se = 0;
-  auto ws = net_->MakeWorkspace();
-  for (const Observation& x : scored) {
-    if (digits ? x.label < 0 : !x.has_object) continue;
-    const std::vector<float> img = PrepareFor(images_->Load(x), ps), q = ToFloat(x.q);
-    net_->Forward(nn::SampleInput<float>{img.data(), q.data(), nullptr}, ws);
-    const float* out = ws.head_output().data();
-    ++checked;
-    if (digits)
-      right += int(std::max_element(out, out + ps.classes) - out) == x.label;
-    else
-      for (int i = 0; i < 2; ++i)  // on the table: x, y
-        se += std::pow(out[i] * scale[i] + mean[i] - x.object[i], 2);
-  }
-  if (checked == 0) return "";
-  const char* which = held_out ? "held-out" : "of its training";
-  const char* note = held_out ? "" : " (none held out)";
-  char b[160];
-  if (digits)
-    std::snprintf(b, sizeof b, "; %d %s digits%s: %.1f%% classified right", checked, which, note,
-                  100.0 * right / checked);
-  else
-    std::snprintf(b, sizeof b, "; %d %s scenes%s: object x, y RMS error %.1f mm", checked, which,
-                  note, 1000 * std::sqrt(se / (2.0 * checked)));
-  return b;
 }
 
 void HndpTrainer::Distill(const RunOptions& o, int* budget, bool last) {

@@ -1,10 +1,11 @@
 # trainer/driver: Algorithm 1 (H-NDP rounds), its simulated and robot drivers,
-# training configs, operator labels, model evaluation.
+# trunk pretraining, training configs, operator labels, model evaluation.
 target_sources(hndp_trainer PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/train_config.cpp
   ${CMAKE_CURRENT_LIST_DIR}/labels.cpp
   ${CMAKE_CURRENT_LIST_DIR}/evaluate.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/pretrain_cache.cpp)
-target_sources(hndp_trainer PRIVATE ${CMAKE_CURRENT_LIST_DIR}/hndp_driver.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/pretrain_cache.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/hndp_driver.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/pretrain.cpp)
 # The robot driver reads recordings (runtime/src/recording, its own library).
 target_link_libraries(hndp_trainer PUBLIC hndp::recording)

@@ -216,9 +216,15 @@ class HndpTrainer {
 
  private:
   void FitExperts(const std::vector<std::vector<double>>* couple);
+  // Trunk pretraining (pretrain.cpp), or the kept trunk; then the policy head.
+  struct PretrainSet;
   void Pretrain(const RunOptions& o, int* budget);
-  std::string PretrainScore(const nn::NetworkSpec& pretrain_spec, bool digits, const double* mean,
-                            const double* scale) const;
+  std::string KeptTrunkPath(const std::string& dir, const nn::NetworkSpec& pretrain_spec,
+                            const PretrainSet& set) const;
+  // False when this call's epochs ran out first.
+  bool TrainTrunk(const RunOptions& o, const nn::NetworkSpec& pretrain_spec, const PretrainSet& set,
+                  const std::string& kept, int* budget);
+  std::string PretrainScore(const nn::NetworkSpec& pretrain_spec, const PretrainSet& set) const;
   // `last` = no round after this one in this call (a robot round): the ETA
   // counts this round only.
   void Distill(const RunOptions& o, int* budget, bool last);
