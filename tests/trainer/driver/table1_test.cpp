@@ -272,7 +272,8 @@ TEST(Table1, KeptCellsAreReusedAndCellsNotRunPrintAsDash) {
 }
 
 // Writing trains at its own rate and with other writers' digits: a kept
-// writing cell is another experiment when either differs.
+// writing cell is another experiment when either differs. A scooping run into
+// the same folder shows the kept writing cell beside its own.
 TEST(Table1, KeptWritingCellKnowsTheWritingRateAndWriterDigits) {
   Table1Options o = TinyScoop(2, {"ndp-1x"}, "hndp_table1_write");
   o.tasks = {"write"};
@@ -287,6 +288,28 @@ TEST(Table1, KeptWritingCellKnowsTheWritingRateAndWriterDigits) {
   other.writer_obs += 1;
   error = Table1ErrorOf(o);
   EXPECT_NE(error.find("(config.writer_obs 2, this run 3)"), std::string::npos) << error;
+
+  // Training another task's cell into the folder: the table written keeps the
+  // writing column (in the paper's order) and trains nothing for writing.
+  o.config = nullptr;
+  o.tasks = {"scoop"};
+  std::vector<std::string> log;
+  o.log = [&](const std::string& l) { log.push_back(l); };
+  const Table1Result both = RunTable1(o);
+  ASSERT_EQ(both.tasks, (std::vector<std::string>{"write", "scoop"}));
+  EXPECT_TRUE(both.Cell(0, 0)->reused);
+  EXPECT_TRUE(both.Cell(0, 1)->done);
+  EXPECT_FALSE(both.Cell(0, 1)->reused);
+  EXPECT_FALSE(both.Cell(1, 0)->done);  // shown, never trained: not asked for
+  EXPECT_EQ(log.front().rfind("kept ndp-1x write from ", 0), 0u) << log.front();
+  const std::string table = ReadAll(o.out_dir + "/table1.md");
+  EXPECT_EQ(table, FormatTable1(both, 2));
+  EXPECT_NE(table.find("| #Demos | #Iter | Writing | Scooping |"), std::string::npos) << table;
+  const nlohmann::json cells = nlohmann::json::parse(ReadAll(o.out_dir + "/table1.json"));
+  ASSERT_EQ(cells.size(), 2u);
+  EXPECT_EQ(cells[0].at("task"), "write");
+  EXPECT_EQ(cells[1].at("task"), "scoop");
+  EXPECT_FALSE(fs::exists(o.out_dir + "/cells/write-vanilla-1x.json"));
   fs::remove_all(o.out_dir);
 }
 

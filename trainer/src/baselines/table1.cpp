@@ -305,12 +305,37 @@ void Fig6(const Table1Result& res, const std::string& path) {
   SaveFigurePng(fig, path);
 }
 
+// The tasks of the table a run writes. A training run into a folder that
+// keeps other tasks' cells shows those too, in the paper's order, so training
+// one task's cell does not replace the folder's table with one column.
+std::vector<std::string> TableTasks(const Table1Options& o, const std::string& cells_dir,
+                                    const std::vector<Table1Method>& methods) {
+  if (!o.train || cells_dir.empty()) return o.tasks;
+  auto asked = [&o](const std::string& tn) {
+    return std::find(o.tasks.begin(), o.tasks.end(), tn) != o.tasks.end();
+  };
+  auto kept = [&](const std::string& tn) {
+    return std::any_of(methods.begin(), methods.end(), [&](const Table1Method& m) {
+      return fs::exists(cells_dir + "/" + tn + "-" + m.key + ".json");
+    });
+  };
+  const std::vector<std::string> paper_order = Table1Options().tasks;
+  if (std::none_of(paper_order.begin(), paper_order.end(),
+                   [&](const std::string& tn) { return !asked(tn) && kept(tn); }))
+    return o.tasks;
+  std::vector<std::string> tasks;
+  for (const std::string& tn : paper_order)
+    if (asked(tn) || kept(tn)) tasks.push_back(tn);
+  for (const std::string& tn : o.tasks)
+    if (std::find(tasks.begin(), tasks.end(), tn) == tasks.end()) tasks.push_back(tn);
+  return tasks;
+}
+
 }  // namespace
 
 Table1Result RunTable1(const Table1Options& o) {
   Table1Result res;
   res.methods = Table1Methods();
-  res.tasks = o.tasks;
   for (const std::string& k : o.methods) {
     bool known = false;
     std::string keys;
@@ -322,15 +347,18 @@ Table1Result RunTable1(const Table1Options& o) {
   const TrainConfig base = o.config ? *o.config : BudgetPreset(o.budget);
   const std::string cells_dir = o.out_dir.empty() ? "" : o.out_dir + "/cells";
   if (!cells_dir.empty() && o.train) fs::create_directories(cells_dir);
+  res.tasks = TableTasks(o, cells_dir, res.methods);
   res.complete = true;
   std::vector<bool> digits;  // per task: writing presets (WritesDigits)
-  for (const std::string& tn : o.tasks) digits.push_back(WritesDigits(*MakeTask(tn)));
+  for (const std::string& tn : res.tasks) digits.push_back(WritesDigits(*MakeTask(tn)));
   for (const Table1Method& m : res.methods) {
-    const bool wanted =
+    const bool method_wanted =
         o.train && (o.methods.empty() ||
                     std::find(o.methods.begin(), o.methods.end(), m.key) != o.methods.end());
-    for (size_t t = 0; t < o.tasks.size(); ++t) {
-      const std::string& tn = o.tasks[t];
+    for (size_t t = 0; t < res.tasks.size(); ++t) {
+      const std::string& tn = res.tasks[t];
+      const bool wanted = method_wanted && std::find(o.tasks.begin(), o.tasks.end(), tn) !=
+                                               o.tasks.end();  // not a task only shown
       const std::string stem = cells_dir.empty() ? "" : cells_dir + "/" + tn + "-" + m.key;
       const nlohmann::json signature = CellSignature(o, MethodConfig(m, base), digits[t]);
       Table1Cell cell;
@@ -384,7 +412,7 @@ Table1Result RunTable1(const Table1Options& o) {
     Fig6(res, o.out_dir + "/fig6_success_vs_round.png");
     nlohmann::json j = nlohmann::json::array();
     for (size_t mi = 0; mi < res.methods.size(); ++mi)
-      for (size_t ti = 0; ti < o.tasks.size(); ++ti) {
+      for (size_t ti = 0; ti < res.tasks.size(); ++ti) {
         const Table1Cell* c = res.Cell(int(mi), int(ti));
         if (!c->done) continue;
         double lo, hi;
