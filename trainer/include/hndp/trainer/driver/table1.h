@@ -84,6 +84,8 @@ struct Table1Options {
 
 struct Table1Result {
   std::vector<Table1Method> methods;
+  // The table's: options.tasks, and in a training run with an out_dir every
+  // other task with a cell kept there (shown, never trained; paper order).
   std::vector<std::string> tasks;
   std::vector<Table1Cell> cells;  // methods x tasks, row-major
   bool complete = false;          // every cell is done
