@@ -1,4 +1,5 @@
-// The plotting module: ticks, that series land where they should, PNG output.
+// The plotting module: ticks, that series land where they should, a legend
+// that hides no line, PNG output.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -83,6 +84,29 @@ TEST(Plot, DashedSeriesIsDashedAlongEverySegment) {
     EXPECT_GT(part, full / 4) << "segment " << k;
     EXPECT_LT(part, full * 4 / 5) << "segment " << k;
   }
+}
+
+// Fig. 6's panels: two curves high, two at zero, five points each. The
+// legend must cover none of their lines (it fades what it covers), though no
+// corner holds a sample point of them.
+TEST(Plot, LegendCoversNoLineEvenBetweenSparseSamples) {
+  auto render = [](bool labels) {
+    Figure fig;
+    fig.columns = 1;
+    Panel& p = fig.panels.emplace_back();
+    const std::vector<double> x = {1, 2, 3, 4, 5};
+    p.series.push_back({labels ? "GPS train" : "", x, {0, 0, 0, 0, 0}, kPlotBlue});
+    p.series.push_back({labels ? "GPS test" : "", x, {0, 0, 0, 0, 0}, kPlotBlue, 2, true});
+    p.series.push_back({labels ? "H-NDP train" : "", x, {0.7, 0.8, 1.0, 0.9, 1.0}, kPlotOrange});
+    p.series.push_back(
+        {labels ? "H-NDP test" : "", x, {0.6, 0.6, 0.77, 0.83, 0.87}, kPlotOrange, 2, true});
+    return RenderFigure(fig);
+  };
+  const cv::Mat bare = render(false), legend = render(true);
+  // The legend only adds its swatches in the series' colours.
+  EXPECT_GE(CountColour(legend, kPlotOrange), CountColour(bare, kPlotOrange));
+  EXPECT_GE(CountColour(legend, kPlotBlue), CountColour(bare, kPlotBlue));
+  EXPECT_GT(CountColour(legend, kPlotOrange), CountColour(bare, kPlotOrange));  // it is drawn
 }
 
 TEST(Plot, SavesAReadablePng) {

@@ -165,7 +165,7 @@ void DrawPanel(cv::Mat& img, const Panel& p, cv::Rect box) {
     }
   }
 
-  // Legend, top right inside the plot.
+  // Legend inside the plot.
   std::vector<const Series*> named;
   for (const Series& s : p.series)
     if (!s.label.empty()) named.push_back(&s);
@@ -173,19 +173,32 @@ void DrawPanel(cv::Mat& img, const Panel& p, cv::Rect box) {
     int w = 0;
     for (const Series* s : named) w = std::max(w, TextSize(s->label, 0.42).width);
     const int row = 18, lw = w + 44, lh = row * static_cast<int>(named.size()) + 8;
-    // The corner that covers the fewest data points.
-    cv::Rect lr;
+    // The place that covers the least of the drawn data: a corner, else the
+    // middle of a side. Lines count along their length, not at their samples
+    // only (five points a curve, as in Fig. 6, leave every corner "empty").
+    const int mid_y = plot.y + (plot.height - lh) / 2;
+    const int right_x = plot.x + plot.width - lw - 8, left_x = plot.x + 8;
+    const int top_y = plot.y + 8, bottom_y = plot.y + plot.height - lh - 8;
+    const cv::Rect places[] = {{right_x, top_y, lw, lh},    {left_x, top_y, lw, lh},
+                               {right_x, bottom_y, lw, lh}, {left_x, bottom_y, lw, lh},
+                               {right_x, mid_y, lw, lh},    {left_x, mid_y, lw, lh}};
+    cv::Rect lr = places[0];
     size_t best = SIZE_MAX;
-    for (int corner = 0; corner < 4; ++corner) {
-      const cv::Rect r(corner % 2 ? plot.x + 8 : plot.x + plot.width - lw - 8,
-                       corner / 2 ? plot.y + plot.height - lh - 8 : plot.y + 8, lw, lh);
+    for (const cv::Rect& r : places) {
       size_t covered = 0;
       for (const Series& s : p.series) {
         const size_t n = std::min(s.x.size(), s.y.size());
         for (size_t i = 0; i < n; ++i) {
-          if (std::isfinite(s.x[i]) && std::isfinite(s.y[i]) &&
-              r.contains(cv::Point(static_cast<int>(px(s.x[i])), static_cast<int>(py(s.y[i])))))
-            ++covered;
+          if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+          const cv::Point2d a(px(s.x[i]), py(s.y[i]));
+          const bool line_on =
+              !s.markers && i + 1 < n && std::isfinite(s.x[i + 1]) && std::isfinite(s.y[i + 1]);
+          const cv::Point2d b = line_on ? cv::Point2d(px(s.x[i + 1]), py(s.y[i + 1])) : a;
+          const int steps = std::max(1, static_cast<int>(cv::norm(b - a) / 4));  // every ~4 px
+          for (int k = 0; k < steps; ++k) {
+            const cv::Point2d q = a + (b - a) * (static_cast<double>(k) / steps);
+            covered += r.contains(cv::Point(static_cast<int>(q.x), static_cast<int>(q.y)));
+          }
         }
       }
       if (covered < best) best = covered, lr = r;
