@@ -11,6 +11,9 @@ namespace hndp {
 
 inline constexpr uint64_t kFnv1a64OffsetBasis = 0xcbf29ce484222325ull;
 inline constexpr uint64_t kFnv1a64Prime = 0x100000001b3ull;
+// The offset basis short of its last digit: a slip kept where data already
+// depends on it (checkpoint v1 checksums, scene seeds; tests pin both).
+inline constexpr uint64_t kFnv1a64ShortBasis = 1469598103934665603ull;
 
 // Hash of `size` bytes continued from `h`: Fnv1a64(b, m, Fnv1a64(a, n)) is the
 // hash of a followed by b.

@@ -1,6 +1,8 @@
 // Trunk pretraining (paper Section IV): object position regression, digit
 // classification when writing; the trunk is then kept (pretrain_cache.h) and
 // the policy head put on it.
+#include "hndp/trainer/driver/hndp_driver.h"
+
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -8,14 +10,14 @@
 #include <random>
 #include <stdexcept>
 
-#include "driver/driver_steps.h"
-#include "hndp/trainer/driver/hndp_driver.h"
 #include "hndp/trainer/driver/pretrain_cache.h"
 #include "hndp/trainer/nn/adam.h"
 #include "hndp/trainer/nn/checkpoint.h"
 #include "hndp/trainer/nn/losses.h"
 #include "hndp/trainer/nn/minibatch.h"
 #include "hndp/trainer/source_fingerprint.h"
+
+#include "driver/driver_steps.h"
 
 namespace hndp::trainer::driver {
 

@@ -15,11 +15,8 @@ namespace {
 constexpr char kMagic[8] = {'H', 'N', 'D', 'P', 'C', 'K', 'P', 'T'};
 constexpr uint32_t kVersion = 1;
 
-// The checksum's start is the FNV offset basis short of its last digit: a
-// slip in version 1, kept so every checkpoint written since still loads.
-constexpr uint64_t kChecksumBasis = 1469598103934665603ull;
-
-uint64_t Checksum(const char* data, size_t n) { return Fnv1a64(data, n, kChecksumBasis); }
+// From the short basis version 1 was written with, so every checkpoint since loads.
+uint64_t Checksum(const char* data, size_t n) { return Fnv1a64(data, n, kFnv1a64ShortBasis); }
 
 template <typename T>
 void Put(std::string& out, const T& v) {

@@ -33,10 +33,9 @@ double SceneRng::Normal() {
 }
 
 uint64_t MixSeed(std::string_view task, Split split, int region, int round, uint64_t seed) {
-  // FNV-1a over the parts, each as 8 bytes, from the offset basis short of
-  // its last digit: a slip kept because every scene, and so every kept
-  // Table I cell, is drawn from these seeds (test SceneSeed.* pins them).
-  uint64_t h = 1469598103934665603ull;
+  // FNV-1a over the parts, each as 8 bytes, from the short basis: every
+  // scene, and so every kept Table I cell, is drawn from these seeds.
+  uint64_t h = kFnv1a64ShortBasis;
   for (char c : task) h = Fnv1a64Le(static_cast<unsigned char>(c), h);
   h = Fnv1a64Le(split == Split::kTrain ? 1 : 2, h);
   h = Fnv1a64Le(static_cast<uint64_t>(region), h);
