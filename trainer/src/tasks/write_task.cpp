@@ -21,7 +21,7 @@
 #include "hndp/trainer/writing/digit_strokes.h"
 #include "hndp/trainer/writing/handwriting.h"
 #include "hndp/trainer/writing/pen_writing.h"
-#include "tasks/writing/rng.h"
+#include "hndp/trainer/rng.h"
 
 namespace hndp::trainer {
 namespace {

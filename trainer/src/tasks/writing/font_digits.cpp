@@ -4,7 +4,7 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
-#include "tasks/writing/rng.h"
+#include "hndp/trainer/rng.h"
 
 namespace hndp::trainer::writing {
 namespace {

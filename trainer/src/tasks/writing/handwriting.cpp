@@ -2,7 +2,7 @@
 #include "hndp/trainer/writing/handwriting.h"
 
 #include "hndp/trainer/writing/digit_image.h"
-#include "tasks/writing/rng.h"
+#include "hndp/trainer/rng.h"
 
 #include <opencv2/imgproc.hpp>
 

@@ -1,12 +1,15 @@
 // A small, fully specified random stream (SplitMix64 seeding + xoshiro256**),
-// so that generated digits are bit-identical across compilers and standard
-// libraries (std::uniform_real_distribution and friends are not).
-#pragma once
+// so that generated data (digits, RL episodes) is bit-identical across
+// compilers and standard libraries (std::uniform_real_distribution and friends
+// are not).
+#ifndef HNDP_TRAINER_RNG_H_
+#define HNDP_TRAINER_RNG_H_
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 
-namespace hndp::trainer::writing {
+namespace hndp::trainer {
 
 inline std::uint64_t SplitMix64(std::uint64_t& state) {
   std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
@@ -43,9 +46,20 @@ class Rng {
     *b = r * std::sin(6.283185307179586 * u2);
   }
 
+  // The whole generator state, for checkpoints: FromState(state()) continues
+  // the stream exactly where it was.
+  std::array<std::uint64_t, 4> state() const { return {s_[0], s_[1], s_[2], s_[3]}; }
+  static Rng FromState(const std::array<std::uint64_t, 4>& state) {
+    Rng rng(0);
+    for (int i = 0; i < 4; ++i) rng.s_[i] = state[i];
+    return rng;
+  }
+
  private:
   static std::uint64_t Rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
   std::uint64_t s_[4];
 };
 
-}  // namespace hndp::trainer::writing
+}  // namespace hndp::trainer
+
+#endif  // HNDP_TRAINER_RNG_H_
