@@ -56,15 +56,28 @@ std::string ShapeText(const hndp::Shape& s) {
   return s.spatial ? Format("%dx%dx%d", s.h, s.w, s.c) : Format("%d", s.c);
 }
 
-void RunInspect(const std::string& path) {
-  auto m = hndp::cli::LoadModel(path);
-  const hndp::Provenance& p = m->provenance();
-  std::printf("model:      %s (%zu bytes, schema v%u, content hash %016" PRIx64 " verified)\n",
-              path.c_str(), m->file_bytes(), m->schema_version(), m->content_hash());
-  std::printf("name:       %s\n", m->name());
-  std::printf("provenance: trainer '%s', dataset '%s', task '%s', seed %" PRIu64 ", created %s\n",
-              p.trainer_version, p.dataset_id, p.task, p.seed, p.created_utc);
-  const hndp::ImageSpec& im = m->image();
+// A state-input model's input: the normaliser element by element (three to a
+// line: index, what the plan reads there (q1 = joint 1 position), mean, sd).
+void PrintStateInput(const hndp::Model& m) {
+  const hndp::StateInputInfo& in = m.state_input();
+  const int dof = m.dof(), qo = in.joint_position_offset, vo = in.joint_velocity_offset;
+  std::printf(
+      "input:      state vector of %d values, x = clamp((s - mean) / sd, %g, %g), "
+      "sd = sqrt(var + %g)\n",
+      in.size, -in.clip, in.clip, in.epsilon);
+  std::printf("            the plan starts at q = s[%d..%d], dq = s[%d..%d]; per value: mean, sd\n",
+              qo, qo + dof - 1, vo, vo + dof - 1);
+  for (int i = 0; i < in.size; ++i) {
+    std::string role;
+    if (i >= qo && i < qo + dof) role = Format("q%d", i - qo + 1);
+    if (i >= vo && i < vo + dof) role = Format("dq%d", i - vo + 1);
+    std::printf("%s s[%2d] %-4s %7.3g %7.3g", i % 3 ? "  " : "           ", i, role.c_str(),
+                in.mean[i], std::sqrt(in.variance[i] + in.epsilon));
+    if (i % 3 == 2 || i + 1 == in.size) std::printf("\n");
+  }
+}
+
+void PrintImageInput(const hndp::ImageSpec& im) {
   std::printf("image:      %dx%dx%d %s, x = (p/255 - mean) / std, mean [", im.width, im.height,
               im.channels, im.format == hndp::PixelFormat::kGray8 ? "gray8" : "rgb8");
   for (int c = 0; c < im.channels; ++c) std::printf("%s%g", c ? " " : "", im.mean[c]);
@@ -72,6 +85,21 @@ void RunInspect(const std::string& path) {
   for (int c = 0; c < im.channels; ++c) std::printf("%s%g", c ? " " : "", im.std[c]);
   std::printf("]\n            camera images up to %dx%d, bilinear (half-pixel) resize\n",
               im.max_input_width, im.max_input_height);
+}
+
+void RunInspect(const std::string& path) {
+  auto m = hndp::cli::LoadModel(path);
+  const hndp::Provenance& p = m->provenance();
+  const bool state = m->input_kind() == hndp::InputKind::kState;
+  std::printf("model:      %s (%zu bytes, schema v%u, content hash %016" PRIx64 " verified)\n",
+              path.c_str(), m->file_bytes(), m->schema_version(), m->content_hash());
+  std::printf("name:       %s\n", m->name());
+  std::printf("provenance: trainer '%s', dataset '%s', task '%s', seed %" PRIu64 ", created %s\n",
+              p.trainer_version, p.dataset_id, p.task, p.seed, p.created_utc);
+  if (state)
+    PrintStateInput(*m);
+  else
+    PrintImageInput(m->image());
   std::printf("layers:\n  %-3s %-16s %-24s %-12s %-12s %10s %9s\n", "#", "name", "kind", "input",
               "output", "params", "MFLOP");
   for (int i = 0; i < m->layer_count(); ++i) {
@@ -100,13 +128,16 @@ void RunInspect(const std::string& path) {
         "per point, forcing %s\n",
         h.dof, h.n_basis, h.a_x, h.a_z, h.tau, h.substeps,
         h.forcing_scaled ? "scaled" : "unscaled");
-    std::printf("            goal = q + goal_scale * out, w = weight_scale * out\n");
+    std::printf("            goal = %s + goal_scale * out, w = weight_scale * out\n",
+                state ? "y0" : "q");
   } else {
     std::printf("head:       vanilla, %d-term time basis per joint, y = q + traj_scale * B o\n",
                 h.basis_size);
   }
-  std::printf("trajectory: %d points every %g s (%.2f s)\n", h.points, h.control_period,
-              h.points * h.control_period);
+  std::printf("%s %d points every %g s (%.2f s)%s\n",
+              state ? "plan:      " : "trajectory:", h.points, h.control_period,
+              h.points * h.control_period,
+              state ? ", one chunk of a continuing motion (InferState)" : "");
   const hndp::RobotModel& r = m->robot();
   std::printf("robot:      %s, %d joints (modified DH), tool offset %.4f %.4f %.4f m\n",
               m->robot_name(), r.dof, r.tool.position[0], r.tool.position[1], r.tool.position[2]);

@@ -9,6 +9,10 @@
  *   hndp_trajectory traj;
  *   hndp_status s = hndp_policy_infer(policy, &img, q, NULL, &traj);   // real-time safe
  *
+ * A state-input model (the RL policies; hndp_model_state_size() > 0) takes one
+ * observation vector instead of an image and the joint state:
+ *   hndp_policy_infer_state(policy, obs, hndp_model_state_size(model), &plan);
+ *
  * Opaque handles, status codes (the same numbers as hndp::StatusCode), no
  * exception ever crosses this boundary. hndp_policy_infer allocates nothing,
  * takes no lock and does no I/O; the trajectory points into the policy and is
@@ -49,6 +53,7 @@ typedef enum hndp_status {
   HNDP_BAD_ROBOT = 29,
   HNDP_ARENA_OVER_CAP = 30,
   HNDP_TOO_MANY_LAYERS = 31,
+  HNDP_BAD_STATE_INPUT = 32,
   HNDP_INVALID_ARGUMENT = 40,
   HNDP_IMAGE_TOO_LARGE = 41,
   HNDP_IMAGE_CHANNEL_MISMATCH = 42,
@@ -56,6 +61,7 @@ typedef enum hndp_status {
   HNDP_NON_FINITE_OUTPUT = 44,
   HNDP_UNSAFE_TRAJECTORY = 45,
   HNDP_NOT_LOADED = 46,
+  HNDP_INPUT_KIND_MISMATCH = 47,
   HNDP_INTERNAL = 99
 } hndp_status;
 
@@ -103,7 +109,10 @@ void hndp_model_free(hndp_model* model); /* NULL is fine */
 int hndp_model_dof(const hndp_model* model);
 int hndp_model_points(const hndp_model* model);
 double hndp_model_control_period(const hndp_model* model);
+/* Image models: the network input; all 0 for a state-input model. */
 void hndp_model_input_size(const hndp_model* model, int* width, int* height, int* channels);
+/* State-input models: values in one observation; 0 for an image model. */
+int hndp_model_state_size(const hndp_model* model);
 size_t hndp_model_arena_bytes(const hndp_model* model);
 uint64_t hndp_model_content_hash(const hndp_model* model);
 
@@ -115,6 +124,14 @@ void hndp_policy_free(hndp_policy* policy); /* NULL is fine */
  * HNDP_UNSAFE_TRAJECTORY: *trajectory is filled but must not be streamed. */
 hndp_status hndp_policy_infer(hndp_policy* policy, const hndp_image* image, const double* q,
                               const double* dq, hndp_trajectory* trajectory);
+/* State-input models: the next plan from one observation of `size` values
+ * (hndp_model_state_size). The plan starts at the joint positions and
+ * velocities inside the observation and is checked as one chunk of a
+ * continuing motion (finite, position and velocity limits).
+ * HNDP_UNSAFE_TRAJECTORY: *plan is filled but must not be sent.
+ * HNDP_INPUT_KIND_MISMATCH: an image model (and hndp_policy_infer on a state model). */
+hndp_status hndp_policy_infer_state(hndp_policy* policy, const double* state, int size,
+                                    hndp_trajectory* plan);
 /* Message of the policy's last infer ("" after success). */
 const char* hndp_policy_last_error(const hndp_policy* policy);
 /* Violations of the last infer: total count; the first min(count, capacity)

@@ -7,7 +7,8 @@
 // Load() is where all checking and all allocation happens: the FlatBuffers
 // Verifier (default limits, never skipped), the schema version, the content
 // hash, then semantic checks (shapes chain, weight counts, finite values,
-// 64-byte alignment, sane image sizes and robot limits, head and DMP settings).
+// 64-byte alignment, sane image sizes and robot limits, head and DMP settings;
+// for a state-input model its observation normaliser and joint offsets).
 // Every failure is a specific StatusCode and a message naming the field or
 // layer. Load also plans the one arena a Policy needs (arena_bytes()), packs
 // the conv weights for the fast kernels and precomputes the DMP response map.
@@ -25,9 +26,11 @@
 
 namespace hndp {
 
-// The schema version this runtime writes and the newest it reads. Bump it
+// The newest schema version this runtime reads and writes (a model is written
+// with the oldest version that expresses it: RequiredSchemaVersion). Bump it
 // (schemas/README.md) whenever a reader must understand a new field.
-inline constexpr uint32_t kSchemaVersion = 1;
+// v2: state-input models (StateInput) and the Tanh layer.
+inline constexpr uint32_t kSchemaVersion = 2;
 // Oldest version still read (kept loading by tests/data/model/).
 inline constexpr uint32_t kMinSchemaVersion = 1;
 
@@ -36,6 +39,8 @@ inline constexpr int kMaxLayers = 64;
 inline constexpr int kMaxImageSide = 8192;
 // Alignment of weight arrays in the file and of every arena region.
 inline constexpr size_t kWeightAlignment = 64;
+// Largest observation vector a state-input model may declare.
+inline constexpr int kMaxStateSize = 1 << 16;
 
 struct LoadOptions {
   size_t max_file_bytes = size_t(1) << 30;   // refuse files over 1 GiB
@@ -47,10 +52,21 @@ struct LoadOptions {
 };
 
 enum class PixelFormat : uint8_t { kGray8 = 0, kRgb8 = 1 };
-enum class LayerKind : uint8_t { kConv2D, kRelu, kSpatialSoftmax, kRobotStateConcat, kDense };
+enum class LayerKind : uint8_t {
+  kConv2D,
+  kRelu,
+  kSpatialSoftmax,
+  kRobotStateConcat,
+  kDense,
+  kTanh,
+};
 enum class HeadKind : uint8_t { kNdp, kVanilla };
+// What a model takes: a camera image + the joint state (Policy::Infer), or one
+// observation vector (Policy::InferState; the RL policies, docs/MODEL.md).
+enum class InputKind : uint8_t { kImage, kState };
 
-const char* LayerKindName(LayerKind kind) noexcept;  // "conv2d", "relu", ...
+const char* LayerKindName(LayerKind kind) noexcept;  // "conv2d", "relu", ..., "tanh"
+const char* InputKindName(InputKind kind) noexcept;  // "image", "state"
 
 // An activation: spatial HxWxC (HWC) or a vector of c features (h = w = 1).
 struct Shape {
@@ -65,6 +81,17 @@ struct ImageSpec {
   float mean[3] = {0, 0, 0};  // per channel: x = (p/255 - mean[c]) / std[c]
   float std[3] = {1, 1, 1};
   int max_input_width = 0, max_input_height = 0;  // largest camera image accepted
+};
+
+// A state-input model's input as loaded (docs/MODEL.md, "State-input models"):
+//   x_i = clamp((s_i - mean_i) / sqrt(variance_i + epsilon), -clip, clip);
+// the DMP starts at y0_d = s[joint_position_offset + d], dy0_d = s[joint_velocity_offset + d].
+struct StateInputInfo {
+  int size = 0;
+  const double* mean = nullptr;      // [size]
+  const double* variance = nullptr;  // [size]
+  double epsilon = 0, clip = 0;
+  int joint_position_offset = 0, joint_velocity_offset = 0;
 };
 
 // One layer as loaded. Pointers point into the model's (aligned) buffer.
@@ -135,7 +162,9 @@ class Model {
   size_t file_bytes() const noexcept;
   const uint8_t* file_data() const noexcept;  // the verified bytes
 
-  const ImageSpec& image() const noexcept;
+  InputKind input_kind() const noexcept;
+  const ImageSpec& image() const noexcept;             // sizes 0 for a state-input model
+  const StateInputInfo& state_input() const noexcept;  // size 0 for an image model
   int layer_count() const noexcept;
   const LayerInfo& layer(int i) const noexcept;
   const HeadInfo& head() const noexcept;

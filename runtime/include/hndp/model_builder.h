@@ -15,6 +15,7 @@
 #define HNDP_MODEL_BUILDER_H_
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,18 @@ struct LayerSpec {
   static LayerSpec SpatialSoftmax(std::string name, float temperature);
   static LayerSpec RobotState(std::string name);
   static LayerSpec Dense(std::string name, int in, int out);
+  static LayerSpec Tanh(std::string name);
+};
+
+// The input of a state-input model (docs/MODEL.md, "State-input models"):
+// x_i = clamp((s_i - mean_i) / sqrt(variance_i + epsilon), -clip, clip); the
+// NDP plan starts at s[joint_position_offset + d], s[joint_velocity_offset + d].
+struct StateInputSpec {
+  int size = 0;
+  std::vector<double> mean;          // [size]
+  std::vector<double> variance;      // [size], > 0
+  double epsilon = 1e-8, clip = 10;  // the PPO observation normaliser's
+  int joint_position_offset = 0, joint_velocity_offset = 0;
 };
 
 struct HeadSpec {
@@ -70,7 +83,9 @@ struct RobotSpec {
 
 struct ModelSpec {
   std::string name;
-  ImageSpec image;
+  InputKind input = InputKind::kImage;
+  ImageSpec image;       // image models
+  StateInputSpec state;  // state-input models (written as schema v2)
   std::vector<LayerSpec> layers;
   HeadSpec head;
   RobotSpec robot;
@@ -79,11 +94,17 @@ struct ModelSpec {
   std::string task;
   uint64_t seed = 0;
   std::string created_utc;
-  // Tests only: write this schema version instead of kSchemaVersion, and
-  // write the float arrays 4 bytes off their 64-byte alignment.
-  uint32_t schema_version = kSchemaVersion;
+  // Unset: write RequiredSchemaVersion(*this), so a model that uses nothing
+  // newer still loads on the runtimes already deployed. Tests set others.
+  std::optional<uint32_t> schema_version;
+  // Tests only: write the float arrays 4 bytes off their 64-byte alignment.
   bool misalign_weights_for_tests = false;
 };
+
+// The oldest schema version that expresses `spec` (the version a reader needs,
+// as ZIP's "version needed to extract"): 2 for state-input models and tanh
+// layers, else 1.
+uint32_t RequiredSchemaVersion(const ModelSpec& spec);
 
 enum class Task { kScoop, kPour, kWrite };
 // "scoop" | "pour" | "write"; false if unknown.
@@ -99,6 +120,16 @@ ModelSpec DefaultModelSpec(Task task, const RobotSpec& robot);
 ModelSpec SmallModelSpec(const RobotSpec& robot, int channels = 3);
 // The Panda (kinematics.h) with joint names j1..j7.
 RobotSpec PandaRobotSpec();
+
+// The RL policies' network (docs/MODEL.md, "State-input models"): an
+// observation of `state_size` values, normalised (identity statistics until
+// the trainer's are filled in), Dense + Tanh per `hidden` size (2 x 100 in the
+// paper), a linear head, NDP with N = 5, T = 5 points at 20 Hz, l = 8 Euler
+// sub-steps per point, a_z 25, tau 1.
+// The joint offsets say where the robot's dof positions and velocities sit in
+// the observation. Weights sized but zero: see FillRandomWeights.
+ModelSpec StateModelSpec(const RobotSpec& robot, int state_size, int joint_position_offset,
+                         int joint_velocity_offset, const std::vector<int>& hidden = {100, 100});
 
 // Deterministic (seed) small random weights (He-style scaled uniform), zero
 // biases, unit temperatures, and head scales small enough that the

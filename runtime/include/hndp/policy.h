@@ -13,6 +13,9 @@
 // append the joint positions and the tool position (forward kinematics of the
 // model's robot), dense layers, head (NDP: DMP rollout via the precomputed
 // response map; vanilla: fixed time basis), then the safety check (safety.h).
+// InferState (state-input models, the RL policies): normalise the observation,
+// dense/tanh layers, NDP head from the joint state read out of the
+// observation, then the plan-chunk safety check (docs/RUNTIME.md).
 // No heap allocation, no exceptions, no locks, no I/O. The returned view
 // points into the Policy's arena and is valid until the next Infer.
 // A Policy is not thread-safe; use one per thread (they may share the Model).
@@ -46,13 +49,22 @@ struct JointState {
   int dof = 0;
 };
 
+// One observation for a state-input model (Model::input_kind() == kState):
+// Model::state_input().size values in the order the policy was trained on.
+struct StateView {
+  const double* values = nullptr;
+  int size = 0;
+};
+
 struct PolicyOptions {
   // Use the portable reference kernels instead of the fastest ones for this CPU
   // (slow; for checking the fast kernels).
   bool reference_kernels = false;
   // Run the safety check inside Infer (a failed check returns kUnsafeTrajectory).
   bool check_safety = true;
-  SafetyOptions safety;
+  SafetyOptions safety;  // Infer: a whole motion from rest to rest
+  // InferState: one plan chunk of a continuing motion (PlanChunkSafetyOptions).
+  SafetyOptions plan_safety = PlanChunkSafetyOptions();
 };
 
 class Policy {
@@ -68,13 +80,21 @@ class Policy {
   Status Infer(const ImageView& image, const JointState& state,
                TrajectoryView* trajectory) noexcept;
 
+  // State-input models: the next plan (head().points points, positions,
+  // velocities and accelerations) from one observation. The plan starts at
+  // the joint positions and velocities inside the observation (the model's
+  // state_input offsets). On kUnsafeTrajectory *plan is filled, not to be sent.
+  // kInputKindMismatch on an image model (and Infer on a state model).
+  Status InferState(const StateView& state, TrajectoryView* plan) noexcept;
+
   const Model& model() const noexcept { return *model_; }
   const SafetyReport& safety_report() const noexcept { return report_; }
   const PolicyOptions& options() const noexcept { return options_; }
   const char* kernel_name() const noexcept;  // "avx512", "avx2", "portable", "reference"
 
   // Intermediate values of the last Infer (for tests against the trainer):
-  // the feature vector after the robot-state concat, the last layer's output
+  // the feature vector after the robot-state concat (InferState: the
+  // normalised observation), the last layer's output
   // (raw head outputs), and for NDP heads the DMP goal [dof] and weights [dof][N].
   const float* features() const noexcept { return features_; }
   int feature_count() const noexcept { return feature_count_; }

@@ -9,7 +9,9 @@
 // Checked per joint: all finite; q_min <= q <= q_max; |v| <= v_max, |a| <= a_max,
 // |jerk| <= j_max. A limit exceeded in the transition from the measured state
 // to point 1 is reported as kStartJump; one exceeded while stopping after the
-// last point as kEndNotAtRest. Allocation-free, noexcept. C++17.
+// last point as kEndNotAtRest. SafetyOptions turns the rest, acceleration and
+// jerk checks off for plan chunks (PlanChunkSafetyOptions). Allocation-free,
+// noexcept. C++17.
 #ifndef HNDP_SAFETY_H_
 #define HNDP_SAFETY_H_
 
@@ -45,7 +47,28 @@ struct SafetyOptions {
   double rest_velocity = 1e-3;  // [rad/s] |measured dq| that still counts as at rest
   // Scale applied to v/a/j limits (e.g. 0.9 to keep a margin); positions are never scaled.
   double limit_scale = 1.0;
+  // Check the stop after the last point (kEndNotAtRest); off for a plan chunk
+  // that the next chunk continues.
+  bool require_end_at_rest = true;
+  // Check the acceleration and jerk limits (finiteness, positions and
+  // velocities are always checked).
+  bool check_acceleration = true;
+  bool check_jerk = true;
 };
+
+// The checks for one plan chunk of a continuing motion (Policy::InferState,
+// docs/RUNTIME.md "Plan chunks"): finite, within the position limits, within
+// the velocity limits from the measured state on; the motion does not start
+// or end at rest, and acceleration and jerk are left to the layer that
+// interpolates the set-points at its own rate.
+inline SafetyOptions PlanChunkSafetyOptions() noexcept {
+  SafetyOptions o;
+  o.require_start_at_rest = false;
+  o.require_end_at_rest = false;
+  o.check_acceleration = false;
+  o.check_jerk = false;
+  return o;
+}
 
 struct SafetyReport {
   static constexpr int kMaxReported = 32;

@@ -36,14 +36,16 @@ enum class StatusCode : int {
   kBadRobot = 29,             // dof, chain, names or limits invalid
   kArenaOverCap = 30,         // planned arena over LoadOptions::max_arena_bytes
   kTooManyLayers = 31,
+  kBadStateInput = 32,  // state input: sizes, normalisation or joint offsets invalid
   // ---- infer
   kInvalidArgument = 40,  // null pointer, wrong joint count, bad stride
   kImageTooLarge = 41,    // input over the model's max input size
   kImageChannelMismatch = 42,
-  kNonFiniteInput = 43,    // NaN/Inf in the joint state
-  kNonFiniteOutput = 44,   // the network produced NaN/Inf
-  kUnsafeTrajectory = 45,  // the safety check rejected the trajectory (see SafetyReport)
-  kNotLoaded = 46,         // using an empty Model
+  kNonFiniteInput = 43,     // NaN/Inf in the joint state or the observation
+  kNonFiniteOutput = 44,    // the network produced NaN/Inf
+  kUnsafeTrajectory = 45,   // the safety check rejected the trajectory (see SafetyReport)
+  kNotLoaded = 46,          // using an empty Model
+  kInputKindMismatch = 47,  // Infer on a state-input model, InferState on an image model
   kInternal = 99,
 };
 

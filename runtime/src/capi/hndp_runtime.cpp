@@ -107,6 +107,7 @@ void hndp_model_input_size(const hndp_model* m, int* width, int* height, int* ch
   if (height) *height = im.height;
   if (channels) *channels = im.channels;
 }
+int hndp_model_state_size(const hndp_model* m) { return m ? m->model->state_input().size : 0; }
 size_t hndp_model_arena_bytes(const hndp_model* m) { return m ? m->model->arena_bytes() : 0; }
 uint64_t hndp_model_content_hash(const hndp_model* m) { return m ? m->model->content_hash() : 0; }
 
@@ -147,6 +148,19 @@ hndp_status hndp_policy_infer(hndp_policy* p, const hndp_image* image, const dou
   const hndp::JointState state{q, dq, p->policy->model().dof()};
   hndp::TrajectoryView t;
   p->last = p->policy->Infer(view, state, &t);  // noexcept
+  *out = hndp_trajectory{t.points, t.dof, t.period, t.position, t.velocity, t.acceleration};
+  return Code(p->last);
+}
+
+hndp_status hndp_policy_infer_state(hndp_policy* p, const double* state, int size,
+                                    hndp_trajectory* out) {
+  if (p == nullptr) return HNDP_INVALID_ARGUMENT;
+  if (out == nullptr) {
+    p->last = hndp::Status::Error(hndp::StatusCode::kInvalidArgument, "plan is NULL");
+    return HNDP_INVALID_ARGUMENT;
+  }
+  hndp::TrajectoryView t;
+  p->last = p->policy->InferState(hndp::StateView{state, size}, &t);  // noexcept
   *out = hndp_trajectory{t.points, t.dof, t.period, t.position, t.velocity, t.acceleration};
   return Code(p->last);
 }

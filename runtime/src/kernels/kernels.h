@@ -103,6 +103,10 @@ void ResizeNormalize(const ImageU8& src, int dst_w, int dst_h, const float* mean
 // x = max(0, x) in place.
 void Relu(float* x, size_t n) noexcept;
 
+// x = tanh(x) in place. The only tanh: the dispatched path uses it too (the RL
+// policies' hidden layers are ~200 values, not worth a vector version).
+void Tanh(float* x, size_t n) noexcept;
+
 }  // namespace ref
 
 // ---- Dispatched kernels ------------------------------------------------------------

@@ -87,4 +87,8 @@ void Relu(float* x, size_t n) noexcept {
   for (size_t i = 0; i < n; ++i) x[i] = std::max(x[i], 0.0f);
 }
 
+void Tanh(float* x, size_t n) noexcept {
+  for (size_t i = 0; i < n; ++i) x[i] = std::tanh(x[i]);
+}
+
 }  // namespace hndp::kernels::ref

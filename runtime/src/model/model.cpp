@@ -16,6 +16,7 @@
 #include "hndp/model.h"
 #include "hndp_model_generated.h"
 #include "model/model_impl.h"
+#include "model/state_input.h"
 
 namespace hndp {
 
@@ -48,8 +49,14 @@ const char* LayerKindName(LayerKind kind) noexcept {
       return "robot_state";
     case LayerKind::kDense:
       return "dense";
+    case LayerKind::kTanh:
+      return "tanh";
   }
   return "?";
+}
+
+const char* InputKindName(InputKind kind) noexcept {
+  return kind == InputKind::kState ? "state" : "image";
 }
 
 Model::Model() noexcept = default;
@@ -297,7 +304,9 @@ Status CheckLayers(const fb::Model& root, const LoadOptions& options, Model::Imp
   if (n == 0) return Status::Error(StatusCode::kBadLayer, "layers: empty");
   if (n > uint32_t(kMaxLayers))
     return Status::Error(StatusCode::kTooManyLayers, "layers: %u (limit %d)", n, kMaxLayers);
-  Shape cur{m->image.height, m->image.width, m->image.channels, true};
+  const bool state_model = m->input_kind == InputKind::kState;
+  Shape cur = state_model ? Shape{1, 1, m->state.size, false}
+                          : Shape{m->image.height, m->image.width, m->image.channels, true};
   m->layers.resize(n);
   char what[160];
   for (uint32_t i = 0; i < n; ++i) {
@@ -310,7 +319,18 @@ Status CheckLayers(const fb::Model& root, const LoadOptions& options, Model::Imp
                     field[0] ? " " : "", field);
       return what;
     };
-    switch (fl->op_type()) {
+    const fb::LayerOp op = fl->op_type();
+    if (state_model && (op == fb::LayerOp::Conv2D || op == fb::LayerOp::SpatialSoftmax ||
+                        op == fb::LayerOp::RobotStateConcat))
+      return Status::Error(
+          StatusCode::kBadLayer,
+          "layer %u '%s': %s is not allowed in a state-input model (its layers "
+          "are dense, relu and tanh)",
+          i, L.name,
+          LayerKindName(op == fb::LayerOp::Conv2D           ? LayerKind::kConv2D
+                        : op == fb::LayerOp::SpatialSoftmax ? LayerKind::kSpatialSoftmax
+                                                            : LayerKind::kRobotStateConcat));
+    switch (op) {
       case fb::LayerOp::Conv2D: {
         const fb::Conv2D& c = *fl->op_as_Conv2D();
         L.kind = LayerKind::kConv2D;
@@ -360,6 +380,9 @@ Status CheckLayers(const fb::Model& root, const LoadOptions& options, Model::Imp
       }
       case fb::LayerOp::Relu:
         L.kind = LayerKind::kRelu;
+        break;
+      case fb::LayerOp::Tanh:
+        L.kind = LayerKind::kTanh;
         break;
       case fb::LayerOp::SpatialSoftmax: {
         L.kind = LayerKind::kSpatialSoftmax;
@@ -476,11 +499,17 @@ Status Plan(const LoadOptions& options, Model::Impl* m) {
   };
   const HeadInfo& h = m->head;
   const size_t traj = size_t(h.points) * size_t(h.dof);
-  p.input = region(size_t(m->image.width) * m->image.height * m->image.channels);
+  const bool state_model = m->input_kind == InputKind::kState;
+  p.input = region(state_model ? size_t(m->state.size)
+                               : size_t(m->image.width) * m->image.height * m->image.channels);
   p.ping = region(max_act);
   p.pong = region(max_act);
   p.conv_scratch = region(max_scratch);
   p.features = region(size_t(m->feature_count));
+  if (state_model) {  // the dense layers start from the normalised observation
+    p.features = p.input;
+    m->feature_count = m->state.size;
+  }
   p.head_output = region(size_t(h.outputs));
   p.goal = region(size_t(h.dof));
   p.weights = region(size_t(h.dof) * size_t(h.n_basis));
@@ -566,12 +595,21 @@ Status LoadOwned(AlignedBytes buffer, size_t size, const LoadOptions& options,
   m->schema_version = version;
   m->content_hash = stored;
   m->name = Str(root.name());
-  Status s = CheckImage(*root.image(), &m->image);
+  const fb::StateInput* state = root.state_input();
+  Status s = state ? Status::Ok() : CheckImage(*root.image(), &m->image);
   if (!s.ok()) return s;
   s = CheckRobot(*root.robot(), m.get());
   if (!s.ok()) return s;
+  if (state) {  // after the robot: the joint offsets need its dof
+    s = CheckStateInput(*state, *root.image(), m.get());
+    if (!s.ok()) return s;
+  }
   s = CheckHead(root, options, m.get());
   if (!s.ok()) return s;
+  if (state && m->head.kind != HeadKind::kNdp)
+    return Status::Error(StatusCode::kBadHead,
+                         "head: a state-input model needs an NDP head (its plan starts at the "
+                         "joint state inside the observation)");
   s = CheckLayers(root, options, m.get());
   if (!s.ok()) return s;
   if (const fb::Provenance* pv = root.provenance()) {
@@ -666,7 +704,9 @@ uint32_t Model::schema_version() const noexcept { return impl_->schema_version; 
 uint64_t Model::content_hash() const noexcept { return impl_->content_hash; }
 size_t Model::file_bytes() const noexcept { return impl_->size; }
 const uint8_t* Model::file_data() const noexcept { return impl_->buffer.get(); }
+InputKind Model::input_kind() const noexcept { return impl_->input_kind; }
 const ImageSpec& Model::image() const noexcept { return impl_->image; }
+const StateInputInfo& Model::state_input() const noexcept { return impl_->state; }
 int Model::layer_count() const noexcept { return int(impl_->layers.size()); }
 const LayerInfo& Model::layer(int i) const noexcept { return impl_->layers[size_t(i)]; }
 const HeadInfo& Model::head() const noexcept { return impl_->head; }

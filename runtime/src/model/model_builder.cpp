@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -58,6 +59,13 @@ LayerSpec LayerSpec::Dense(std::string name, int in, int out) {
   l.out_features = out;
   l.weights.assign(size_t(out) * in, 0.f);
   l.bias.assign(size_t(out), 0.f);
+  return l;
+}
+
+LayerSpec LayerSpec::Tanh(std::string name) {
+  LayerSpec l;
+  l.kind = LayerKind::kTanh;
+  l.name = std::move(name);
   return l;
 }
 
@@ -182,6 +190,40 @@ ModelSpec SmallModelSpec(const RobotSpec& robot, int channels) {
   return s;
 }
 
+ModelSpec StateModelSpec(const RobotSpec& robot, int state_size, int joint_position_offset,
+                         int joint_velocity_offset, const std::vector<int>& hidden) {
+  ModelSpec s;
+  s.robot = robot;
+  s.name = "state-ndp";
+  s.input = InputKind::kState;
+  StateInputSpec& in = s.state;
+  in.size = state_size;
+  in.mean.assign(size_t(std::max(state_size, 0)), 0.0);
+  in.variance.assign(size_t(std::max(state_size, 0)), 1.0);
+  in.joint_position_offset = joint_position_offset;
+  in.joint_velocity_offset = joint_velocity_offset;
+  const int dof = robot.model.dof;
+  const int n_basis = 5;
+  int width = state_size;
+  for (size_t i = 0; i < hidden.size(); ++i) {
+    const std::string n = std::to_string(i + 1);
+    s.layers.push_back(LayerSpec::Dense("fc" + n, width, hidden[i]));
+    s.layers.push_back(LayerSpec::Tanh("fc" + n + "_tanh"));
+    width = hidden[i];
+  }
+  s.layers.push_back(LayerSpec::Dense("head", width, dof * (n_basis + 1)));
+  // Five points at the RL environments' 20 Hz: one 0.25 s plan per decision.
+  // Eight Euler sub-steps per point, as the NDP-PPO trainer (docs/RL.md, the
+  // public code's l = 35 / T + 1): explicit Euler needs a_z dt well below 2,
+  // and dt = tau / (T l) = 0.025 gives a_z dt = 0.625.
+  SetHeadDefaults(&s, n_basis, 5, 0.2f);
+  s.head.control_period = 0.05;
+  s.head.substeps = 8;
+  s.trainer_version = "hndp model init";
+  s.dataset_id = "random-init";
+  return s;
+}
+
 namespace {
 
 // SplitMix64: fully specified, so the same seed gives the same bytes on every
@@ -245,17 +287,38 @@ fbs::Pose ToFb(const Pose& p) {
 
 }  // namespace
 
+uint32_t RequiredSchemaVersion(const ModelSpec& spec) {
+  if (spec.input == InputKind::kState) return 2;
+  for (const LayerSpec& l : spec.layers)
+    if (l.kind == LayerKind::kTanh) return 2;
+  return 1;
+}
+
 std::vector<uint8_t> BuildModel(const ModelSpec& spec) {
   FlatBufferBuilder fbb(1 << 16);
-  const ImageSpec& im = spec.image;
-  const int c = im.channels >= 0 && im.channels <= 3 ? im.channels : 3;
-  auto mean = fbb.CreateVector(im.mean, size_t(c));
-  auto std_dev = fbb.CreateVector(im.std, size_t(c));
-  auto image = fbs::CreateImageSpec(
-      fbb, uint32_t(im.width), uint32_t(im.height), uint32_t(im.channels),
-      im.format == PixelFormat::kGray8 ? fbs::PixelFormat::Gray8 : fbs::PixelFormat::Rgb8, mean,
-      std_dev, fbs::ResizePolicy::BilinearStretch, uint32_t(im.max_input_width),
-      uint32_t(im.max_input_height));
+  const bool state_model = spec.input == InputKind::kState;
+  Offset<fbs::ImageSpec> image;
+  Offset<fbs::StateInput> state_input;
+  if (state_model) {
+    // An empty image table (required since v1): a v1 runtime then refuses the
+    // file by its schema version instead of failing verification.
+    image = fbs::CreateImageSpec(fbb);
+    const StateInputSpec& st = spec.state;
+    state_input = fbs::CreateStateInput(fbb, uint32_t(st.size), fbb.CreateVector(st.mean),
+                                        fbb.CreateVector(st.variance), st.epsilon, st.clip,
+                                        uint32_t(st.joint_position_offset),
+                                        uint32_t(st.joint_velocity_offset));
+  } else {
+    const ImageSpec& im = spec.image;
+    const int c = im.channels >= 0 && im.channels <= 3 ? im.channels : 3;
+    auto mean = fbb.CreateVector(im.mean, size_t(c));
+    auto std_dev = fbb.CreateVector(im.std, size_t(c));
+    image = fbs::CreateImageSpec(
+        fbb, uint32_t(im.width), uint32_t(im.height), uint32_t(im.channels),
+        im.format == PixelFormat::kGray8 ? fbs::PixelFormat::Gray8 : fbs::PixelFormat::Rgb8, mean,
+        std_dev, fbs::ResizePolicy::BilinearStretch, uint32_t(im.max_input_width),
+        uint32_t(im.max_input_height));
+  }
 
   std::vector<Offset<fbs::Layer>> layers;
   for (const LayerSpec& l : spec.layers) {
@@ -292,6 +355,10 @@ std::vector<uint8_t> BuildModel(const ModelSpec& spec) {
         type = fbs::LayerOp::Dense;
         break;
       }
+      case LayerKind::kTanh:
+        op = fbs::CreateTanh(fbb).Union();
+        type = fbs::LayerOp::Tanh;
+        break;
     }
     layers.push_back(fbs::CreateLayer(fbb, name, type, op));
   }
@@ -340,8 +407,9 @@ std::vector<uint8_t> BuildModel(const ModelSpec& spec) {
       fbb.CreateString(spec.task), spec.seed, fbb.CreateString(spec.created_utc));
   auto name = fbb.CreateString(spec.name);
   // A non-zero placeholder so the hash field is stored; replaced below.
-  auto root = fbs::CreateModel(fbb, spec.schema_version, /*content_hash=*/1, name, image, layer_vec,
-                               head_type, head, robot, provenance);
+  auto root = fbs::CreateModel(fbb, spec.schema_version.value_or(RequiredSchemaVersion(spec)),
+                               /*content_hash=*/1, name, image, layer_vec,
+                               head_type, head, robot, provenance, state_input);
   fbs::FinishModelBuffer(fbb, root);
 
   std::vector<uint8_t> bytes(fbb.GetBufferPointer(), fbb.GetBufferPointer() + fbb.GetSize());

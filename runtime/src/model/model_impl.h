@@ -54,7 +54,12 @@ struct Model::Impl {
   uint32_t schema_version = 0;
   uint64_t content_hash = 0;
   const char* name = "";
+  InputKind input_kind = InputKind::kImage;
   ImageSpec image;
+  StateInputInfo state;                // state-input models: points into the vectors below
+  std::vector<double> state_mean;      // [size], copied (the file's doubles may be unaligned)
+  std::vector<double> state_variance;  // [size]
+  std::vector<double> state_inv_std;   // [size] 1 / sqrt(variance + epsilon)
   std::vector<LayerInfo> layers;
   HeadInfo head;
   RobotModel robot;
@@ -65,7 +70,9 @@ struct Model::Impl {
   AlignedBytes packed_conv;             // all packed conv weights
   std::vector<AlignedBytes> realigned;  // copies of misaligned arrays (if allowed)
   ArenaPlan plan;
-  int feature_count = 0;               // size of the robot-state concat output (0 if none)
+  // The vector the dense layers start from: the robot-state concat output (0 if
+  // none), or for a state-input model the normalised observation.
+  int feature_count = 0;
   DmpSettings dmp;                     // NDP head only
   DmpResponseMap<float> response_map;  // NDP head only; copied per Policy
   double total_macs = 0;

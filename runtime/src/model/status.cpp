@@ -52,6 +52,8 @@ const char* StatusCodeName(StatusCode code) noexcept {
       return "arena_over_cap";
     case StatusCode::kTooManyLayers:
       return "too_many_layers";
+    case StatusCode::kBadStateInput:
+      return "bad_state_input";
     case StatusCode::kInvalidArgument:
       return "invalid_argument";
     case StatusCode::kImageTooLarge:
@@ -66,6 +68,8 @@ const char* StatusCodeName(StatusCode code) noexcept {
       return "unsafe_trajectory";
     case StatusCode::kNotLoaded:
       return "not_loaded";
+    case StatusCode::kInputKindMismatch:
+      return "input_kind_mismatch";
     case StatusCode::kInternal:
       return "internal";
   }

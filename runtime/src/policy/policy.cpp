@@ -9,18 +9,9 @@
 #include "hndp/kinematics.h"
 #include "kernels/kernels.h"
 #include "model/model_impl.h"
+#include "policy/policy_state.h"
 
 namespace hndp {
-
-struct Policy::State {
-  AlignedBytes arena;
-  const kernels::KernelSet* kernels = nullptr;
-  DmpResponseMap<float> response_map;  // Rollout is not reentrant: one per Policy
-
-  float* Region(const ArenaRegion& r) const {
-    return reinterpret_cast<float*>(arena.get() + r.offset);
-  }
-};
 
 Policy::Policy() = default;
 Policy::~Policy() = default;
@@ -62,15 +53,42 @@ const char* Policy::kernel_name() const noexcept {
   return options_.reference_kernels ? "reference" : kernels::IsaName(state_->kernels->isa);
 }
 
-namespace {
-
-bool AllFinite(const float* x, size_t n) {
+bool Policy::State::AllFinite(const float* x, size_t n) noexcept {
   for (size_t i = 0; i < n; ++i)
     if (!std::isfinite(x[i])) return false;
   return true;
 }
 
-}  // namespace
+void Policy::State::NdpRollout(const Model::Impl& m, const float* o, const double* q,
+                               const double* dq, TrajectoryView* out) noexcept {
+  const HeadInfo& head = m.head;
+  const int dof = head.dof, N = head.n_basis;
+  float* goal = Region(m.plan.goal);
+  float* w = Region(m.plan.weights);
+  float* y0 = Region(m.plan.y0);
+  float* dy0 = Region(m.plan.dy0);
+  float* y = Region(m.plan.position);
+  float* dy = Region(m.plan.velocity);
+  float* ddy = Region(m.plan.acceleration);
+  // DMP time runs over tau for the T points; the robot's over T * period.
+  const double k = DmpTimeScale(m.dmp, head.control_period);
+  for (int d = 0; d < dof; ++d) {
+    const float* od = o + size_t(d) * size_t(N + 1);
+    y0[d] = float(q[d]);
+    dy0[d] = dq ? float(dq[d] / k) : 0.f;
+    goal[d] = float(q[d] + double(head.goal_scale[d]) * od[0]);
+    for (int i = 0; i < N; ++i) w[d * N + i] = head.weight_scale[d] * od[1 + i];
+  }
+  response_map.Rollout(w, goal, y0, dy0, y, dy, ddy);
+  const size_t n = size_t(head.points) * size_t(dof);
+  const float kv = float(k), ka = float(k * k);
+  for (size_t i = 0; i < n; ++i) {
+    dy[i] *= kv;
+    ddy[i] *= ka;
+  }
+  out->velocity = dy;
+  out->acceleration = ddy;
+}
 
 Status Policy::Infer(const ImageView& image, const JointState& state,
                      TrajectoryView* trajectory) noexcept {
@@ -84,6 +102,11 @@ Status Policy::Infer(const ImageView& image, const JointState& state,
   const int dof = head.dof;
 
   // ---- arguments
+  if (m.input_kind != InputKind::kImage)
+    return Status::Error(StatusCode::kInputKindMismatch,
+                         "infer: model '%s' takes a state vector of %d values, not an image "
+                         "(use InferState)",
+                         m.name, m.state.size);
   if (image.data == nullptr || image.width <= 0 || image.height <= 0)
     return Status::Error(StatusCode::kInvalidArgument, "infer: image is empty (%dx%d)", image.width,
                          image.height);
@@ -145,10 +168,9 @@ Status Policy::Infer(const ImageView& image, const JointState& state,
         break;
       }
       case LayerKind::kRelu:
-        if (ref)
-          kernels::ref::Relu(cur, L.output.size());
-        else
-          ks.relu(cur, L.output.size());
+      case LayerKind::kTanh:
+      case LayerKind::kDense:
+        cur = st.VectorStep(step, L, ref, cur, ping, pong);
         break;
       case LayerKind::kSpatialSoftmax: {
         float* out = next();
@@ -173,55 +195,22 @@ Status Policy::Infer(const ImageView& image, const JointState& state,
         cur = features;
         break;
       }
-      case LayerKind::kDense: {
-        float* out = cur == ping ? pong : ping;
-        if (ref)
-          kernels::ref::Dense(L.input.c, L.output.c, cur, L.weights, L.bias, step.relu, out);
-        else
-          ks.dense(L.input.c, L.output.c, cur, L.weights, L.bias, step.relu, out);
-        cur = out;
-        break;
-      }
     }
   }
   float* o = st.Region(m.plan.head_output);
   std::memcpy(o, cur, size_t(head.outputs) * sizeof(float));
-  if (!AllFinite(o, size_t(head.outputs)))
+  if (!State::AllFinite(o, size_t(head.outputs)))
     return Status::Error(StatusCode::kNonFiniteOutput, "infer: the network output is not finite");
 
   // ---- head -> trajectory
   float* y = st.Region(m.plan.position);
-  float* dy = st.Region(m.plan.velocity);
-  float* ddy = st.Region(m.plan.acceleration);
   const int T = head.points;
-  const size_t traj_n = size_t(T) * size_t(dof);
   trajectory->points = T;
   trajectory->dof = dof;
   trajectory->period = head.control_period;
   trajectory->position = y;
   if (head.kind == HeadKind::kNdp) {
-    const int N = head.n_basis;
-    float* goal = st.Region(m.plan.goal);
-    float* w = st.Region(m.plan.weights);
-    float* y0 = st.Region(m.plan.y0);
-    float* dy0 = st.Region(m.plan.dy0);
-    // DMP time runs over tau for the T points; the robot's over T * period.
-    const double k = DmpTimeScale(m.dmp, head.control_period);
-    for (int d = 0; d < dof; ++d) {
-      const float* od = o + size_t(d) * size_t(N + 1);
-      y0[d] = float(state.position[d]);
-      dy0[d] = state.velocity ? float(state.velocity[d] / k) : 0.f;
-      goal[d] = float(state.position[d] + double(head.goal_scale[d]) * od[0]);
-      for (int i = 0; i < N; ++i) w[d * N + i] = head.weight_scale[d] * od[1 + i];
-    }
-    state_->response_map.Rollout(w, goal, y0, dy0, y, dy, ddy);
-    const float kv = float(k), ka = float(k * k);
-    for (size_t i = 0; i < traj_n; ++i) {
-      dy[i] *= kv;
-      ddy[i] *= ka;
-    }
-    trajectory->velocity = dy;
-    trajectory->acceleration = ddy;
+    state_->NdpRollout(m, o, state.position, state.velocity, trajectory);
   } else {
     const int K = head.basis_size;
     for (int t = 0; t < T; ++t) {

@@ -76,8 +76,9 @@ bool CheckTrajectory(const RobotModel& robot, const TrajectoryView& traj, const 
   }
   if (!report->safe && report->violations[0].kind == ViolationKind::kNonFinite) return false;
 
-  // Points 0..T-1 of the trajectory, then kHold copies of the last.
-  for (int p = 0; p < T + kHold; ++p) {
+  // Points 0..T-1 of the trajectory, then kHold copies of the last (the stop).
+  const int checked = T + (options.require_end_at_rest ? kHold : 0);
+  for (int p = 0; p < checked; ++p) {
     const float* row = traj.position + size_t(p < T ? p : T - 1) * size_t(dof);
     for (int d = 0; d < dof; ++d) {
       const JointLimits& lim = robot.limits[d];
@@ -102,8 +103,10 @@ bool CheckTrajectory(const RobotModel& robot, const TrajectoryView& traj, const 
         return start ? ViolationKind::kStartJump : end ? ViolationKind::kEndNotAtRest : k;
       };
       if (std::fabs(v) > vmax) Add(report, kind(ViolationKind::kVelocity), d, p, v, vmax, 1);
-      if (std::fabs(a) > amax) Add(report, kind(ViolationKind::kAcceleration), d, p, a, amax, 2);
-      if (std::fabs(j) > jmax) Add(report, kind(ViolationKind::kJerk), d, p, j, jmax, 3);
+      if (options.check_acceleration && std::fabs(a) > amax)
+        Add(report, kind(ViolationKind::kAcceleration), d, p, a, amax, 2);
+      if (options.check_jerk && std::fabs(j) > jmax)
+        Add(report, kind(ViolationKind::kJerk), d, p, j, jmax, 3);
       prev_q[d] = q;
       prev_v[d] = v;
       prev_a[d] = a;

@@ -74,7 +74,7 @@ TEST_F(ModelCli, InitThenInspectShowsTheNetwork) {
   char hash[32];
   std::snprintf(hash, sizeof hash, "%016" PRIx64, m.content_hash());
   EXPECT_TRUE(Contains(r.out, hash)) << r.out;
-  EXPECT_TRUE(Contains(r.out, "schema v1")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "schema v1,")) << r.out;  // an image model needs nothing newer
   EXPECT_TRUE(Contains(r.out, "224x224x3 rgb8")) << r.out;
   EXPECT_TRUE(Contains(r.out, "conv2d 7x7/2 pad 0")) << r.out;
   EXPECT_TRUE(Contains(r.out, "109x109x64")) << r.out;
@@ -86,6 +86,42 @@ TEST_F(ModelCli, InitThenInspectShowsTheNetwork) {
   EXPECT_TRUE(Contains(r.out, "arena:")) << r.out;
   EXPECT_TRUE(Contains(r.out, std::to_string(m.arena_bytes()) + " bytes")) << r.out;
   EXPECT_TRUE(Contains(r.out, "seed 3")) << r.out;
+}
+
+TEST_F(ModelCli, InspectShowsAStateInputModel) {
+  // 30 values: q at 3..9, dq at 12..18; tanh layers; the throwing task's a_z.
+  hndp::ModelSpec spec = hndp::StateModelSpec(hndp::PandaRobotSpec(), 30, 3, 12);
+  hndp::FillRandomWeights(&spec, 5);
+  spec.state.mean[0] = 0.25;
+  spec.state.variance[0] = 4;
+  spec.state.epsilon = 0;
+  spec.head.a_z = 5;
+  ASSERT_TRUE(hndp::WriteModelFile(spec, P("state.hndp")).ok());
+  const Result r = Hndp("inspect " + P("state.hndp"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* line :
+       {"input:      state vector of 30 values, x = clamp((s - mean) / sd, -10, 10), sd = "
+        "sqrt(var + 0)\n",
+        "            the plan starts at q = s[3..9], dq = s[12..18]; per value: mean, sd\n",
+        "            s[ 0]         0.25       2   s[ 1]            0       1   s[ 2]",
+        "s[ 3] q1         0       1", "s[18] dq7        0       1   s[19]",
+        "NDP, 7 joints x (goal + 5 weights); DMP a_x 1 a_z 5 tau 1, 8 sub-step(s) per point",
+        "goal = y0 + goal_scale * out",
+        "plan:       5 points every 0.05 s (0.25 s), one chunk of a continuing motion"}) {
+    EXPECT_TRUE(Contains(r.out, line)) << line << "\n" << r.out;
+  }
+  // The layer table: dense/tanh, vector shapes from the observation on.
+  EXPECT_TRUE(Contains(r.out, "fc1_tanh")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "tanh")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "30           100")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "100          42")) << r.out;
+  EXPECT_FALSE(Contains(r.out, "image:")) << r.out;
+  // An image infer on it is a named error, exit 2.
+  const Result i = Hndp("infer --model " + P("state.hndp") + " --image " + P("scene.png") +
+                        " --joints " + kHome + " --out " + P("state.csv"));
+  EXPECT_EQ(i.code, 2) << i.out;
+  EXPECT_TRUE(Contains(i.out, "takes a state vector of 30 values, not an image")) << i.out;
+  EXPECT_TRUE(Contains(i.out, "[input_kind_mismatch]")) << i.out;
 }
 
 TEST_F(ModelCli, InitIsDeterministicPerSeed) {

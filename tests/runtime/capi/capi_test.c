@@ -1,5 +1,6 @@
 /* The C API from C11: load (good and bad models), infer, errors. Uses the
- * checked-in schema-v1 model (tests/data/model/v1_small.hndp). */
+ * checked-in schema-v1 model (tests/data/model/v1_small.hndp) and the schema-v2
+ * state-input model (v2_state.hndp: 30 values, q at 3..9, dq at 12..18). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -138,6 +139,55 @@ int main(void) {
   CHECK(v[0].kind == 7 && v[0].joint == 0); /* start not at rest */
   CHECK(hndp_policy_infer(policy, NULL, kHome, NULL, &traj) == HNDP_INVALID_ARGUMENT);
   CHECK(hndp_policy_infer(NULL, &image, kHome, NULL, &traj) == HNDP_INVALID_ARGUMENT);
+
+  /* a state-input model */
+  hndp_model* state_model = NULL;
+  s = hndp_model_load(HNDP_TEST_DATA_DIR "/model/v2_state.hndp", &state_model, err, sizeof err);
+  if (s != HNDP_OK) fprintf(stderr, "load v2_state: %s\n", err);
+  CHECK(s == HNDP_OK);
+  if (state_model == NULL) return 1;
+  CHECK(hndp_model_state_size(state_model) == 30);
+  CHECK(hndp_model_dof(state_model) == 7);
+  CHECK(hndp_model_points(state_model) == 5);
+  CHECK(fabs(hndp_model_control_period(state_model) - 0.05) < 1e-12);
+  hndp_model_input_size(state_model, &w, &h, &c);
+  CHECK(w == 0 && h == 0 && c == 0);
+  hndp_policy* state_policy = NULL;
+  CHECK(hndp_policy_create(state_model, &state_policy, err, sizeof err) == HNDP_OK);
+  hndp_model_free(state_model);
+  if (state_policy == NULL) return 1;
+  double obs[30];
+  for (int i = 0; i < 30; ++i) obs[i] = 0.05 * (i % 7) - 0.1;
+  for (int d = 0; d < 7; ++d) {
+    obs[3 + d] = kHome[d];
+    obs[12 + d] = 0.1; /* moving: fine for a chunk of a continuing motion */
+  }
+  hndp_trajectory plan;
+  s = hndp_policy_infer_state(state_policy, obs, 30, &plan);
+  if (s != HNDP_OK) fprintf(stderr, "infer_state: %s\n", hndp_policy_last_error(state_policy));
+  CHECK(s == HNDP_OK);
+  CHECK(plan.points == 5 && plan.dof == 7);
+  CHECK(fabs(plan.period - 0.05) < 1e-12);
+  CHECK(plan.velocity != NULL && plan.acceleration != NULL);
+  for (int i = 0; i < plan.points * plan.dof; ++i) CHECK(isfinite(plan.position[i]));
+  /* the plan starts at the observation's joint positions and moves on */
+  for (int d = 0; d < 7; ++d) CHECK(fabs(plan.position[d] - kHome[d]) < 0.05);
+  CHECK(strcmp(hndp_policy_last_error(state_policy), "") == 0);
+  /* errors: wrong size, non-finite value, the other kind of infer both ways */
+  CHECK(hndp_policy_infer_state(state_policy, obs, 29, &plan) == HNDP_INVALID_ARGUMENT);
+  CHECK(strcmp(hndp_policy_last_error(state_policy),
+               "infer_state: the state has 29 values, the model takes 30") == 0);
+  obs[20] = INFINITY;
+  CHECK(hndp_policy_infer_state(state_policy, obs, 30, &plan) == HNDP_NON_FINITE_INPUT);
+  CHECK(hndp_policy_infer_state(state_policy, obs, 30, NULL) == HNDP_INVALID_ARGUMENT);
+  CHECK(hndp_policy_infer_state(NULL, obs, 30, &plan) == HNDP_INVALID_ARGUMENT);
+  CHECK(hndp_policy_infer(state_policy, &image, kHome, NULL, &traj) == HNDP_INPUT_KIND_MISMATCH);
+  CHECK(strstr(hndp_policy_last_error(state_policy), "use InferState") != NULL);
+  CHECK(hndp_policy_infer_state(policy, obs, 30, &plan) == HNDP_INPUT_KIND_MISMATCH);
+  CHECK(strstr(hndp_policy_last_error(policy), "16x16x3 image") != NULL);
+  CHECK(strcmp(hndp_status_name(HNDP_INPUT_KIND_MISMATCH), "input_kind_mismatch") == 0);
+  CHECK(strcmp(hndp_status_name(HNDP_BAD_STATE_INPUT), "bad_state_input") == 0);
+  hndp_policy_free(state_policy);
 
   hndp_policy_free(policy);
   hndp_policy_free(NULL);

@@ -86,7 +86,8 @@ TEST(ModelBad, WrongIdentifier) {
 TEST(ModelBad, FutureAndMissingSchemaVersion) {
   ModelSpec spec = SmallSpec();
   spec.schema_version = kSchemaVersion + 1;
-  EXPECT_ERROR(LoadSpecStatus(spec), StatusCode::kFutureSchemaVersion, "schema_version 2");
+  EXPECT_ERROR(LoadSpecStatus(spec), StatusCode::kFutureSchemaVersion,
+               "schema_version " + std::to_string(kSchemaVersion + 1) + " is newer");
   spec.schema_version = 0;
   EXPECT_ERROR(LoadSpecStatus(spec), StatusCode::kOldSchemaVersion, "schema_version 0");
 }

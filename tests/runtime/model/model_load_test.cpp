@@ -25,7 +25,7 @@ TEST(ModelLoad, DefaultScoopModelRoundTrips) {
   Model m;
   Status s = test::LoadSpec(spec, &m);
   ASSERT_TRUE(s.ok()) << s.message();
-  EXPECT_EQ(m.schema_version(), kSchemaVersion);
+  EXPECT_EQ(m.schema_version(), 1u);  // uses nothing newer: written as v1
   EXPECT_STREQ(m.name(), "scoop-ndp");
   EXPECT_NE(m.content_hash(), 0u);
 
@@ -217,6 +217,11 @@ TEST(ModelLoad, FuzzCorpusSeedsBehave) {
     ModelSpec shape = test::SmallSpec(7);
     shape.layers[2].in_channels = 5;
     put("bad_shape.hndp", BuildModel(shape));
+    ModelSpec state = StateModelSpec(PandaRobotSpec(), 24, 0, 7, {16, 16});
+    FillRandomWeights(&state, 8);
+    put("valid_state.hndp", BuildModel(state));
+    state.state.joint_velocity_offset = 20;
+    put("bad_state_offset.hndp", BuildModel(state));
   }
   int valid = 0, bad = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
@@ -233,8 +238,8 @@ TEST(ModelLoad, FuzzCorpusSeedsBehave) {
       ++bad;
     }
   }
-  EXPECT_GE(valid, 4);
-  EXPECT_GE(bad, 4);
+  EXPECT_GE(valid, 5);
+  EXPECT_GE(bad, 5);
 }
 
 }  // namespace

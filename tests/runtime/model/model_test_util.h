@@ -5,8 +5,10 @@
 #include <memory>
 #include <vector>
 
+#include "hndp/dmp.h"
 #include "hndp/model.h"
 #include "hndp/model_builder.h"
+#include "hndp/policy.h"
 
 namespace hndp::test {
 
@@ -53,6 +55,30 @@ inline std::shared_ptr<const Model> MustLoad(const ModelSpec& spec) {
   Status s = LoadSpec(spec, m.get());
   if (!s.ok()) return nullptr;
   return m;
+}
+
+// A Policy on the model built from `spec`; null if either step fails.
+inline std::unique_ptr<Policy> MakePolicy(const ModelSpec& spec, const PolicyOptions& o = {}) {
+  auto model = MustLoad(spec);
+  if (!model) return nullptr;
+  std::unique_ptr<Policy> p;
+  if (!Policy::Create(model, &p, o).ok()) return nullptr;
+  return p;
+}
+
+// The DMP settings of a spec's NDP head (dof from its robot).
+inline DmpSettings HeadDmpSettings(const ModelSpec& spec) {
+  const HeadSpec& h = spec.head;
+  DmpSettings d;
+  d.dof = spec.robot.model.dof;
+  d.n_basis = h.n_basis;
+  d.points = h.points;
+  d.substeps_per_point = h.substeps;
+  d.a_x = h.a_x;
+  d.a_z = h.a_z;
+  d.tau = h.tau;
+  d.forcing = h.forcing_scaled ? ForcingMode::kScaled : ForcingMode::kUnscaled;
+  return d;
 }
 
 // Deterministic test image: smooth gradients + a bright blob, so the spatial

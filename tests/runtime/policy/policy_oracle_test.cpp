@@ -120,6 +120,9 @@ OracleResult Oracle(const ModelSpec& spec, const std::vector<uint8_t>& img, int 
       case LayerKind::kRelu:
         for (double& x : (spatial ? a.x : v)) x = std::max(0.0, x);
         break;
+      case LayerKind::kTanh:
+        for (double& x : (spatial ? a.x : v)) x = std::tanh(x);
+        break;
       case LayerKind::kSpatialSoftmax:
         v = OracleSoftmax(a, l.temperature);
         spatial = false;
@@ -150,15 +153,7 @@ OracleResult Oracle(const ModelSpec& spec, const std::vector<uint8_t>& img, int 
   r.y.resize(size_t(h.points) * dof);
   if (h.kind == HeadKind::kNdp) {
     const int N = h.n_basis;
-    DmpSettings s;
-    s.dof = dof;
-    s.n_basis = N;
-    s.points = h.points;
-    s.substeps_per_point = h.substeps;
-    s.a_x = h.a_x;
-    s.a_z = h.a_z;
-    s.tau = h.tau;
-    s.forcing = h.forcing_scaled ? ForcingMode::kScaled : ForcingMode::kUnscaled;
+    const DmpSettings s = test::HeadDmpSettings(spec);
     const double k = s.tau / (h.points * h.control_period);
     const size_t n = size_t(dof);
     std::vector<double> w(n * size_t(N)), g(n), y0(q, q + dof), dy0(n);
@@ -182,9 +177,11 @@ OracleResult Oracle(const ModelSpec& spec, const std::vector<uint8_t>& img, int 
   return r;
 }
 
+// Runs `model` (built from `spec` when null) and the oracle of `spec`.
 void ExpectMatchesOracle(const ModelSpec& spec, int W0, int H0, size_t row_bytes, uint32_t seed,
-                         bool reference_kernels, double tol) {
-  auto model = test::MustLoad(spec);
+                         bool reference_kernels, double tol,
+                         std::shared_ptr<const Model> model = nullptr) {
+  if (!model) model = test::MustLoad(spec);
   ASSERT_TRUE(model);
   PolicyOptions opt;
   opt.reference_kernels = reference_kernels;
@@ -240,11 +237,20 @@ TEST(PolicyOracle, VanillaHeadWithTimeBasis) {
   ExpectMatchesOracle(test::VanillaSmallSpec(6), 20, 20, 0, 6, false, 1e-4);
 }
 
-TEST(PolicyOracle, CheckedInVersion1Model) {
-  const std::string path = std::string(HNDP_TEST_DATA_DIR) + "/model/v1_small.hndp";
+TEST(PolicyOracle, TanhLayersInAnImageModel) {
+  ModelSpec spec = test::SmallSpec(10);
+  spec.layers[3] = LayerSpec::Tanh("conv2_tanh");  // on an image-shaped activation
+  spec.layers[7] = LayerSpec::Tanh("fc1_tanh");
+  ExpectMatchesOracle(spec, 16, 16, 0, 10, false, 1e-4);
+  ExpectMatchesOracle(spec, 20, 12, 0, 11, true, 1e-4);
+}
+
+// A checked-in small image model (tests/data/model/vN_small.hndp): the file's
+// model against the oracle of the spec rebuilt from what the file holds.
+void ExpectCheckedInSmallModelMatches(const char* file) {
+  const std::string path = std::string(HNDP_TEST_DATA_DIR) + "/model/" + file;
   auto model = std::make_shared<Model>();
   ASSERT_TRUE(Model::Load(path.c_str(), model.get()).ok());
-  // Rebuild the spec from what the file holds, then run both.
   ModelSpec spec = SmallModelSpec(PandaRobotSpec(), model->image().channels);
   spec.image = model->image();
   const HeadInfo& h = model->head();
@@ -252,12 +258,17 @@ TEST(PolicyOracle, CheckedInVersion1Model) {
   spec.head.weight_scale.assign(h.weight_scale, h.weight_scale + h.dof);
   for (int i = 0; i < model->layer_count(); ++i) {
     const LayerInfo& L = model->layer(i);
+    spec.layers[size_t(i)].kind = L.kind;
     spec.layers[size_t(i)].weights.assign(L.weights, L.weights + L.weight_count);
     if (L.bias) spec.layers[size_t(i)].bias.assign(L.bias, L.bias + L.output.c);
     spec.layers[size_t(i)].temperature = L.temperature;
   }
-  ExpectMatchesOracle(spec, 64, 48, 0, 9, false, 1e-4);
+  ExpectMatchesOracle(spec, 64, 48, 0, 9, false, 1e-4, model);
 }
+
+TEST(PolicyOracle, CheckedInVersion1Model) { ExpectCheckedInSmallModelMatches("v1_small.hndp"); }
+
+TEST(PolicyOracle, CheckedInVersion2Model) { ExpectCheckedInSmallModelMatches("v2_small.hndp"); }
 
 // Full size: the paper's 224x224 RGB network (fast kernels) and 100x100 gray.
 TEST(PolicyOracle, FullSizeWriteNetwork) {

@@ -15,13 +15,7 @@
 namespace hndp {
 namespace {
 
-std::unique_ptr<Policy> MakePolicy(const ModelSpec& spec, const PolicyOptions& o = {}) {
-  auto model = test::MustLoad(spec);
-  if (!model) return nullptr;
-  std::unique_ptr<Policy> p;
-  if (!Policy::Create(model, &p, o).ok()) return nullptr;
-  return p;
-}
+using test::MakePolicy;
 
 TEST(Policy, ThousandsOfInfersAllocateNothing) {
   auto policy = MakePolicy(test::SmallSpec());

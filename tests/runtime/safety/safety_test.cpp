@@ -177,6 +177,76 @@ TEST(Safety, NonFiniteIsReportedOnceAndMeasuredVelocityMustBeRest) {
   EXPECT_EQ(r.violations[0].joint, 3);
 }
 
+// A chunk of a continuing motion: moving at the measured velocity at the
+// start, still moving at the end, each step under v_max.
+TEST(Safety, PlanChunkOptionsCheckPositionsAndVelocitiesOnly) {
+  const int T = 5;
+  const double dt = 0.05;
+  double dq[7] = {}, q0[7];
+  std::vector<float> y(size_t(T) * 7);
+  for (int d = 0; d < 7; ++d) {
+    q0[d] = kPandaHome[d];
+    dq[d] = 0.5 + 0.1 * d;  // rad/s, constant
+    for (int j = 0; j < T; ++j) y[size_t(j) * 7 + d] = float(q0[d] + dq[d] * dt * (j + 1));
+  }
+  const TrajectoryView chunk{T, 7, dt, y.data(), nullptr, nullptr};
+  SafetyReport r;
+  // As a whole motion: it does not start at rest and cannot stop in one period.
+  EXPECT_FALSE(CheckTrajectory(kPanda, chunk, q0, dq, SafetyOptions{}, &r));
+  EXPECT_EQ(r.violations[0].kind, ViolationKind::kStartNotAtRest);
+  bool end = false;
+  for (int i = 0; i < r.reported; ++i) end |= r.violations[i].kind == ViolationKind::kEndNotAtRest;
+  EXPECT_TRUE(end);
+  // As a chunk: safe, and the peaks are the chunk's own (nothing after point T).
+  const SafetyOptions o = PlanChunkSafetyOptions();
+  EXPECT_FALSE(o.require_start_at_rest || o.require_end_at_rest || o.check_acceleration ||
+               o.check_jerk);
+  EXPECT_TRUE(CheckTrajectory(kPanda, chunk, q0, dq, o, &r));
+  EXPECT_EQ(r.violation_count, 0);
+  for (int d = 0; d < 7; ++d) EXPECT_NEAR(r.peak_velocity[d], dq[d], 1e-4) << d;
+
+  // Still checked on chunks: positions, velocities (the first step from the
+  // measured state as a start jump), finiteness.
+  std::vector<float> fast = y;
+  fast[size_t(2) * 7 + 1] += 0.2f;  // 4 rad/s into point 2, then back
+  EXPECT_FALSE(CheckTrajectory(kPanda, TrajectoryView{T, 7, dt, fast.data()}, q0, dq, o, &r));
+  EXPECT_EQ(r.violations[0].kind, ViolationKind::kVelocity);
+  EXPECT_EQ(r.violations[0].point, 2);
+  EXPECT_EQ(r.violations[0].joint, 1);
+  for (int i = 0; i < r.reported; ++i) EXPECT_EQ(r.violations[i].derivative, 1) << i;
+  double far[7];
+  std::copy(q0, q0 + 7, far);
+  far[4] -= 0.3;  // the measured state is 0.3 rad from the plan's first point
+  EXPECT_FALSE(CheckTrajectory(kPanda, chunk, far, dq, o, &r));
+  EXPECT_EQ(r.violations[0].kind, ViolationKind::kStartJump);
+  EXPECT_EQ(r.violations[0].derivative, 1);
+  std::vector<float> out = y;
+  out[size_t(4) * 7 + 3] = -0.01f;  // j4 q_max is -0.0698 (and a velocity jump)
+  EXPECT_FALSE(CheckTrajectory(kPanda, TrajectoryView{T, 7, dt, out.data()}, q0, dq, o, &r));
+  EXPECT_EQ(r.violations[0].kind, ViolationKind::kPositionAboveMax);
+  out[size_t(4) * 7 + 3] = NAN;
+  EXPECT_FALSE(CheckTrajectory(kPanda, TrajectoryView{T, 7, dt, out.data()}, q0, dq, o, &r));
+  EXPECT_EQ(r.violations[0].kind, ViolationKind::kNonFinite);
+
+  // Each rule can be turned back on by itself.
+  SafetyOptions with_accel = o;
+  with_accel.check_acceleration = true;
+  EXPECT_FALSE(
+      CheckTrajectory(kPanda, TrajectoryView{T, 7, dt, fast.data()}, q0, dq, with_accel, &r));
+  bool accel = false, jerk = false;
+  for (int i = 0; i < r.reported; ++i) {
+    accel |= r.violations[i].kind == ViolationKind::kAcceleration;
+    jerk |= r.violations[i].kind == ViolationKind::kJerk;
+  }
+  EXPECT_TRUE(accel);
+  EXPECT_FALSE(jerk);
+  SafetyOptions with_end = o;
+  with_end.require_end_at_rest = true;
+  with_end.check_acceleration = true;
+  EXPECT_FALSE(CheckTrajectory(kPanda, chunk, q0, dq, with_end, &r));
+  EXPECT_EQ(r.violations[0].kind, ViolationKind::kEndNotAtRest);
+}
+
 TEST(Safety, ReportKeepsTheFirstViolationsAndCountsAll) {
   Traj t = Hold(kPandaHome, 200, 0.02);
   for (int j = 0; j < 200; ++j)
