@@ -40,6 +40,8 @@ add_subdirectory(runtime)
 add_subdirectory(firmware_bridge)
 if(NOT HNDP_RUNTIME_ONLY)
   add_subdirectory(trainer)
+  add_subdirectory(rl)
+  add_subdirectory(rl/learn)
 endif()
 add_subdirectory(tools)
 
