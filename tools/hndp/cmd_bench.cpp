@@ -2,10 +2,13 @@
 // (docs/HNDP.md). Trains every method at the chosen budget, evaluates on
 // held-out scenes, prints the table, writes PNGs (Fig. 4, Fig. 6) and JSON.
 // Finished cells are kept in DIR/cells and reused; an interrupted cell
-// continues from its checkpoint when the same command runs again.
+// continues from its checkpoint when the same command runs again. The table
+// reports each cell's model on --test-scenes (default the protocol's test
+// set, 100 scenes; docs/TASKS.md "Evaluation protocol"); --trials validation
+// scenes are what training watched.
 //   hndp bench table1 [--tasks write,scoop,pour] [--trials N] [--budget tiny|small|paper]
 //                     [--config cfg.json] [--methods hndp-1x-k,...] [--out DIR] [--seed S]
-//                     [--max-epochs N] [--progress] [--report]
+//                     [--max-epochs N] [--progress] [--report] [--test-scenes test|LIST]
 #include <unistd.h>
 
 #include <cstdio>
@@ -28,6 +31,7 @@ struct BenchOptions {
   std::string budget = "small";
   std::string config, methods;
   std::string out = "build/table1";
+  std::string test_scenes = "test";
   uint64_t seed = 1;
   int max_epochs = 0;
   bool progress = false;
@@ -67,6 +71,15 @@ void RunTable1Cmd(const BenchOptions& o) {
   std::stringstream ms(o.methods);
   while (std::getline(ms, name, ',')) t.methods.push_back(name);
   t.trials = o.trials;
+  try {
+    t.test_seeds = ParseSceneSeeds(o.test_scenes);
+  } catch (const SceneSeedError& e) {
+    throw hndp::cli::UserError(std::string("--test-scenes: ") + e.what());
+  }
+  if (CountValidationSeeds(t.test_seeds) > 0)
+    throw hndp::cli::UserError("--test-scenes: " + SceneSeedsText(t.test_seeds) +
+                               " includes validation seeds (0-99999); the table reports "
+                               "scenes nothing tuned on");
   t.budget = o.config.empty() ? o.budget : cfg.budget;
   t.seed = o.seed;
   t.max_epochs = o.max_epochs;
@@ -95,7 +108,8 @@ hndp::cli::Registrar reg("bench", [](CLI::App& app) {
   auto o = std::make_shared<BenchOptions>();
   auto* t = b->add_subcommand("table1", "train every Table I method, evaluate on held-out scenes");
   t->add_option("--tasks", o->tasks, "comma-separated: write,scoop,pour")->capture_default_str();
-  t->add_option("--trials", o->trials, "held-out trials per method and task")
+  t->add_option("--trials", o->trials,
+                "validation scenes judged after each round (kept cells' signature)")
       ->capture_default_str();
   t->add_option("--budget", o->budget, "tiny | small | paper")->capture_default_str();
   t->add_option("--config", o->config, "base training config JSON instead of --budget's preset");
@@ -106,6 +120,10 @@ hndp::cli::Registrar reg("bench", [](CLI::App& app) {
                 "folder for table1.md/json, the PNGs and the kept cells (\"\" = none)")
       ->capture_default_str();
   t->add_option("--seed", o->seed, "seed")->capture_default_str();
+  t->add_option("--test-scenes", o->test_scenes,
+                "the scenes the table reports: test (seeds 100000-100099) or seeds like "
+                "100000-100299")
+      ->capture_default_str();
   t->add_option("--max-epochs", o->max_epochs,
                 "stop a cell after N epochs of this call (the same command continues it)");
   t->add_flag("--progress", o->progress, "progress bars on stderr");

@@ -7,7 +7,12 @@
 //     the task's outcome picture (tool path over the scene / digit beside the
 //     input). --scene-seed S draws other scenes of the same regions (camera,
 //     light, object jitter; writing: other writers) than the default 0, which
-//     every documented number uses. Exit 0: the rate is the result.
+//     the validation set starts with. Exit 0: the rate is the result.
+//   hndp eval --task pour --model m.hndp --scene-seeds test|validation|LIST
+//     one scene per seed (LIST: "100000-100099", "3,5,7-9"; at most 10000),
+//     seed s at held-out location s % locations: the evaluation protocol's
+//     named sets (docs/TASKS.md, "Evaluation protocol"; `test` is what the
+//     docs report, nothing tunes on it). Reports per location and overall.
 //   hndp eval --task scoop --split test --trajectories DIR [--trials N] [--plots DIR]
 //     DIR holds one CSV per scene, named <split>-<region>-<trial>.csv (e.g.
 //     test-03-0.csv; t,j1..j7, 350 points at 50 Hz, optional t = 0 row), each
@@ -32,6 +37,8 @@
 #include "hndp/trainer/dataset.h"
 #include "hndp/trainer/demo_csv.h"
 #include "hndp/trainer/driver/evaluate.h"
+#include "hndp/trainer/driver/hndp_driver.h"
+#include "hndp/trainer/driver/scene_seeds.h"
 #include "hndp/trainer/plot.h"
 #include "hndp/trainer/task.h"
 #include "hndp/trainer/writing/digit_photo.h"
@@ -50,6 +57,8 @@ struct EvalOptions {
   std::string images;
   int trials = 1;
   uint64_t scene_seed = driver::kHeldOutSeed;
+  std::string scene_seeds;  // the protocol's sets or a list (overrides trials, scene_seed)
+  bool trials_given = false;
   bool ignore_rate_limits = false;  // diagnostic: judge the motion, not its rates
 };
 
@@ -123,6 +132,24 @@ std::string SceneSetName(const EvalOptions& o, Split split) {
   return what;
 }
 
+// Simulated scenes at more than one location (writing: digit): each one's
+// rate with its interval (a model that fails one place shows it here).
+void ReportPerLocation(const Task& task, const driver::EvalResult& result) {
+  std::map<int, std::pair<int, int>> tally;  // location -> successes, trials
+  for (const driver::EvalTrial& t : result.details) {
+    tally[t.scene.region].first += t.verdict.success ? 1 : 0;
+    tally[t.scene.region].second += 1;
+  }
+  if (tally.size() < 2) return;
+  std::printf("%s:", driver::WritesDigits(task) ? "per digit" : "per location");
+  for (const auto& [region, st] : tally) {
+    double lo = 0, hi = 1;
+    driver::WilsonInterval(st.first, st.second, &lo, &hi);
+    std::printf(" %02d %d/%d (%.0f-%.0f%%)%s", region, st.first, st.second, 100 * lo, 100 * hi,
+                region == tally.rbegin()->first ? "\n" : ",");
+  }
+}
+
 // Per trial a line, the plots, then the rate with its interval and the
 // failure reasons grouped. `names[t]` names trial t in lines and plot files
 // ("test-03-0.csv, scene seed 3" -> test-03-0_outcome.png).
@@ -190,6 +217,44 @@ void EvalModel(const EvalOptions& o, const Task& task, Split split) {
     names.push_back(name);
   }
   Report(o, task, SceneSetName(o, split), result, names);
+  ReportPerLocation(task, result);
+}
+
+// The model on the protocol's scenes: one per seed, named <split>-<location>-<k>
+// for the k-th seed at that location.
+void EvalSceneSeeds(const EvalOptions& o, const Task& task, Split split) {
+  std::vector<uint64_t> seeds;
+  try {
+    seeds = driver::ParseSceneSeeds(o.scene_seeds);
+  } catch (const driver::SceneSeedError& e) {
+    throw hndp::cli::UserError(std::string("--scene-seeds: ") + e.what());
+  }
+  const std::vector<uint8_t> bytes = ReadModel(o.model);
+  driver::EvalResult result;
+  try {
+    result = driver::EvaluateSceneSeeds(task, bytes, split, seeds);
+  } catch (const std::runtime_error& e) {
+    throw RunFailure(o, task, bytes, e);
+  }
+  std::map<int, int> seen;  // location -> scenes so far
+  std::vector<std::string> names;
+  for (size_t t = 0; t < result.details.size(); ++t) {
+    const int region = result.details[t].scene.region;
+    names.push_back(hndp::cli::Format("%s-%02d-%d, scene seed %llu", SplitName(split), region,
+                                      seen[region]++, (unsigned long long)seeds[t]));
+  }
+  std::string what =
+      std::string(SplitName(split)) + ", scene seeds " + driver::SceneSeedsText(seeds);
+  if (o.scene_seeds == "test" || o.scene_seeds == "validation")
+    what += " (" + o.scene_seeds + " set)";
+  Report(o, task, what, result, names);
+  ReportPerLocation(task, result);
+  const size_t tuned = driver::CountValidationSeeds(seeds);
+  if (tuned > 0 && o.scene_seeds != "validation")
+    std::printf(
+        "note: %zu of these scenes have validation seeds (0-99999, what presets and A/B tests "
+        "tune on); a figure to report uses --scene-seeds test\n",
+        tuned);
 }
 
 // The model on a folder of outside digit images (writing).
@@ -259,6 +324,14 @@ void RunEval(const EvalOptions& o) {
     throw hndp::cli::UserError(std::string("--split: ") + e.what());
   }
   if (o.trials < 1) throw hndp::cli::UserError("--trials must be >= 1");
+  if (!o.scene_seeds.empty()) {
+    if (o.trials_given || o.scene_seed != driver::kHeldOutSeed)
+      throw hndp::cli::UserError(
+          "--scene-seeds lists the scenes; it does not take --trials or --scene-seed");
+    if (o.model.empty() || !o.trajectories.empty() || !o.images.empty())
+      throw hndp::cli::UserError("--scene-seeds runs a --model on simulated scenes only");
+    return EvalSceneSeeds(o, *task, split);
+  }
   if (!o.model.empty() && !o.trajectories.empty())
     throw hndp::cli::UserError("give either --model or --trajectories, not both");
   if (o.scene_seed != driver::kHeldOutSeed && !o.images.empty())
@@ -283,10 +356,15 @@ hndp::cli::Registrar reg("eval", [](CLI::App& app) {
   s->add_option("--split", o->split, "train | test")->capture_default_str();
   s->add_option("--model", o->model, "model file (.hndp) to run through the runtime");
   s->add_option("--trajectories", o->trajectories, "folder of <split>-<region>-<trial>.csv");
-  s->add_option("--trials", o->trials, "trials (scene seeds) per region")->capture_default_str();
+  s->add_option("--trials", o->trials, "trials (scene seeds) per region")
+      ->capture_default_str()
+      ->each([o](const std::string&) { o->trials_given = true; });
   s->add_option("--scene-seed", o->scene_seed,
-                "draw other scenes of the regions (0 = the documented held-out ones)")
+                "draw other scenes of the regions (0: the first scenes of the validation set)")
       ->capture_default_str();
+  s->add_option("--scene-seeds", o->scene_seeds,
+                "test | validation | seeds like 100000-100099 or 3,5,7-9 (one scene each, at "
+                "location seed % locations; docs/TASKS.md \"Evaluation protocol\")");
   s->add_option("--images", o->images,
                 "write: folder of digit images DIR/<digit>/*.png or DIR/<digit>_*.png");
   s->add_option("--plots", o->plots, "write the tool path over each scene as PNG here");

@@ -55,6 +55,65 @@ TEST(EvalCli, BringUpModelFailsEveryHeldOutScoopWithReasonsAndPlots) {
   EXPECT_NE(hndp::test::ReadFile((dir / "other" / "test-04-0_outcome.png").string()), first);
 }
 
+// The protocol's scene seeds: one scene per seed at location seed % 10, so
+// seeds 0-9 are the scenes `--trials 1` has always drawn; per-location
+// tallies; a list reaching into the validation seeds says so; typed lists are
+// checked.
+TEST(EvalCli, SceneSeedListsReportPerLocationAndKeepValidationApart) {
+  const fs::path dir = fs::path(HNDP_BINARY_DIR) / "tests" / "eval_cli_seeds";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string model = (dir / "m.hndp").string();
+  ASSERT_EQ(RunHndp("model init --task scoop --seed 3 --out " + model).code, 0);
+  const std::string eval = "eval --task scoop --model " + model;
+
+  const Result old = RunHndp(eval + " --trials 1 --plots " + (dir / "old").string());
+  const Result listed = RunHndp(eval + " --scene-seeds 0-9 --plots " + (dir / "listed").string());
+  ASSERT_EQ(listed.code, 0) << listed.out;
+  EXPECT_NE(listed.out.find("test-07-0, scene seed 7: FAILURE - "), std::string::npos)
+      << listed.out;
+  EXPECT_NE(listed.out.find("scoop test, scene seeds 0-9: 0/10 succeeded = 0% (95% CI 0-28%"),
+            std::string::npos)
+      << listed.out;
+  EXPECT_NE(listed.out.find("note: 10 of these scenes have validation seeds"), std::string::npos)
+      << listed.out;
+  for (const char* png : {"test-02-0_outcome.png", "test-09-0_joints.png"}) {
+    const std::string a = hndp::test::ReadFile((dir / "old" / png).string());
+    ASSERT_FALSE(a.empty()) << png;
+    EXPECT_EQ(hndp::test::ReadFile((dir / "listed" / png).string()), a) << png;
+  }
+  EXPECT_EQ(old.out.find("note:"), std::string::npos) << old.out;
+
+  // Twenty test seeds: two scenes at each location, none of them validation.
+  const Result fresh = RunHndp(eval + " --scene-seeds 100000-100019");
+  ASSERT_EQ(fresh.code, 0) << fresh.out;
+  EXPECT_NE(fresh.out.find("test-03-1, scene seed 100013: FAILURE"), std::string::npos)
+      << fresh.out;
+  EXPECT_NE(fresh.out.find("scoop test, scene seeds 100000-100019: 0/20 succeeded"),
+            std::string::npos)
+      << fresh.out;
+  EXPECT_NE(fresh.out.find("per location: 00 0/2 (0-66%), 01 0/2 (0-66%),"), std::string::npos)
+      << fresh.out;
+  EXPECT_NE(fresh.out.find(", 09 0/2 (0-66%)\n"), std::string::npos) << fresh.out;
+  EXPECT_EQ(fresh.out.find("note:"), std::string::npos) << fresh.out;
+
+  const struct {
+    const char* flags;
+    const char* error;
+  } bad[] = {
+      {" --scene-seeds 9-3", "hndp: error: --scene-seeds: range '9-3' runs backwards"},
+      {" --scene-seeds 0-20000",
+       "hndp: error: --scene-seeds: more than 10000 scenes (item '0-20000')"},
+      {" --scene-seeds test --trials 2",
+       "hndp: error: --scene-seeds lists the scenes; it does not take --trials or --scene-seed"},
+  };
+  for (const auto& b : bad) {
+    const Result r = RunHndp(eval + b.flags);
+    EXPECT_EQ(r.code, 2) << b.flags << r.out;
+    EXPECT_NE(r.out.find(b.error), std::string::npos) << b.flags << r.out;
+  }
+}
+
 // Recorded trajectories are judged on the scenes `eval --model` names the same
 // way. The model's own trajectory for the printed scene (sim render + infer)
 // gives the same verdict and byte-identical plots as `eval --model`, on the

@@ -35,6 +35,7 @@ Table1Options TinyScoop(int trials, std::vector<std::string> methods, const std:
   o.budget = "tiny";
   o.methods = std::move(methods);
   o.out_dir = FreshDir(dir);
+  o.test_seeds = ParseSceneSeeds("100000-100004");  // five test scenes keep it fast
   return o;
 }
 
@@ -76,12 +77,13 @@ TEST(Table1, TinyBudgetRunsAndTheTableIsWellFormed) {
   for (const auto& c : r.cells) {
     EXPECT_TRUE(c.done);
     EXPECT_FALSE(c.reused);
-    EXPECT_EQ(c.test.trials, 3);
+    EXPECT_EQ(c.validation.trials, 3);
+    EXPECT_EQ(c.test.trials, 5);
     EXPECT_GE(c.test.successes, 0);
     EXPECT_TRUE(std::isfinite(c.test.rms_jerk));
     EXPECT_GT(c.test.rms_jerk, 0);
     // Off, the check passes what it failed for rates alone, and nothing else.
-    EXPECT_EQ(c.rates_off.trials, 3) << c.method;
+    EXPECT_EQ(c.rates_off.trials, 5) << c.method;
     EXPECT_EQ(c.test.successes, c.rates_off.successes - c.rates_off.over_rate_limits_succeeded)
         << c.method;
     over += c.rates_off.over_rate_limits, over_passed += c.rates_off.over_rate_limits_succeeded;
@@ -102,7 +104,12 @@ TEST(Table1, TinyBudgetRunsAndTheTableIsWellFormed) {
     if (line.find("| 1x |") != std::string::npos || line.find("| 5x |") != std::string::npos)
       ++method_rows;
   }
-  EXPECT_EQ(method_rows, 24);  // 8 methods: success, jerk and rate-limits-off tables
+  EXPECT_EQ(method_rows, 32);  // 8 methods: success, jerk, rate-limits-off, validation tables
+  EXPECT_NE(table.find("| Validation success (95% CI) | #Demos |"), std::string::npos) << table;
+  EXPECT_NE(table.find("Test: one scene per test seed (100000-100004) per cell, nothing tuned on "
+                       "them; validation: the first 3 scenes of seed 0"),
+            std::string::npos)
+      << table;
   EXPECT_NE(table.find("| Rate-limit check off: success (95% CI), over a limit | #Demos |"),
             std::string::npos)
       << table;
@@ -125,7 +132,24 @@ TEST(Table1, TinyBudgetRunsAndTheTableIsWellFormed) {
     EXPECT_EQ(j.at("method"), m.name) << m.key;
     EXPECT_TRUE(fs::exists(o.out_dir + "/cells/scoop-" + m.key + ".hndp")) << m.key;
     EXPECT_FALSE(fs::exists(o.out_dir + "/cells/scoop-" + m.key + ".work")) << m.key;
+    EXPECT_EQ(j.at("trials"), 3) << m.key;  // the kept cell holds its validation count
   }
+  // The reported figure is the kept model on the test seeds, one scene each.
+  const Table1Cell* ours = r.Cell(7, 0);
+  const auto task = MakeTask("scoop");
+  const std::string model = ReadAll(o.out_dir + "/cells/scoop-hndp-1x-k.hndp");
+  const EvalResult again = EvaluateSceneSeeds(
+      *task, std::vector<uint8_t>(model.begin(), model.end()), Split::kTest, o.test_seeds);
+  EXPECT_EQ(again.successes, ours->test.successes);
+  EXPECT_EQ(again.rms_jerk, ours->test.rms_jerk);
+  ASSERT_EQ(again.details.size(), 5u);
+  EXPECT_EQ(again.details[3].scene.seed, 100003u);
+  EXPECT_EQ(again.details[3].scene.region, 3);
+  const nlohmann::json cells = nlohmann::json::parse(ReadAll(o.out_dir + "/table1.json"));
+  EXPECT_EQ(cells[7].at("trials"), 5);
+  EXPECT_EQ(cells[7].at("test_scene_seeds"), "100000-100004");
+  EXPECT_EQ(cells[7].at("validation").at("trials"), 3);
+  EXPECT_EQ(cells[7].at("validation").at("successes"), ours->validation.successes);
   fs::remove_all(o.out_dir);
 }
 
@@ -158,7 +182,8 @@ TEST(Table1, KeptCellsAreReusedAndCellsNotRunPrintAsDash) {
   EXPECT_EQ(again.Cell(0, 0)->test.successes, first.Cell(0, 0)->test.successes);
   EXPECT_EQ(again.Cell(0, 0)->test.rms_jerk, first.Cell(0, 0)->test.rms_jerk);
   // Measured again on the kept model: what its training run measured.
-  EXPECT_EQ(again.Cell(0, 0)->rates_off.trials, 3);
+  EXPECT_EQ(again.Cell(0, 0)->rates_off.trials, 5);
+  EXPECT_EQ(again.Cell(0, 0)->validation.successes, first.Cell(0, 0)->validation.successes);
   EXPECT_EQ(again.Cell(0, 0)->rates_off.successes, first.Cell(0, 0)->rates_off.successes);
   EXPECT_EQ(again.Cell(0, 0)->rates_off.over_rate_limits,
             first.Cell(0, 0)->rates_off.over_rate_limits);

@@ -126,9 +126,9 @@ nlohmann::json CellToJson(const Table1Cell& c, const nlohmann::json& signature) 
   return {{"signature", signature},
           {"task", c.task},
           {"method", c.method},
-          {"successes", c.test.successes},
-          {"trials", c.test.trials},
-          {"rms_jerk", c.test.rms_jerk},
+          {"successes", c.validation.successes},
+          {"trials", c.validation.trials},
+          {"rms_jerk", c.validation.rms_jerk},
           {"train_success_per_round", c.train_success},
           {"test_success_per_round", c.test_success},
           {"seconds", c.seconds},
@@ -168,9 +168,9 @@ Table1Cell LoadCell(const std::string& path, const nlohmann::json& signature) {
     if (!diff.empty())
       throw Table1Error(path + ": kept cell is another experiment (" + diff +
                         "); use another --out, or delete the file to train this cell again");
-    c.test.successes = j.at("successes").get<int>();
-    c.test.trials = j.at("trials").get<int>();
-    c.test.rms_jerk = j.at("rms_jerk").get<double>();
+    c.validation.successes = j.at("successes").get<int>();
+    c.validation.trials = j.at("trials").get<int>();
+    c.validation.rms_jerk = j.at("rms_jerk").get<double>();
     c.train_success = j.at("train_success_per_round").get<std::vector<double>>();
     c.test_success = j.at("test_success_per_round").get<std::vector<double>>();
     c.seconds = j.at("seconds").get<double>();
@@ -183,13 +183,16 @@ Table1Cell LoadCell(const std::string& path, const nlohmann::json& signature) {
   return c;
 }
 
-// Table1Cell::rates_off of a model.
-EvalResult TestWithRateLimitsOff(Task& task, const std::vector<uint8_t>& model, int trials) {
+// Table1Cell::test and rates_off of a model: one run on the test scenes,
+// judged with the rate-limit check on and off.
+void MeasureTest(Task& task, const std::vector<uint8_t>& model, const Table1Options& o,
+                 Table1Cell* cell) {
+  cell->test = EvaluateSceneSeeds(task, model, Split::kTest, o.test_seeds);
   task.SetRateLimitCheck(false);
-  EvalResult r = EvaluateModel(task, model, Split::kTest, trials, kHeldOutSeed);
+  cell->rates_off = JudgeTrials(task, cell->test.details);
   task.SetRateLimitCheck(true);
-  r.details.clear();  // a table keeps the counts only
-  return r;
+  cell->test.details.clear();  // a table keeps the counts only
+  cell->rates_off.details.clear();
 }
 
 // Trains one method on one task (continuing from `work`/train.ckpt if it is
@@ -261,8 +264,9 @@ Table1Cell TrainCell(const Table1Method& m, const std::string& tn, const TrainCo
       cell.test_success.push_back(
           EvaluateModel(*task, bytes, Split::kTest, o.trials, kHeldOutSeed).rate());
   const std::vector<uint8_t> bytes = tr->ModelBytes();
-  cell.test = EvaluateModel(*task, bytes, Split::kTest, o.trials, kHeldOutSeed);
-  cell.rates_off = TestWithRateLimitsOff(*task, bytes, o.trials);
+  cell.validation = EvaluateModel(*task, bytes, Split::kTest, o.trials, kHeldOutSeed);
+  cell.validation.details.clear();
+  MeasureTest(*task, bytes, o, &cell);
   if (!fig4_path.empty()) Fig4(*task, *tr, bytes, fig4_path);
   if (!stem.empty()) WriteFileAtomically(stem + ".hndp", std::string(bytes.begin(), bytes.end()));
   cell.seconds = elapsed();
@@ -348,6 +352,7 @@ Table1Result RunTable1(const Table1Options& o) {
   const std::string cells_dir = o.out_dir.empty() ? "" : o.out_dir + "/cells";
   if (!cells_dir.empty() && o.train) fs::create_directories(cells_dir);
   res.tasks = TableTasks(o, cells_dir, res.methods);
+  res.test_scenes = SceneSeedsText(o.test_seeds);
   res.complete = true;
   std::vector<bool> digits;  // per task: writing presets (WritesDigits)
   for (const std::string& tn : res.tasks) digits.push_back(WritesDigits(*MakeTask(tn)));
@@ -366,8 +371,7 @@ Table1Result RunTable1(const Table1Options& o) {
       if (cell.done) {
         if (o.log) o.log("kept " + m.key + " " + tn + " from " + stem + ".json" + KeptNote(cell));
         if (fs::exists(stem + ".hndp"))
-          cell.rates_off =
-              TestWithRateLimitsOff(*MakeTask(tn), ReadBytes(stem + ".hndp"), o.trials);
+          MeasureTest(*MakeTask(tn), ReadBytes(stem + ".hndp"), o, &cell);
       } else if (wanted) {
         const bool ours = m.iterative && m.head == "ndp";
         const std::string fig4 =
@@ -385,9 +389,12 @@ Table1Result RunTable1(const Table1Options& o) {
         }
         if (cell.done && o.log) {
           char b[200];
-          std::snprintf(b, sizeof b, "%-13s %s %s %-6s test %d/%d  RMS jerk %.1f rad/s^3  %.0f s",
+          std::snprintf(b, sizeof b,
+                        "%-13s %s %s %-6s test %d/%d (validation %d/%d)  RMS jerk %.1f rad/s^3  "
+                        "%.0f s",
                         m.name.c_str(), m.demos == 1 ? "1x" : "5x", m.iterative ? "K" : "1",
-                        tn.c_str(), cell.test.successes, cell.test.trials, cell.test.rms_jerk,
+                        tn.c_str(), cell.test.successes, cell.test.trials,
+                        cell.validation.successes, cell.validation.trials, cell.test.rms_jerk,
                         cell.seconds);
           o.log(b);
         }
@@ -419,6 +426,8 @@ Table1Result RunTable1(const Table1Options& o) {
         WilsonInterval(c->test.successes, c->test.trials, &lo, &hi);
         double off_lo, off_hi;
         WilsonInterval(c->rates_off.successes, c->rates_off.trials, &off_lo, &off_hi);
+        double val_lo, val_hi;
+        WilsonInterval(c->validation.successes, c->validation.trials, &val_lo, &val_hi);
         j.push_back({{"method", res.methods[mi].name},
                      {"key", res.methods[mi].key},
                      {"demos", res.methods[mi].demos},
@@ -427,7 +436,12 @@ Table1Result RunTable1(const Table1Options& o) {
                      {"successes", c->test.successes},
                      {"trials", c->test.trials},
                      {"ci95", {lo, hi}},
+                     {"test_scene_seeds", res.test_scenes},
                      {"rms_jerk", c->test.rms_jerk},
+                     {"validation",
+                      {{"successes", c->validation.successes},
+                       {"trials", c->validation.trials},
+                       {"ci95", {val_lo, val_hi}}}},
                      {"rate_limits_off",
                       {{"successes", c->rates_off.successes},
                        {"trials", c->rates_off.trials},
@@ -455,8 +469,9 @@ std::string FormatTable1(const Table1Result& r, int trials) {
     out += "\n";
   };
   const char* kTables[] = {"Test success (95% CI)", "RMS jerk [rad/s^3]",
-                           "Rate-limit check off: success (95% CI), over a limit"};
-  for (int pass = 0; pass < 3; ++pass) {
+                           "Rate-limit check off: success (95% CI), over a limit",
+                           "Validation success (95% CI)"};
+  for (int pass = 0; pass < 4; ++pass) {
     header(kTables[pass]);
     std::string group;
     for (size_t mi = 0; mi < r.methods.size(); ++mi) {
@@ -472,12 +487,12 @@ std::string FormatTable1(const Table1Result& r, int trials) {
              (m.demos == 1 ? "1x" : "5x") + " | " + (m.iterative ? "K" : "1") + " |";
       for (size_t ti = 0; ti < r.tasks.size(); ++ti) {
         const Table1Cell* c = r.Cell(int(mi), int(ti));
-        const EvalResult& e = pass == 2 ? c->rates_off : c->test;
+        const EvalResult& e = pass == 3 ? c->validation : pass == 2 ? c->rates_off : c->test;
         double lo, hi;
         WilsonInterval(e.successes, e.trials, &lo, &hi);
         if (!c->done || e.trials == 0)
           std::snprintf(b, sizeof b, " - |");
-        else if (pass == 0)
+        else if (pass == 0 || pass == 3)
           std::snprintf(b, sizeof b, " %.2f [%.2f, %.2f] |", e.rate(), lo, hi);
         else if (pass == 1)
           std::snprintf(b, sizeof b, " %.1f |", e.rms_jerk);
@@ -490,9 +505,11 @@ std::string FormatTable1(const Table1Result& r, int trials) {
     }
     out += "\n";
   }
-  std::snprintf(b, sizeof b, "%d held-out trials per cell; K = rounds of the budget.%s\n", trials,
-                r.complete ? "" : " - = not run (`--methods`, `--report`).");
-  out += b;
+  out += "Test: one scene per test seed (" + r.test_scenes +
+         ") per cell, nothing tuned on them; validation: the first " + std::to_string(trials) +
+         " scenes of seed 0 (what presets and A/B tests tuned on, docs/TASKS.md \"Evaluation "
+         "protocol\"). K = rounds of the budget." +
+         (r.complete ? "" : " - = not run (`--methods`, `--report`).") + "\n";
   out +=
       "Rate-limit check off: the same test judging the motion without its velocity, "
       "acceleration and jerk limits (`hndp eval --ignore-rate-limits`), a diagnostic; "

@@ -106,4 +106,12 @@ EvalResult EvaluateModel(const Task& task, const std::vector<uint8_t>& bytes, Sp
   return EvaluateScenes(task, bytes, scenes);
 }
 
+EvalResult EvaluateSceneSeeds(const Task& task, const std::vector<uint8_t>& bytes, Split split,
+                              const std::vector<uint64_t>& seeds) {
+  const uint64_t count = uint64_t(task.RegionCount(split));
+  std::vector<Scene> scenes;
+  for (const uint64_t s : seeds) scenes.push_back(task.SampleScene(split, int(s % count), 0, s));
+  return EvaluateScenes(task, bytes, scenes);
+}
+
 }  // namespace hndp::trainer::driver

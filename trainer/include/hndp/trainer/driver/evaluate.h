@@ -55,9 +55,11 @@ struct EvalResult {
   double rate() const { return trials ? double(successes) / trials : 0.0; }
 };
 
-// Scene seed of the held-out evaluation: one fixed set of test scenes for every
-// training seed, so `hndp train --eval-trials N`, `hndp bench table1 --trials N`
-// and `hndp eval` judge the same first N scenes and their verdicts compare.
+// Scene seed of the evaluation during training: one fixed set of held-out
+// scenes for every training seed, so `hndp train --eval-trials N`, `hndp bench
+// table1 --trials N` and `hndp eval` judge the same first N scenes and their
+// verdicts compare. With seed 0 scene t has seed t, so up to 100 scenes these
+// are the protocol's validation set (scene_seeds.h), never the reported test set.
 inline constexpr uint64_t kHeldOutSeed = 0;
 
 // The scene seed of trial `trial` in region `region` of `regions`: the one
@@ -71,6 +73,10 @@ inline uint64_t EvalSceneSeed(uint64_t seed, int region, int trial, int regions)
 // count, trial t / count, EvalSceneSeed, round `round`). Deterministic.
 EvalResult EvaluateModel(const Task& task, const std::vector<uint8_t>& model_bytes, Split split,
                          int trials, uint64_t seed, int round = 0, int regions = 0);
+// One scene per seed of `seeds` (driver/scene_seeds.h: the protocol's
+// validation and test sets), scene s at location s % RegionCount(split).
+EvalResult EvaluateSceneSeeds(const Task& task, const std::vector<uint8_t>& model_bytes,
+                              Split split, const std::vector<uint64_t>& seeds);
 // Judges each trial's `executed` on its `scene` (verdict, RMS jerk) and
 // tallies them: what every evaluation reports, of a model or of recordings.
 EvalResult JudgeTrials(const Task& task, std::vector<EvalTrial> trials);

@@ -1,6 +1,8 @@
 // The paper's Table I on the built-in simulated tasks: every method trained
 // with the same trunk, observation and epoch budget, evaluated the same way
-// (runtime Policy on held-out test scenes, the task's judge).
+// (runtime Policy on held-out test scenes, the task's judge). Its figures are
+// the protocol's test scenes (scene_seeds.h), measured on each cell's model
+// every run; the `trials` validation scenes training watched are shown apart.
 //
 //   method            demos iters  config
 //   NDP               1x    1      ndp head, no local-to-global
@@ -28,6 +30,7 @@
 #include <vector>
 
 #include "hndp/trainer/driver/evaluate.h"
+#include "hndp/trainer/driver/scene_seeds.h"
 #include "hndp/trainer/driver/train_config.h"
 
 namespace hndp::trainer::driver {
@@ -53,18 +56,27 @@ struct Table1Cell {
   // TrainerSourceFingerprint() of the build that trained it ("" in cells kept
   // before it was recorded): a table built over weeks shows its code per cell.
   std::string trainer_source;
+  // The reported figure: the model on Table1Options::test_seeds, measured on
+  // the kept model each run (trials 0: no model kept).
   EvalResult test;
-  // The same test with the task's rate-limit check off (`hndp eval
+  // The first `trials` validation scenes (seed 0), judged when training
+  // finished and kept in the cell's JSON: what the presets were tuned on.
+  EvalResult validation;
+  // The test with the task's rate-limit check off (`hndp eval
   // --ignore-rate-limits`, a diagnostic): the motion judged alone, and its
-  // over_rate_limits. Measured on the kept model each run (trials 0: no model).
+  // over_rate_limits.
   EvalResult rates_off;
-  std::vector<double> train_success, test_success;  // per round (iterative methods)
+  // Per round (iterative methods): train regions, validation scenes.
+  std::vector<double> train_success, test_success;
   double seconds = 0;
 };
 
 struct Table1Options {
   std::vector<std::string> tasks{"write", "scoop", "pour"};
-  int trials = 10;
+  int trials = 10;  // validation scenes judged after each round (the kept cells' signature)
+  // The scenes the table reports (`--test-scenes`), one per seed: the
+  // protocol's test set unless asked otherwise; not part of the signature.
+  std::vector<uint64_t> test_seeds = ParseSceneSeeds("test");
   std::string budget = "small";  // tiny | small | paper
   // Base config instead of the budget's preset (`--config`); its "budget"
   // field names the preset it started from.
@@ -88,6 +100,7 @@ struct Table1Result {
   // other task with a cell kept there (shown, never trained; paper order).
   std::vector<std::string> tasks;
   std::vector<Table1Cell> cells;  // methods x tasks, row-major
+  std::string test_scenes;        // SceneSeedsText of the test seeds
   bool complete = false;          // every cell is done
   bool stopped = false;           // a cell reached max_epochs (continue with another call)
   const Table1Cell* Cell(int method, int task) const {
@@ -102,9 +115,10 @@ struct Table1Error : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 Table1Result RunTable1(const Table1Options& options);
-// Markdown in the paper's layout: success rate with 95% CI per task, then the
-// same layout for the RMS jerk [rad/s^3] and for the success with the
-// rate-limit check off (+ how many trajectories exceed a limit), then which
+// Markdown in the paper's layout: test success rate with 95% CI per task, then
+// the same layout for the RMS jerk [rad/s^3], for the success with the
+// rate-limit check off (+ how many trajectories exceed a limit) and for the
+// validation success (`trials` validation scenes per cell), then which
 // trainer source trained the cells (one line when all agree, else one per cell).
 std::string FormatTable1(const Table1Result& r, int trials);
 
