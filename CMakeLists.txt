@@ -42,6 +42,7 @@ if(NOT HNDP_RUNTIME_ONLY)
   add_subdirectory(trainer)
   add_subdirectory(rl)
   add_subdirectory(rl/learn)
+  add_subdirectory(rl/driver)
 endif()
 add_subdirectory(tools)
 

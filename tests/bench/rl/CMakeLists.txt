@@ -21,3 +21,12 @@ if(TARGET hndp_rl)
     target_link_libraries(${_bench} PRIVATE hndp::rl benchmark::benchmark benchmark::benchmark_main)
   endforeach()
 endif()
+
+# End-to-end training loop throughput (collection + PPO update) per CPU
+# second, beside rl_env_bench's raw mj_step (tools/bench.d/67-rl-train.sh).
+if(TARGET hndp_rl_driver)
+  add_executable(rl_train_bench rl_train_bench.cpp)
+  hndp_target_defaults(rl_train_bench)
+  target_link_libraries(rl_train_bench PRIVATE hndp::rl_driver benchmark::benchmark
+                                               benchmark::benchmark_main)
+endif()

@@ -66,6 +66,10 @@ class JacoEnv : public Env {
   // The arm's start pose (before the per-episode noise), Kinova angles [rad].
   const std::array<double, kCommands>& home() const { return home_; }
   int step_count() const { return steps_; }
+  // Restarts the within-episode random stream (the start-pose noise) from
+  // `seed`: a learner that reseeds before every Reset makes episodes a
+  // function of what it saved (rl/driver, docs/RL.md "Run folder").
+  void Reseed(uint64_t seed) { rng_ = trainer::Rng(seed); }
   std::span<const double> context() const { return context_; }
 
   // Target joint limits (the actuators' ctrlrange) [rad].
