@@ -63,7 +63,8 @@ void ExpectSameRows(const std::vector<RunLogRow>& a, const std::vector<RunLogRow
 // Straight through vs `stop_after` chunks, a new process-like object, the rest.
 void CheckResume(RlMethod method, int64_t steps, int stop_after) {
   const std::string name = RlMethodName(method);
-  const RunSettings s = Small(method, steps);
+  RunSettings s = Small(method, steps);
+  s.regions = 2;  // hndp, dnc: two locals keep the test short
   const Fresh a(name + "_straight"), b(name + "_resumed");
   std::vector<RunLogRow> rows;
   {
@@ -96,9 +97,9 @@ void CheckResume(RlMethod method, int64_t steps, int stop_after) {
 
 TEST(TrainingRun, NdpPpoResumesBitForBit) { CheckResume(RlMethod::kNdp, 2000, 2); }
 TEST(TrainingRun, PpoResumesBitForBit) { CheckResume(RlMethod::kPpo, 1500, 1); }
-// 4 regions x 1 local update + 1 global update = 2500 steps per iteration.
-TEST(TrainingRun, HndpResumesBitForBit) { CheckResume(RlMethod::kHndp, 5000, 1); }
-TEST(TrainingRun, DncResumesBitForBit) { CheckResume(RlMethod::kDnc, 4000, 1); }
+// 2 regions x 1 local update (+ 1 global update) = 1500 (1000) steps per iteration.
+TEST(TrainingRun, HndpResumesBitForBit) { CheckResume(RlMethod::kHndp, 3000, 1); }
+TEST(TrainingRun, DncResumesBitForBit) { CheckResume(RlMethod::kDnc, 2000, 1); }
 
 TEST(TrainingRun, BudgetSplitsIntoChunks) {
   const Fresh d("chunks");
