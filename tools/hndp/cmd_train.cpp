@@ -13,15 +13,18 @@
 
 #include "cli.h"
 #include "hndp/model_builder.h"
+#include "hndp/trainer/comm.h"
 #include "hndp/trainer/dataset.h"
 #include "hndp/trainer/driver/evaluate.h"
 #include "hndp/trainer/driver/hndp_driver.h"
+#include "hndp/trainer/nn/parallel.h"
 #include "hndp/trainer/task.h"
 
 namespace {
 
 using namespace hndp::trainer;
 using namespace hndp::trainer::driver;
+using hndp::trainer::Comm;
 namespace fs = std::filesystem;
 
 struct TrainOptions {
@@ -40,6 +43,9 @@ void WriteBytes(const std::string& path, const std::vector<uint8_t>& bytes) {
 }
 
 void RunTrain(const TrainOptions& o) {
+  // Under mpirun/srun every rank runs this; the first alone prints and writes (docs/SCALE.md).
+  const Comm& comm = TrainingComm();
+  const bool lead = comm.lead();
   if (o.task.empty() == o.data.empty())
     throw hndp::cli::UserError("give exactly one of --task NAME or --data DIR");
   const bool robot_round = o.round >= 0;
@@ -70,10 +76,11 @@ void RunTrain(const TrainOptions& o) {
         task = MakeTask(dataset->task_name);  // a simulated dataset: the simulator judges
       } catch (const std::invalid_argument&) {
       }
-      std::printf("%s: %s %s, %zu regions, %zu observations, robot %s (%d joints)%s\n",
-                  o.data.c_str(), dataset->task_name.c_str(), dataset->split.c_str(),
-                  dataset->regions.size(), observations, dataset->robot_name.c_str(),
-                  dataset->robot.dof, task ? ", judged by the simulator" : "");
+      if (lead)
+        std::printf("%s: %s %s, %zu regions, %zu observations, robot %s (%d joints)%s\n",
+                    o.data.c_str(), dataset->task_name.c_str(), dataset->split.c_str(),
+                    dataset->regions.size(), observations, dataset->robot_name.c_str(),
+                    dataset->robot.dof, task ? ", judged by the simulator" : "");
     }
   } catch (const ConfigError& e) {
     throw hndp::cli::UserError(e.what());
@@ -116,11 +123,14 @@ void RunTrain(const TrainOptions& o) {
   if (robot_round) rec = std::make_unique<RecordingExecutor>(o.recordings, o.labels);
   RunOptions ro;
   ro.checkpoint_path = ckpt;
-  ro.progress = o.progress || isatty(STDERR_FILENO);
+  ro.progress = lead && (o.progress || isatty(STDERR_FILENO));
   ro.max_epochs = o.max_epochs;
   ro.pretrained_dir = o.pretrained_dir;
-  ro.log = [](const std::string& line) { std::printf("%s\n", line.c_str()), std::fflush(stdout); };
-  if (!o.models_dir.empty()) {
+  if (lead)
+    ro.log = [](const std::string& line) {
+      std::printf("%s\n", line.c_str()), std::fflush(stdout);
+    };
+  if (!o.models_dir.empty() && lead) {
     fs::create_directories(o.models_dir);
     ro.on_model = [&o](int round, const std::vector<uint8_t>& bytes) {
       WriteBytes((fs::path(o.models_dir) / ("model-" + std::to_string(round) + ".hndp")).string(),
@@ -141,6 +151,7 @@ void RunTrain(const TrainOptions& o) {
   } catch (const std::runtime_error& e) {
     throw hndp::cli::UserError(e.what());
   }
+  if (!lead) return;
   if (!finished && trainer->state().phase != "judge") {
     std::printf("stopped after %d epochs at round %d (%s epoch %d); continue with --resume\n",
                 o.max_epochs, trainer->state().round, trainer->state().phase.c_str(),
@@ -171,6 +182,25 @@ void RunTrain(const TrainOptions& o) {
         o.out.c_str(), trainer->state().round, o.checkpoint_dir.c_str());
 }
 
+// MPI around the run: an error on one rank of several ends the whole job,
+// naming the rank and host, instead of leaving the others waiting.
+void RunTrainJob(const TrainOptions& o) {
+  hndp::trainer::JobScope job;
+  const Comm& world = hndp::trainer::WorldComm();
+  if (job.distributed() && world.lead())
+    std::printf("mpi: %d ranks, %d threads each (rank 0 on %s)\n", world.size(),
+                hndp::trainer::nn::DefaultThreadCount(), world.host().c_str());
+  try {
+    RunTrain(o);
+  } catch (const hndp::cli::UserError& e) {
+    job.Fail(e.what(), hndp::cli::kExitUsage);
+    throw;
+  } catch (const std::exception& e) {
+    job.Fail(std::string("internal error: ") + e.what(), hndp::cli::kExitInternal);
+    throw;
+  }
+}
+
 hndp::cli::Registrar reg("train", [](CLI::App& app) {
   auto o = std::make_shared<TrainOptions>();
   auto* t =
@@ -194,7 +224,7 @@ hndp::cli::Registrar reg("train", [](CLI::App& app) {
   t->add_option("--recordings", o->recordings,
                 "robot: recording folder of round k (docs/RECORDING.md)");
   t->add_option("--labels", o->labels, "robot: labels CSV region,round,success[,run]");
-  t->callback([o] { RunTrain(*o); });
+  t->callback([o] { RunTrainJob(*o); });
 });
 
 }  // namespace

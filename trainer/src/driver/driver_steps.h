@@ -63,6 +63,11 @@ class Progress {
 
 // The image in the network's input layout (channels converted as needed).
 std::vector<float> PrepareFor(const cv::Mat& img, const nn::NetworkSpec& spec);
+// The images of `observations`, loaded and prepared by the rank that owns each
+// (TrainingComm(), comm.h), on every rank.
+std::vector<std::vector<float>> PrepareShared(const ImageSource& images,
+                                              const std::vector<const Observation*>& observations,
+                                              const nn::NetworkSpec& spec);
 
 // The head's layer starts with zero weights and its bias at the mean local
 // expert (its DMP goal offset and weights, or its trajectory at the vanilla

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
@@ -11,6 +12,7 @@
 
 #include "hndp/model_builder.h"
 #include "hndp/recording.h"
+#include "hndp/trainer/comm.h"
 #include "hndp/trainer/dmp_fit.h"
 #include "hndp/trainer/driver/evaluate.h"
 #include "hndp/trainer/export/model_export.h"
@@ -63,6 +65,35 @@ Expert ExpertFromJson(const json& j) {
   return e;
 }
 
+json ObservationToJson(const Observation& o) {
+  return {{"expert", o.expert},
+          {"round", o.round},
+          {"image", o.image},
+          {"region", o.region},
+          {"seed", o.seed},
+          {"q", o.q},
+          {"has_object", o.has_object},
+          {"object", {o.object[0], o.object[1], o.object[2]}},
+          {"label", o.label}};
+}
+Observation ObservationFromJson(const json& o) {
+  Observation x;
+  x.expert = o.at("expert");
+  x.round = o.at("round");
+  x.image = o.at("image");
+  x.region = o.at("region");
+  x.seed = o.at("seed");
+  x.q = o.at("q").get<std::vector<double>>();
+  x.has_object = o.at("has_object");
+  for (int i = 0; i < 3; ++i) x.object[i] = o.at("object")[i];
+  x.label = o.at("label");
+  return x;
+}
+
+// What a rank sends of its share (comm.h): CBOR keeps every double's bits.
+std::vector<uint8_t> ToBytes(const json& j) { return json::to_cbor(j); }
+json FromBytes(const std::vector<uint8_t>& b) { return json::from_cbor(b); }
+
 }  // namespace
 
 // --------------------------------------------------------------------------- state JSON
@@ -70,16 +101,7 @@ Expert ExpertFromJson(const json& j) {
 json StateToJson(const TrainingState& s) {
   json experts = json::array(), obs = json::array(), hist = json::array();
   for (const auto& e : s.experts) experts.push_back(ExpertToJson(e));
-  for (const auto& o : s.observations)
-    obs.push_back({{"expert", o.expert},
-                   {"round", o.round},
-                   {"image", o.image},
-                   {"region", o.region},
-                   {"seed", o.seed},
-                   {"q", o.q},
-                   {"has_object", o.has_object},
-                   {"object", {o.object[0], o.object[1], o.object[2]}},
-                   {"label", o.label}});
+  for (const auto& o : s.observations) obs.push_back(ObservationToJson(o));
   for (const auto& h : s.history)
     hist.push_back({{"round", h.round},
                     {"local_rmse", h.local_rmse},
@@ -115,19 +137,7 @@ TrainingState StateFromJson(const json& j) {
   s.joint_names = j.at("joint_names").get<std::vector<std::string>>();
   s.points = j.at("points");
   for (const auto& e : j.at("experts")) s.experts.push_back(ExpertFromJson(e));
-  for (const auto& o : j.at("observations")) {
-    Observation x;
-    x.expert = o.at("expert");
-    x.round = o.at("round");
-    x.image = o.at("image");
-    x.region = o.at("region");
-    x.seed = o.at("seed");
-    x.q = o.at("q").get<std::vector<double>>();
-    x.has_object = o.at("has_object");
-    for (int i = 0; i < 3; ++i) x.object[i] = o.at("object")[i];
-    x.label = o.at("label");
-    s.observations.push_back(std::move(x));
-  }
+  for (const auto& o : j.at("observations")) s.observations.push_back(ObservationFromJson(o));
   for (const auto& h : j.at("history")) {
     RoundSummary r;
     r.round = h.at("round");
@@ -319,12 +329,13 @@ TrainingInputs InputsFromDataset(const Dataset& ds, const TrainConfig& config, u
 
 // --------------------------------------------------------------------------- executors
 
+// Regions are shared among the ranks (comm.h); each renders, runs and judges its own.
 std::vector<RegionRun> SimExecutor::Execute(const TrainingState& state,
                                             const std::vector<uint8_t>& bytes, int round) {
   RuntimePolicy policy(bytes);
-  std::vector<RegionRun> runs;
   const int dof = policy.model().dof();
-  for (int i = 0; i < int(state.region_names.size()); ++i) {
+  auto region_runs = [&](int i) {
+    json out = json::array();
     for (int k = 0; k < state.config.obs_per_region; ++k) {
       RegionRun run;
       run.region = i;
@@ -344,9 +355,26 @@ std::vector<RegionRun> SimExecutor::Execute(const TrainingState& state,
         run.executed = t.q;
         for (const auto& r : v.reasons) run.why += (run.why.empty() ? "" : "; ") + r;
       }
+      out.push_back({{"success", run.success},
+                     {"executed", run.executed},
+                     {"why", run.why},
+                     {"observation", ObservationToJson(o)}});
+    }
+    return ToBytes(out);
+  };
+  // One thread per rank: the policy's arena is not shared between threads.
+  const auto shared = ShareIndexed(TrainingComm(), int(state.region_names.size()), 1, region_runs);
+  std::vector<RegionRun> runs;
+  for (int i = 0; i < int(shared.size()); ++i)
+    for (const json& j : FromBytes(shared[i])) {
+      RegionRun run;
+      run.region = i;
+      run.success = j.at("success");
+      run.executed = j.at("executed").get<std::vector<double>>();
+      run.why = j.at("why");
+      run.observation = ObservationFromJson(j.at("observation"));
       runs.push_back(std::move(run));
     }
-  }
   return runs;
 }
 
@@ -444,28 +472,32 @@ void HndpTrainer::FitExperts(const std::vector<std::vector<double>>* couple) {
     fo.bounds.q_max.push_back(inputs_.robot.limits[j].q_max);
   }
   const bool vanilla = c.head == "vanilla";
-  nn::ParallelFor(int(s.experts.size()), c.threads > 0 ? c.threads : nn::DefaultThreadCount(),
-                  [&](int i, int) {
-                    Expert& e = s.experts[i];
-                    const bool coupled = couple && !(*couple)[i].empty() && e.a > 0;
-                    const double wgt = coupled ? e.a * c.beta : 0;
-                    if (vanilla) {
-                      // GPS-style local expert: a free trajectory, argmin |x - demo|^2 +
-                      // a*beta |x - global|^2 in closed form.
-                      e.rollout = e.demo;
-                      if (coupled)
-                        for (size_t k = 0; k < e.rollout.size(); ++k)
-                          e.rollout[k] = (e.demo[k] + wgt * (*couple)[i][k]) / (1 + wgt);
-                    } else {
-                      DmpFitOptions o = fo;
-                      if (coupled) o.couple = (*couple)[i], o.couple_weight = wgt;
-                      const DmpFitResult r = FitDmp(e.demo, e.y0, std::vector<double>(dof, 0.0), o);
-                      e.w = r.params.w;
-                      e.goal = r.params.goal;
-                      e.rollout = r.fitted;
-                    }
-                    e.rmse = Rms(e.rollout, e.demo);
-                  });
+  // The fits are shared among the ranks (comm.h), each on all its threads.
+  auto fit = [&](int i) {
+    Expert e = s.experts[i];
+    const bool coupled = couple && !(*couple)[i].empty() && e.a > 0;
+    const double wgt = coupled ? e.a * c.beta : 0;
+    if (vanilla) {
+      // GPS-style local expert: a free trajectory, argmin |x - demo|^2 +
+      // a*beta |x - global|^2 in closed form.
+      e.rollout = e.demo;
+      if (coupled)
+        for (size_t k = 0; k < e.rollout.size(); ++k)
+          e.rollout[k] = (e.demo[k] + wgt * (*couple)[i][k]) / (1 + wgt);
+    } else {
+      DmpFitOptions o = fo;
+      if (coupled) o.couple = (*couple)[i], o.couple_weight = wgt;
+      const DmpFitResult r = FitDmp(e.demo, e.y0, std::vector<double>(dof, 0.0), o);
+      e.w = r.params.w;
+      e.goal = r.params.goal;
+      e.rollout = r.fitted;
+    }
+    e.rmse = Rms(e.rollout, e.demo);
+    return ToBytes(ExpertToJson(e));
+  };
+  const auto fitted = ShareIndexed(TrainingComm(), int(s.experts.size()),
+                                   c.threads > 0 ? c.threads : nn::DefaultThreadCount(), fit);
+  for (size_t i = 0; i < fitted.size(); ++i) s.experts[i] = ExpertFromJson(FromBytes(fitted[i]));
 }
 
 nn::NetworkSpec HndpTrainer::PolicySpec() const {
@@ -522,6 +554,24 @@ std::vector<float> PrepareFor(const cv::Mat& img, const nn::NetworkSpec& spec) {
   return nn::PrepareImage(m.data, m.cols, m.rows, m.channels(), m.step[0], spec);
 }
 
+std::vector<std::vector<float>> PrepareShared(const ImageSource& images,
+                                              const std::vector<const Observation*>& observations,
+                                              const nn::NetworkSpec& spec) {
+  // One thread per rank: image sources (renderers, decoders) are used by one thread today.
+  const auto shared = ShareIndexed(TrainingComm(), int(observations.size()), 1, [&](int k) {
+    const std::vector<float> img = PrepareFor(images.Load(*observations[k]), spec);
+    std::vector<uint8_t> b(img.size() * sizeof(float));
+    if (!b.empty()) std::memcpy(b.data(), img.data(), b.size());
+    return b;
+  });
+  std::vector<std::vector<float>> out(shared.size());
+  for (size_t k = 0; k < shared.size(); ++k) {
+    out[k].resize(shared[k].size() / sizeof(float));
+    if (!out[k].empty()) std::memcpy(out[k].data(), shared[k].data(), shared[k].size());
+  }
+  return out;
+}
+
 // The first policy is the mean expert (driver_steps.h).
 void StartHeadAtMeanExpert(nn::Network<float>& net, const TrainingState& s) {
   const nn::NetworkSpec& spec = net.spec();
@@ -558,7 +608,8 @@ void StartHeadAtMeanExpert(nn::Network<float>& net, const TrainingState& s) {
 }
 
 void HndpTrainer::Save(const RunOptions& o) const {
-  if (o.checkpoint_path.empty() || !net_) return;
+  // Every rank holds the same state; the first alone writes it.
+  if (o.checkpoint_path.empty() || !net_ || !TrainingComm().lead()) return;
   nn::Adam adam(net_->parameter_count(), {});
   if (adam_steps_ > 0) adam.Restore(adam_steps_, adam_m_, adam_v_);
   json meta = {{"state", StateToJson(inputs_.state)}};
@@ -584,8 +635,12 @@ void HndpTrainer::Distill(const RunOptions& o, int* budget, bool last) {
   const auto t0 = std::chrono::steady_clock::now();
   // Samples: every observation learns its expert's rollout (L_BC) and demo (L_g);
   // without local-to-global the demo is the only target.
-  while (prepared_.size() < s.observations.size())
-    prepared_.push_back(PrepareFor(images_->Load(s.observations[prepared_.size()]), spec));
+  {
+    std::vector<const Observation*> fresh;
+    for (size_t k = prepared_.size(); k < s.observations.size(); ++k)
+      fresh.push_back(&s.observations[k]);
+    for (auto& img : PrepareShared(*images_, fresh, spec)) prepared_.push_back(std::move(img));
+  }
   std::vector<std::vector<float>> local(s.experts.size()), demo(s.experts.size());
   for (size_t i = 0; i < s.experts.size(); ++i) {
     local[i] = ToFloat(c.local_to_global ? s.experts[i].rollout : s.experts[i].demo);

@@ -10,6 +10,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "hndp/trainer/comm.h"
 #include "hndp/trainer/driver/pretrain_cache.h"
 #include "hndp/trainer/nn/adam.h"
 #include "hndp/trainer/nn/checkpoint.h"
@@ -72,9 +73,7 @@ void HndpTrainer::Pretrain(const RunOptions& o, int* budget) {
     net_->Initialize(Mix(s.seed, 0x1417));
   }
   if (pretrain_prepared_.size() != set.data.size()) {
-    pretrain_prepared_.clear();
-    for (const Observation* x : set.data)
-      pretrain_prepared_.push_back(PrepareFor(images_->Load(*x), ps));
+    pretrain_prepared_ = PrepareShared(*images_, set.data, ps);
   }
   const std::string kept = KeptTrunkPath(o.pretrained_dir, ps, set);
   if (!kept.empty() && fs::exists(kept)) {
@@ -183,7 +182,7 @@ bool HndpTrainer::TrainTrunk(const RunOptions& o, const nn::NetworkSpec& ps, con
   for (size_t k = 0; k < count; ++k)
     inputs.push_back({pretrain_prepared_[k].data(), set.qs[k].data(), nullptr});
   net_->UnitScaleLastHiddenLayer(inputs);
-  if (!kept.empty()) {
+  if (!kept.empty() && TrainingComm().lead()) {  // every rank has the trunk; one keeps it
     fs::create_directories(o.pretrained_dir);
     nn::SaveCheckpoint(kept, nn::MakeCheckpoint(*net_, nullptr,
                                                 {{"summary", summary},

@@ -54,18 +54,18 @@ DistillStats Distiller::RunEpoch(const std::vector<DistillSample>& samples) {
   // implementation-defined, and model bytes must not depend on the library.
   for (size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[rng_() % i]);
   DistillStats stats;
-  std::vector<double> bc(options_.batch_size), g(options_.batch_size);
+  std::vector<double> terms;  // per sample: L_BC, L_g (every rank's samples)
   for (size_t start = 0; start < order.size(); start += options_.batch_size) {
     const int n = int(std::min<size_t>(options_.batch_size, order.size() - start));
     auto input = [&](int i) {
       const DistillSample& s = samples[order[start + i]];
       return nn::SampleInput<float>{s.image, s.q, s.dq};
     };
-    auto loss = [&](int i, nn::Network<float>::Workspace& ws) {
-      return SampleLoss(samples[order[start + i]], ws, &bc[i], &g[i]);
+    auto loss = [&](int i, nn::Network<float>::Workspace& ws, double* out) {
+      return SampleLoss(samples[order[start + i]], ws, &out[0], &out[1]);
     };
-    stats.loss += trainer_.ComputeGradient(n, input, loss) * n;
-    for (int i = 0; i < n; ++i) stats.l_bc += bc[i], stats.l_g += g[i];
+    stats.loss += trainer_.ComputeGradient(n, input, loss, 2, &terms) * n;
+    for (int i = 0; i < n; ++i) stats.l_bc += terms[2 * i], stats.l_g += terms[2 * i + 1];
     adam_.Step(net_->parameters().data(), trainer_.gradient().data());
     ++stats.steps;
   }

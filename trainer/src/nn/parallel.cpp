@@ -15,7 +15,14 @@ int DefaultThreadCount() {
     const int n = std::atoi(env);
     if (n > 0) return n;
   }
-  return std::max(1u, std::thread::hardware_concurrency());
+  // Ranks sharing this machine (mpirun, srun) share its cores.
+  int local_ranks = 1;
+  for (const char* v : {"OMPI_COMM_WORLD_LOCAL_SIZE", "SLURM_NTASKS_PER_NODE", "MPI_LOCALNRANKS"})
+    if (const char* env = std::getenv(v)) {
+      local_ranks = std::max(1, std::atoi(env));
+      break;
+    }
+  return std::max(1, int(std::thread::hardware_concurrency()) / local_ranks);
 }
 
 void ParallelFor(int n, int threads, const std::function<void(int, int)>& fn) {

@@ -8,8 +8,9 @@
 
 namespace hndp::trainer::nn {
 
-// Default thread count: std::thread::hardware_concurrency() (at least 1),
-// or HNDP_THREADS from the environment when set to a positive integer.
+// Default thread count: std::thread::hardware_concurrency() divided among the
+// MPI ranks on this machine (at least 1), or HNDP_THREADS from the
+// environment when set to a positive integer.
 int DefaultThreadCount();
 
 // Calls fn(index, thread) for index in [0, n) on `threads` threads
