@@ -188,7 +188,7 @@ void RunTrainJob(const TrainOptions& o) {
   hndp::trainer::JobScope job;
   const Comm& world = hndp::trainer::WorldComm();
   if (job.distributed() && world.lead())
-    std::printf("mpi: %d ranks, %d threads each (rank 0 on %s)\n", world.size(),
+    std::printf("mpi: %d ranks, threads per rank %d (rank 0 on %s)\n", world.size(),
                 hndp::trainer::nn::DefaultThreadCount(), world.host().c_str());
   try {
     RunTrain(o);

@@ -1,0 +1,139 @@
+// hndp train under mpirun on this machine (loopback, oversubscribed): the
+// model is the one process's, byte for byte, on 2 and 3 ranks with other
+// thread counts; a rank killed mid-run ends the job with mpirun's message
+// naming the rank and host (a timeout guards against a hang), and --resume
+// on 2 ranks finishes with the same bytes (docs/SCALE.md).
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/types.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <future>
+#include <string>
+#include <thread>
+
+#include "run_command.h"
+#include "scratch_dir.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using hndp::test::CommandResult;
+using hndp::test::Contains;
+using hndp::test::ReadFile;
+using hndp::test::RunCommand;
+
+// Open MPI refuses root without these; tests run as root in CI containers.
+const std::string kMpirun =
+    "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 "
+    "timeout -s KILL 120 mpirun --allow-run-as-root --oversubscribe ";
+
+bool HaveMpirun() { return RunCommand("command -v mpirun").code == 0; }
+
+#define SKIP_WITHOUT_MPI()                                                               \
+  do {                                                                                   \
+    if (!HNDP_TEST_WITH_MPI) GTEST_SKIP() << "hndp was built without MPI (HNDP_MPI)";    \
+    if (!HaveMpirun()) GTEST_SKIP() << "mpirun not found (tools/bootstrap installs it)"; \
+  } while (0)
+
+std::string Train(const hndp::test::ScratchDir& dir, const std::string& config,
+                  const std::string& out, const std::string& extra = "") {
+  return std::string(HNDP_EXE) + " train --task scoop --config " + dir / config + " --out " +
+         dir / out + " " + extra;
+}
+
+void WriteConfig(const std::string& path, const std::string& json) { std::ofstream(path) << json; }
+
+TEST(MpiTrain, TwoAndThreeRanksGiveTheModelOfOneProcess) {
+  SKIP_WITHOUT_MPI();
+  hndp::test::ScratchDir dir("mpi_train");
+  WriteConfig(dir / "tiny.json", R"({"budget": "tiny"})");
+  const CommandResult one = RunCommand("HNDP_THREADS=2 " + Train(dir, "tiny.json", "one.hndp"));
+  ASSERT_EQ(one.code, 0) << one.out;
+  const std::string bytes = ReadFile(dir / "one.hndp");
+  ASSERT_GT(bytes.size(), 1000u);
+
+  const CommandResult two =
+      RunCommand("HNDP_THREADS=1 " + kMpirun + "-np 2 " + Train(dir, "tiny.json", "two.hndp"));
+  ASSERT_EQ(two.code, 0) << two.out;
+  EXPECT_TRUE(Contains(two.out, "mpi: 2 ranks")) << two.out;
+  // Rank 0 alone prints: one summary per round, not two.
+  EXPECT_EQ(two.out.find("round 3/3: "), two.out.rfind("round 3/3: ")) << two.out;
+  EXPECT_TRUE(ReadFile(dir / "two.hndp") == bytes) << "2 ranks x 1 thread differ from 1 x 2";
+
+  const CommandResult three =
+      RunCommand("HNDP_THREADS=2 " + kMpirun + "-np 3 " + Train(dir, "tiny.json", "three.hndp"));
+  ASSERT_EQ(three.code, 0) << three.out;
+  EXPECT_TRUE(Contains(three.out, "mpi: 3 ranks")) << three.out;
+  EXPECT_TRUE(ReadFile(dir / "three.hndp") == bytes) << "3 ranks x 2 threads differ from 1 x 2";
+}
+
+TEST(MpiTrain, AnErrorOnTheRanksEndsTheJobNamingRankAndHost) {
+  SKIP_WITHOUT_MPI();
+  hndp::test::ScratchDir dir("mpi_error");
+  WriteConfig(dir / "bad.json", R"({"budget": "tiny", "epochs": -1})");
+  const CommandResult r = RunCommand(kMpirun + "-np 2 " + Train(dir, "bad.json", "m.hndp"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_TRUE(Contains(r.out, "hndp: error: rank 0 of 2 on ")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "bad.json: field 'epochs'")) << r.out;
+  EXPECT_FALSE(fs::exists(dir / "m.hndp"));
+}
+
+// The pid of rank `rank` of the job whose command line names `marker`.
+pid_t FindRank(const std::string& marker, int rank) {
+  const std::string want = "OMPI_COMM_WORLD_RANK=" + std::to_string(rank);
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    const std::string cmd = ReadFile(e.path() / "cmdline");
+    if (!Contains(cmd, marker) || !Contains(cmd, "hndp")) continue;
+    const std::string env = ReadFile(e.path() / "environ");
+    size_t at = 0;
+    for (size_t end; (end = env.find('\0', at)) != std::string::npos; at = end + 1)
+      if (env.compare(at, end - at, want) == 0) return pid_t(std::stol(name));
+  }
+  return -1;
+}
+
+TEST(MpiTrain, AKilledRankEndsTheJobAndResumeFinishesWithTheSameBytes) {
+  SKIP_WITHOUT_MPI();
+  hndp::test::ScratchDir dir("mpi_kill");
+  // More epochs than tiny so the job is still running when a rank is killed.
+  WriteConfig(dir / "cfg.json", R"({"budget": "tiny", "epochs": 12, "pretrain_epochs": 12})");
+  const CommandResult ref = RunCommand(Train(dir, "cfg.json", "ref.hndp"));
+  ASSERT_EQ(ref.code, 0) << ref.out;
+
+  const std::string ck = dir / "ck";
+  std::future<CommandResult> job = std::async(std::launch::async, [&] {
+    return RunCommand("HNDP_THREADS=1 " + kMpirun + "-np 2 " +
+                      Train(dir, "cfg.json", "m.hndp", "--checkpoint-dir " + ck));
+  });
+  // Kill rank 1 once a checkpoint exists (the run is a few epochs in).
+  pid_t victim = -1;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(90);
+  while (std::chrono::steady_clock::now() < deadline &&
+         job.wait_for(std::chrono::milliseconds(0)) != std::future_status::ready) {
+    if (fs::exists(ck + "/train.ckpt") && (victim = FindRank(ck, 1)) > 0) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_GT(victim, 0) << "no checkpoint or rank 1 before the job ended: " << job.get().out;
+  ASSERT_EQ(::kill(victim, SIGKILL), 0);
+  const CommandResult killed = job.get();
+  EXPECT_NE(killed.code, 0) << killed.out;
+  EXPECT_TRUE(Contains(killed.out, "rank 1")) << killed.out;
+  EXPECT_TRUE(Contains(killed.out, "signal 9")) << killed.out;
+  EXPECT_FALSE(fs::exists(dir / "m.hndp"));
+
+  const CommandResult resumed =
+      RunCommand(kMpirun + "-np 2 " +
+                 Train(dir, "cfg.json", "m.hndp", "--checkpoint-dir " + ck + " --resume"));
+  ASSERT_EQ(resumed.code, 0) << resumed.out;
+  EXPECT_TRUE(ReadFile(dir / "m.hndp") == ReadFile(dir / "ref.hndp"))
+      << "resumed after a killed rank differs from an uninterrupted run";
+}
+
+}  // namespace
