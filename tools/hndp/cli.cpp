@@ -8,6 +8,8 @@
 #include <cstdlib>
 
 #include "hndp/model.h"
+#include "hndp/trainer/comm.h"
+#include "hndp/trainer/nn/parallel.h"
 #include "model_message.h"
 
 namespace hndp::cli {
@@ -56,6 +58,23 @@ std::vector<double> ParseDoubleList(const std::string& text, const std::string& 
     start = end + 1;
   }
   return out;
+}
+
+void RunMpiJob(const std::function<void()>& command) {
+  hndp::trainer::JobScope job;
+  const hndp::trainer::Comm& world = hndp::trainer::WorldComm();
+  if (job.distributed() && world.lead())
+    std::printf("mpi: %d ranks, threads per rank %d (rank 0 on %s)\n", world.size(),
+                hndp::trainer::nn::DefaultThreadCount(), world.host().c_str());
+  try {
+    command();
+  } catch (const UserError& e) {
+    job.Fail(e.what(), kExitUsage);
+    throw;
+  } catch (const std::exception& e) {
+    job.Fail(std::string("internal error: ") + e.what(), kExitInternal);
+    throw;
+  }
 }
 
 }  // namespace hndp::cli

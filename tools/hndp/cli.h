@@ -54,6 +54,13 @@ std::vector<double> ParseDoubleList(const std::string& text, const std::string& 
 // "model.hndp: hash_mismatch: content_hash is ...": the file once, then the code.
 std::shared_ptr<hndp::Model> LoadModel(const std::string& path);
 
+// Runs a command that distributes its work over MPI ranks when launched by
+// mpirun or srun (hndp::trainer::JobScope, docs/SCALE.md). With several
+// ranks, an error on one ends the whole job as "hndp: error: rank R of N on
+// HOST: ..." with the exit code main() would give, instead of leaving the
+// other ranks waiting.
+void RunMpiJob(const std::function<void()>& command);
+
 // printf into a std::string (report lines; at most 511 characters).
 std::string Format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
 

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "cli.h"
+#include "hndp/trainer/comm.h"
 #include "hndp/trainer/driver/table1.h"
 #include "hndp/trainer/task.h"
 
@@ -89,12 +90,16 @@ void RunTable1Cmd(const BenchOptions& o) {
   t.out_dir = o.out;
   t.progress = o.progress || isatty(STDERR_FILENO);
   t.log = [](const std::string& l) { std::fprintf(stderr, "%s\n", l.c_str()); };
+  // Under mpirun the cells are shared among the ranks; rank 0 prints the table.
+  const bool lead = TrainingComm().lead();
+  if (!lead) t.progress = false;
   Table1Result r;
   try {
     r = RunTable1(t);
   } catch (const Table1Error& e) {
     throw hndp::cli::UserError(e.what());
   }
+  if (!lead) return;
   std::printf("%s", FormatTable1(r, o.trials).c_str());
   if (!o.out.empty())
     std::printf(
@@ -130,7 +135,7 @@ hndp::cli::Registrar reg("bench", [](CLI::App& app) {
   t->add_flag("--report", o->report,
               "train nothing: the table, JSON and Fig. 6 from the cells kept in --out (a table "
               "built one task at a time, shown whole)");
-  t->callback([o] { RunTable1Cmd(*o); });
+  t->callback([o] { hndp::cli::RunMpiJob([&] { RunTable1Cmd(*o); }); });
 });
 
 }  // namespace

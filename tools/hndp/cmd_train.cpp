@@ -17,7 +17,6 @@
 #include "hndp/trainer/dataset.h"
 #include "hndp/trainer/driver/evaluate.h"
 #include "hndp/trainer/driver/hndp_driver.h"
-#include "hndp/trainer/nn/parallel.h"
 #include "hndp/trainer/task.h"
 
 namespace {
@@ -182,25 +181,6 @@ void RunTrain(const TrainOptions& o) {
         o.out.c_str(), trainer->state().round, o.checkpoint_dir.c_str());
 }
 
-// MPI around the run: an error on one rank of several ends the whole job,
-// naming the rank and host, instead of leaving the others waiting.
-void RunTrainJob(const TrainOptions& o) {
-  hndp::trainer::JobScope job;
-  const Comm& world = hndp::trainer::WorldComm();
-  if (job.distributed() && world.lead())
-    std::printf("mpi: %d ranks, threads per rank %d (rank 0 on %s)\n", world.size(),
-                hndp::trainer::nn::DefaultThreadCount(), world.host().c_str());
-  try {
-    RunTrain(o);
-  } catch (const hndp::cli::UserError& e) {
-    job.Fail(e.what(), hndp::cli::kExitUsage);
-    throw;
-  } catch (const std::exception& e) {
-    job.Fail(std::string("internal error: ") + e.what(), hndp::cli::kExitInternal);
-    throw;
-  }
-}
-
 hndp::cli::Registrar reg("train", [](CLI::App& app) {
   auto o = std::make_shared<TrainOptions>();
   auto* t =
@@ -224,7 +204,7 @@ hndp::cli::Registrar reg("train", [](CLI::App& app) {
   t->add_option("--recordings", o->recordings,
                 "robot: recording folder of round k (docs/RECORDING.md)");
   t->add_option("--labels", o->labels, "robot: labels CSV region,round,success[,run]");
-  t->callback([o] { RunTrainJob(*o); });
+  t->callback([o] { hndp::cli::RunMpiJob([&] { RunTrain(*o); }); });
 });
 
 }  // namespace

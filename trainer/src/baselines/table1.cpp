@@ -7,11 +7,13 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "hndp/trainer/atomic_file.h"
+#include "hndp/trainer/comm.h"
 #include "hndp/trainer/driver/hndp_driver.h"
 #include "hndp/trainer/plot.h"
 #include "hndp/trainer/source_fingerprint.h"
@@ -276,6 +278,39 @@ Table1Cell TrainCell(const Table1Method& m, const std::string& tn, const TrainCo
   return cell;
 }
 
+// Under mpirun (comm.h): the cells `train` picks are shared among the ranks
+// in table order, each trained by its rank alone and kept in its stem's
+// files, so that the table is then assembled from kept cells as a later run
+// would. Every cell is the bytes it would be in one process.
+void TrainCellsOnRanks(
+    const std::vector<std::pair<const Table1Method*, std::string>>& cells, const TrainConfig& base,
+    const Table1Options& o,
+    const std::function<nlohmann::json(const Table1Method&, const std::string&)>& signature,
+    const std::function<std::string(const Table1Method&, const std::string&)>& stem_of) {
+  Comm& world = TrainingComm();
+  {
+    ScopedTrainingComm alone(SelfComm());
+    Table1Options mine = o;
+    if (o.log)
+      mine.log = [&](const std::string& l) {
+        o.log("rank " + std::to_string(world.rank()) + ": " + l);
+      };
+    mine.progress = o.progress && world.lead();
+    for (size_t k = size_t(world.rank()); k < cells.size(); k += size_t(world.size())) {
+      const Table1Method& m = *cells[k].first;
+      const std::string& tn = cells[k].second;
+      const std::string stem = stem_of(m, tn);
+      const bool ours = m.iterative && m.head == "ndp";
+      const Table1Cell cell =
+          TrainCell(m, tn, base, mine, stem, ours ? o.out_dir + "/fig4_" + tn + "_joints.png" : "");
+      WriteFileAtomically(stem + ".json", CellToJson(cell, signature(m, tn)).dump(1) + "\n");
+      fs::remove_all(stem + ".work");
+      if (mine.log) mine.log("trained " + m.key + " " + tn + " (kept in " + stem + ".json)");
+    }
+  }
+  world.Barrier();
+}
+
 void Fig6(const Table1Result& res, const std::string& path) {
   Figure fig;
   fig.title = "success vs round (1x demos)";  // fits a one-task figure
@@ -356,6 +391,28 @@ Table1Result RunTable1(const Table1Options& o) {
   res.complete = true;
   std::vector<bool> digits;  // per task: writing presets (WritesDigits)
   for (const std::string& tn : res.tasks) digits.push_back(WritesDigits(*MakeTask(tn)));
+  Comm& comm = TrainingComm();
+  if (comm.size() > 1 && o.train && !cells_dir.empty() && o.max_epochs == 0) {
+    auto task_index = [&](const std::string& tn) {
+      return size_t(std::find(res.tasks.begin(), res.tasks.end(), tn) - res.tasks.begin());
+    };
+    auto signature = [&](const Table1Method& m, const std::string& tn) {
+      return CellSignature(o, MethodConfig(m, base), digits[task_index(tn)]);
+    };
+    auto stem_of = [&](const Table1Method& m, const std::string& tn) {
+      return cells_dir + "/" + tn + "-" + m.key;
+    };
+    std::vector<std::pair<const Table1Method*, std::string>> todo;
+    for (const Table1Method& m : res.methods)
+      for (const std::string& tn : o.tasks)
+        if ((o.methods.empty() ||
+             std::find(o.methods.begin(), o.methods.end(), m.key) != o.methods.end()) &&
+            !LoadCell(stem_of(m, tn) + ".json", signature(m, tn)).done)
+          todo.push_back({&m, tn});
+    TrainCellsOnRanks(todo, base, o, signature, stem_of);
+    // The table, its JSON and figures: rank 0 alone, from the kept cells.
+    if (!comm.lead()) return res;
+  }
   for (const Table1Method& m : res.methods) {
     const bool method_wanted =
         o.train && (o.methods.empty() ||
