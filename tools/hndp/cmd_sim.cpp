@@ -6,6 +6,9 @@
 //   hndp sim digit-photos --out DIR [--per-style N] [--seed S]
 //     photographed digits in fonts no model learns from, DIR/<digit>/<style>-<k>.png,
 //     for `hndp eval --task write --images DIR` (docs/WRITING.md)
+//   hndp sim mnist-held-out --out DIR [--per-digit N]
+//     the held-out real MNIST digits (never trained on) as 100 x 100 PNGs,
+//     DIR/<digit>/mnist-<index>.png, for the same eval (needs tools/bootstrap)
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -19,6 +22,7 @@
 #include "hndp/trainer/demo_csv.h"
 #include "hndp/trainer/task.h"
 #include "hndp/trainer/writing/font_digits.h"
+#include "hndp/trainer/writing/mnist_digits.h"
 
 namespace {
 
@@ -34,6 +38,7 @@ struct SimOptions {
   std::string out;
   std::string trajectory;
   int per_style = 1;
+  int per_digit = 20;
   int obs_per_region = 1;
 };
 
@@ -134,13 +139,38 @@ void RunDigitPhotos(const SimOptions& o) {
     if (ec) throw hndp::cli::UserError(dir.string() + ": " + ec.message());
     for (int s = 0; s < hndp::trainer::writing::kFontStyles; ++s)
       for (int k = 0; k < o.per_style; ++k, ++n)
-        WriteImageAtomically((dir / (hndp::trainer::writing::FontStyleName(s) + "-" +
-                                     std::to_string(k) + ".png"))
-                                 .string(),
-                             hndp::trainer::writing::FontDigitPhoto(d, s, o.seed * 1000 + k));
+        WriteImageAtomically(
+            (dir / (hndp::trainer::writing::FontStyleName(s) + "-" + std::to_string(k) + ".png"))
+                .string(),
+            hndp::trainer::writing::FontDigitPhoto(d, s, o.seed * 1000 + k));
   }
   std::printf("%s: %d digit photos (10 digits x %d font styles x %d)\n", o.out.c_str(), n,
               hndp::trainer::writing::kFontStyles, o.per_style);
+}
+
+void RunMnistHeldOut(const SimOptions& o) {
+  namespace w = hndp::trainer::writing;
+  if (o.per_digit < 1 || o.per_digit > w::kMnistHeldOut)
+    throw hndp::cli::UserError("--per-digit must be 1.." + std::to_string(w::kMnistHeldOut));
+  const w::MnistDigits* m = nullptr;
+  try {
+    m = &w::CachedMnistDigits();
+  } catch (const std::runtime_error& e) {
+    throw hndp::cli::UserError(e.what());
+  }
+  namespace fs = std::filesystem;
+  for (int d = 0; d < 10; ++d) {
+    const fs::path dir = fs::path(o.out) / std::to_string(d);
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) throw hndp::cli::UserError(dir.string() + ": " + ec.message());
+    for (int k = 0; k < o.per_digit; ++k)
+      WriteImageAtomically(
+          (dir / ("mnist-" + std::to_string(w::MnistDigits::TrainCount(d) + k) + ".png")).string(),
+          w::MnistPhoto(m->HeldOut(d, k)));
+  }
+  std::printf("%s: %d held-out MNIST digits (10 x %d, 100 x 100, white on black)\n", o.out.c_str(),
+              10 * o.per_digit, o.per_digit);
 }
 
 hndp::cli::Registrar reg("sim", [](CLI::App& app) {
@@ -177,6 +207,12 @@ hndp::cli::Registrar reg("sim", [](CLI::App& app) {
   photos->add_option("--seed", o->seed, "seed")->capture_default_str();
   photos->add_option("--out", o->out, "output folder")->required();
   photos->callback([o] { RunDigitPhotos(*o); });
+  auto* mnist = sim->add_subcommand("mnist-held-out",
+                                    "the held-out real MNIST digits as PNGs (for eval --images)");
+  mnist->add_option("--per-digit", o->per_digit, "digits per class (1..100)")
+      ->capture_default_str();
+  mnist->add_option("--out", o->out, "output folder")->required();
+  mnist->callback([o] { RunMnistHeldOut(*o); });
 });
 
 }  // namespace

@@ -1,7 +1,7 @@
 // `hndp train`: H-NDP (Algorithm 1) end to end, docs/HNDP.md.
 //   hndp train (--task scoop | --data DIR) [--config cfg.json] --out model.hndp
 //              [--checkpoint-dir D [--resume]] [--seed S] [--progress] [--max-epochs N]
-//              [--models-dir D] [--pretrained-dir D]
+//              [--models-dir D] [--pretrained-dir D] [--pretrain-digits mnist|DIR ...]
 //   hndp train --round k --recordings DIR --labels L.csv --checkpoint-dir D
 //              (--task T | --data DIR) [--config cfg.json] --out model-k+1.hndp
 #include <unistd.h>
@@ -29,6 +29,7 @@ namespace fs = std::filesystem;
 struct TrainOptions {
   std::string task, data, config, out, checkpoint_dir, models_dir, pretrained_dir;
   std::string recordings, labels;
+  std::vector<std::string> pretrain_digits;
   int round = -1;
   bool resume = false, progress = false;
   int max_epochs = 0;
@@ -59,6 +60,7 @@ void RunTrain(const TrainOptions& o) {
   TrainingInputs inputs;
   try {
     cfg = o.config.empty() ? BudgetPreset("small") : ReadTrainConfig(o.config);
+    if (!o.pretrain_digits.empty()) cfg.pretrain_digits = o.pretrain_digits;
     if (!o.task.empty()) {
       try {
         task = MakeTask(o.task);
@@ -198,6 +200,10 @@ hndp::cli::Registrar reg("train", [](CLI::App& app) {
   t->add_option("--pretrained-dir", o->pretrained_dir,
                 "keep the pretrained trunk in D; a run with the same pretraining inputs "
                 "(another method or round count) starts from it");
+  t->add_option("--pretrain-digits", o->pretrain_digits,
+                "writing: real digits to pretrain on, 'mnist' (the default, the cached MNIST "
+                "digits) or a folder laid out as for eval --images; repeat to pool them")
+      ->take_all();
   t->add_option("--eval-trials", o->eval_trials,
                 "simulated task: evaluate the final model on N held-out scenes");
   t->add_option("--round", o->round, "robot: refine with round k's recordings -> model k+1");

@@ -6,16 +6,22 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <cstdio>
 #include <filesystem>
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <string>
 
 #include "hndp/trainer/dataset.h"
 #include "hndp/trainer/driver/evaluate.h"
 #include "hndp/trainer/driver/hndp_driver.h"
 #include "hndp/trainer/task.h"
+#include "hndp/trainer/writing/digit_photo.h"
+#include "hndp/trainer/writing/font_digits.h"
+#include "hndp/trainer/writing/mnist_digits.h"
 #include "image_compare.h"
+#include "mnist_cache.h"
 #include "scratch_dir.h"
 
 namespace hndp::trainer::driver {
@@ -24,6 +30,7 @@ namespace {
 using hndp::test::MeanAbsDiff;
 
 TEST(WritingInputs, PretrainingAndWriterObservationsAreOtherPeoplesDigits) {
+  HNDP_REQUIRE_MNIST_CACHE();
   const std::unique_ptr<Task> task = MakeTask("write");
   const SimImageSource images(*task);
   TrainConfig c = BudgetPreset("small");
@@ -48,7 +55,17 @@ TEST(WritingInputs, PretrainingAndWriterObservationsAreOtherPeoplesDigits) {
     EXPECT_GT(MeanAbsDiff(images.Load(*others[0]), images.Load(*others[1])), 3.0);  // two writers
   }
   ASSERT_EQ(in.pretrain.size(), 20u);
-  ASSERT_EQ(in.pretrain_check.size(), 2u);  // one tenth more, never trained on
+  // Scored on every held-out real digit, as it is (no photo nuisance).
+  ASSERT_EQ(in.pretrain_check.size(), 10u * writing::kMnistHeldOut);
+  std::array<int, 10> seen{};
+  for (const Observation& o : in.pretrain_check) {
+    const int k = seen[size_t(o.label)]++;
+    if (k % 33 != 0) continue;
+    const cv::Mat real =
+        writing::MnistObservation(writing::CachedMnistDigits().HeldOut(o.label, k));
+    EXPECT_EQ(MeanAbsDiff(images.Load(o), real), 0.0) << "digit " << o.label << ", held-out " << k;
+  }
+  for (int d = 0; d < 10; ++d) EXPECT_EQ(seen[size_t(d)], writing::kMnistHeldOut);
   for (const Observation& o : in.pretrain) {
     ASSERT_GE(o.label, 0);
     const Observation* own = nullptr;
@@ -62,6 +79,68 @@ TEST(WritingInputs, PretrainingAndWriterObservationsAreOtherPeoplesDigits) {
   const TrainingInputs s = InputsFromTask(*scoop, c, 1);
   EXPECT_EQ(s.state.observations.size(), size_t(scoop->RegionCount(Split::kTrain)));
   EXPECT_DOUBLE_EQ(s.state.config.lr, 3e-4);
+}
+
+// Real handwriting replaces most of the generator's: a share real_digits of
+// the pretraining digits and writer observations are real (rounds above the
+// generator's 1000 in the pretraining stream), each a digit of the training
+// part; a user's folder replaces or joins MNIST.
+TEST(WritingInputs, RealDigitsAreTheConfiguredShareAndComeFromTheGivenSources) {
+  HNDP_REQUIRE_MNIST_CACHE();
+  const std::unique_ptr<Task> task = MakeTask("write");
+  const SimImageSource images(*task);
+  TrainConfig c = BudgetPreset("small");
+  c.obs_per_region = 1;
+  c.writer_obs = 20;
+  c.pretrain_scenes = 400;
+  auto real_share = [](const std::vector<Observation>& v) {
+    int real = 0, n = 0;
+    for (const Observation& o : v)
+      if (o.round >= 1000) real += o.round > 1000, ++n;
+    return double(real) / n;
+  };
+  const TrainingInputs mixed = InputsFromTask(*task, c, 1);
+  EXPECT_NEAR(real_share(mixed.pretrain), 0.75, 0.06);
+  EXPECT_NEAR(real_share(mixed.state.observations), 0.75, 0.08);
+  c.real_digits = 0;  // the generator only, as before real digits
+  const TrainingInputs gen = InputsFromTask(*task, c, 1);
+  EXPECT_EQ(real_share(gen.pretrain), 0.0);
+  EXPECT_EQ(real_share(gen.state.observations), 0.0);
+
+  // A user's folder alone: every real digit is one of its images.
+  const hndp::test::ScratchDir scratch("hndp_user_digits");
+  for (int d = 0; d < 10; ++d)
+    ASSERT_TRUE(
+        cv::imwrite(scratch / (std::to_string(d) + "_mine.png"), writing::FontDigitPhoto(d, 1, 7)));
+  c.real_digits = 1;
+  c.pretrain_digits = {scratch.path()};
+  c.pretrain_scenes = 20;
+  const TrainingInputs user = InputsFromTask(*task, c, 1);
+  for (const Observation& o : user.pretrain) {
+    ASSERT_EQ(o.image, scratch / (std::to_string(o.label) + "_mine.png"));
+    EXPECT_EQ(MeanAbsDiff(images.Load(o), writing::LoadDigitObservation(o.image)), 0.0);
+    const FileImageSource files(&images);  // as `hndp train` reads them
+    EXPECT_EQ(MeanAbsDiff(files.Load(o), writing::LoadDigitObservation(o.image)), 0.0);
+  }
+  // With MNIST: both sources.
+  c.pretrain_digits = {"mnist", scratch.path()};
+  c.pretrain_scenes = 200;
+  const TrainingInputs both = InputsFromTask(*task, c, 1);
+  int from_files = 0;
+  for (const Observation& o : both.pretrain) from_files += !o.image.empty();
+  EXPECT_GT(from_files, 60);
+  EXPECT_LT(from_files, 140);
+  // A folder without a 3, and no MNIST.
+  std::filesystem::remove(scratch / "3_mine.png");
+  c.pretrain_digits = {scratch.path()};
+  try {
+    InputsFromTask(*task, c, 1);
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(),
+                 "pretrain digits: no image of digit 3 in the folders given (every digit needs "
+                 "one, or add mnist)");
+  }
 }
 
 // A robot's writing dataset is named by its cell, not "write": its digit
@@ -110,6 +189,7 @@ TEST(WritingInputs, DatasetWithDigitLabelsTrainsAsWritingWhateverItsName) {
 // trunk pretrained on the demonstrator's own 10 digits this wrote 0-1 of 10
 // held-out digits; what it must show is that other writers' digits are read.
 TEST(WritingLoop, SmallBudgetWritesDigitsOfWritersItNeverSaw) {
+  HNDP_REQUIRE_MNIST_CACHE();
   const std::unique_ptr<Task> task = MakeTask("write");
   const SimImageSource images(*task);
   SimExecutor sim(*task);

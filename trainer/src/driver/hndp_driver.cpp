@@ -1,6 +1,7 @@
 #include "hndp/trainer/driver/hndp_driver.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -20,6 +21,8 @@
 #include "hndp/trainer/nn/checkpoint.h"
 #include "hndp/trainer/nn/image_input.h"
 #include "hndp/trainer/nn/parallel.h"
+#include "hndp/trainer/writing/digit_photo.h"
+#include "hndp/trainer/writing/mnist_digits.h"
 
 #include "driver/driver_steps.h"
 
@@ -32,6 +35,55 @@ namespace {
 // Round of the scenes of the pretraining stream: the object anywhere over the
 // training area; writing: the digit in other people's handwriting.
 constexpr int kPretrainRound = 1000;
+// Writing's real handwriting in that stream (TrainConfig::pretrain_digits):
+// an MNIST digit of the training part picked by the seed, the seed-th
+// held-out MNIST digit (pretraining's score only), a user's image file.
+constexpr int kRealDigitRound = kPretrainRound + 1;
+constexpr int kHeldOutDigitRound = kPretrainRound + 2;
+constexpr int kUserDigitRound = kPretrainRound + 3;
+
+// Writing's real digits: the cached MNIST and/or the users' labelled images.
+struct RealDigits {
+  bool mnist = false;
+  std::array<std::vector<std::string>, 10> files;  // by digit
+};
+
+RealDigits OpenRealDigits(const TrainConfig& c) {
+  RealDigits r;
+  try {
+    for (const std::string& e : c.pretrain_digits) {
+      if (e == "mnist") {
+        r.mnist = true;
+        writing::CachedMnistDigits();  // a missing cache fails now, not mid-run
+        continue;
+      }
+      for (const writing::DigitImageFile& f : writing::ListDigitImages(e))
+        r.files[size_t(f.digit)].push_back(f.path);
+    }
+  } catch (const std::runtime_error& e) {
+    throw ConfigError(std::string("pretrain digits: ") + e.what());
+  }
+  for (int d = 0; d < 10 && !r.mnist; ++d)
+    if (r.files[size_t(d)].empty())
+      throw ConfigError("pretrain digits: no image of digit " + std::to_string(d) +
+                        " in the folders given (every digit needs one, or add mnist)");
+  return r;
+}
+
+// Makes the pretraining observation `o` (its label and seed set) a real digit
+// for a share `real_digits` of seeds; the others stay the generator's.
+void ChooseDigitSource(const RealDigits& r, double real_digits, Observation* o) {
+  const uint64_t pick = Mix(o->seed, 0xD1617);
+  if (double(pick >> 11) * 0x1.0p-53 >= real_digits) return;
+  const std::vector<std::string>& files = r.files[size_t(o->label)];
+  const uint64_t which = Mix(pick, 1);
+  if (files.empty() || (r.mnist && which % 2 == 0)) {
+    o->round = kRealDigitRound;
+  } else {
+    o->round = kUserDigitRound;
+    o->image = files[(which >> 1) % files.size()];
+  }
+}
 
 double Rms(const std::vector<double>& a, const std::vector<double>& b) {
   double s = 0;
@@ -170,13 +222,17 @@ bool WritesDigits(const Task& task) { return task.GetRegion(Split::kTrain, 0).la
 
 cv::Mat SimImageSource::Load(const Observation& o) const {
   Scene scene = task_.SampleScene(Split::kTrain, o.region, o.round, o.seed);
-  if (o.round >= kPretrainRound)  // the pretraining stream
+  if (o.round == kUserDigitRound)
+    return task_.RenderObservation(task_.SceneFromImage(o.image, scene.label));
+  if (o.round == kRealDigitRound || o.round == kHeldOutDigitRound)
+    scene = task_.RealDigitScene(scene, o.seed, o.round == kHeldOutDigitRound);
+  else if (o.round >= kPretrainRound)  // the pretraining stream
     scene = task_.PretrainingScene(scene, o.object[0], o.object[1], o.seed);
   return task_.RenderObservation(scene);
 }
 
 cv::Mat FileImageSource::Load(const Observation& o) const {
-  if (o.image.empty()) {
+  if (o.image.empty() || (sim_ && o.round == kUserDigitRound)) {
     if (!sim_) throw std::runtime_error("observation of a simulated scene but no simulated task");
     return sim_->Load(o);
   }
@@ -200,6 +256,7 @@ TrainingInputs InputsFromTask(const Task& task, const TrainConfig& config, uint6
   TrainingState& s = in.state;
   // Digit-labelled regions (writing): writing presets, digit pretraining.
   const bool digits = WritesDigits(task);
+  const RealDigits real = digits ? OpenRealDigits(config) : RealDigits{};
   s.config = ConfigForTask(config, digits);
   s.seed = seed;
   s.task = task.Name();
@@ -248,8 +305,10 @@ TrainingInputs InputsFromTask(const Task& task, const TrainConfig& config, uint6
       observe(i, 0, Mix(seed, 0, i, k), i * d + k % d);
     // Writing: the digit in other people's handwriting, learning the same
     // expert (the operator's labelled digits; the paper pretrains on them).
-    for (int k = 0; digits && k < config.writer_obs; ++k)
+    for (int k = 0; digits && k < config.writer_obs; ++k) {
       observe(i, kPretrainRound, Mix(seed, 0x4817, i, k), i * d);
+      ChooseDigitSource(real, config.real_digits, &s.observations.back());
+    }
   }
   // Pretraining scenes: the object anywhere over the training area (+3 cm),
   // like the paper's 150-250 extra locations; writing: handwritten digits.
@@ -269,7 +328,23 @@ TrainingInputs InputsFromTask(const Task& task, const TrainConfig& config, uint6
     o.object[2] = scene.object.z;
     o.label = scene.label;
     o.q.assign(scene.start_q.begin(), scene.start_q.begin() + dof);
+    if (digits && k < config.pretrain_scenes) ChooseDigitSource(real, config.real_digits, &o);
+    // Writing scores the trunk on real digits no training reads: the held-out
+    // MNIST digits (kMnistHeldOut per digit) instead of these.
+    if (digits && real.mnist && k >= config.pretrain_scenes) continue;
     (k < config.pretrain_scenes ? in.pretrain : in.pretrain_check).push_back(std::move(o));
+  }
+  for (int k = 0; digits && real.mnist && k < m * writing::kMnistHeldOut; ++k) {
+    Observation o;
+    o.region = k % m;
+    o.round = kHeldOutDigitRound;
+    o.seed = uint64_t(k / m);  // the held-out index
+    const Scene scene = task.SampleScene(Split::kTrain, o.region, o.round, o.seed);
+    o.has_object = true;
+    o.object[0] = scene.object.x, o.object[1] = scene.object.y, o.object[2] = scene.object.z;
+    o.label = scene.label;
+    o.q.assign(scene.start_q.begin(), scene.start_q.begin() + dof);
+    in.pretrain_check.push_back(std::move(o));
   }
   return in;
 }

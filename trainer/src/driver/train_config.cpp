@@ -152,6 +152,18 @@ TrainConfig ParseTrainConfig(const json& j, const std::string& source) {
   r.Num("beta", &c.beta, 0, false);
   r.Int("obs_per_region", &c.obs_per_region, 1);
   r.Int("writer_obs", &c.writer_obs, 0);
+  if (const json* v = r.Get("pretrain_digits")) {
+    if (!v->is_array() || v->empty())
+      r.Fail("pretrain_digits", "expected a non-empty array of \"mnist\" or folders");
+    c.pretrain_digits.clear();
+    for (const json& e : *v) {
+      if (!e.is_string() || e.get<std::string>().empty())
+        r.Fail("pretrain_digits", "expected \"mnist\" or a folder, got " + e.dump());
+      c.pretrain_digits.push_back(e.get<std::string>());
+    }
+  }
+  r.Num("real_digits", &c.real_digits, 0, false);
+  if (c.real_digits > 1) r.Fail("real_digits", "expected a share 0..1");
   r.Int("regions", &c.regions, 0);
   r.Int("demos_per_region", &c.demos_per_region, 1);
   r.Bool("local_to_global", &c.local_to_global);
@@ -226,6 +238,8 @@ json TrainConfigToJson(const TrainConfig& c) {
             {"beta", c.beta},
             {"obs_per_region", c.obs_per_region},
             {"writer_obs", c.writer_obs},
+            {"pretrain_digits", c.pretrain_digits},
+            {"real_digits", c.real_digits},
             {"regions", c.regions},
             {"demos_per_region", c.demos_per_region},
             {"local_to_global", c.local_to_global},
@@ -259,7 +273,8 @@ TrainConfig ConfigForTask(const TrainConfig& c, bool digits) {
 
 json TrainConfigForTaskJson(const TrainConfig& c, bool digits) {
   json j = TrainConfigToJson(ConfigForTask(c, digits));
-  if (!digits) j.erase("writer_obs");
+  if (!digits)
+    for (const char* k : {"writer_obs", "pretrain_digits", "real_digits"}) j.erase(k);
   return j;
 }
 

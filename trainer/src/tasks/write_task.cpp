@@ -12,6 +12,7 @@
 #include <string>
 
 #include "hndp/kinematics.h"
+#include "hndp/trainer/rng.h"
 #include "hndp/trainer/tabletop.h"
 #include "hndp/trainer/task.h"
 #include "hndp/trainer/trajectory_check.h"
@@ -20,8 +21,8 @@
 #include "hndp/trainer/writing/digit_recogniser.h"
 #include "hndp/trainer/writing/digit_strokes.h"
 #include "hndp/trainer/writing/handwriting.h"
+#include "hndp/trainer/writing/mnist_digits.h"
 #include "hndp/trainer/writing/pen_writing.h"
-#include "hndp/trainer/rng.h"
 
 namespace hndp::trainer {
 namespace {
@@ -159,6 +160,17 @@ class WriteTask final : public Task {
     return scene;
   }
 
+  Scene RealDigitScene(Scene scene, uint64_t seed, bool held_out) const override {
+    const int digit = SceneDigit(scene);
+    const uint64_t index = held_out ? MnistDigits::TrainCount(digit) + seed % kMnistHeldOut
+                                    : seed % uint64_t(MnistDigits::TrainCount(digit));
+    scene.extra.erase("handwriting_seed");
+    scene.extra.erase("hands");
+    scene.extra["mnist_index"] = index;
+    if (held_out) scene.extra.erase("image");  // scored as it is: no photo nuisance
+    return scene;
+  }
+
   Scene SceneFromImage(const std::string& image_file, int label) const override {
     if (label < 0 || label >= kDigitCount)
       throw std::invalid_argument("write: digit " + std::to_string(label) + " is not 0..9");
@@ -180,7 +192,14 @@ class WriteTask final : public Task {
     if (scene.extra.contains("image_file"))
       return LoadDigitObservation(scene.extra["image_file"].get<std::string>());
     cv::Mat clean;
-    if (scene.extra.contains("handwriting_seed")) {
+    if (scene.extra.contains("mnist_index")) {  // a real digit, RealDigitScene
+      const auto& i = scene.extra["mnist_index"];
+      if (!i.is_number_unsigned() || i.get<uint64_t>() >= uint64_t(kMnistCount[digit]))
+        throw std::invalid_argument("write scene: extra.mnist_index must be 0.." +
+                                    std::to_string(kMnistCount[digit] - 1) + " for digit " +
+                                    std::to_string(digit));
+      clean = MnistObservation(CachedMnistDigits().images[digit][i.get<size_t>()]);
+    } else if (scene.extra.contains("handwriting_seed")) {
       const auto& hs = scene.extra["handwriting_seed"];
       if (!hs.is_number_unsigned())
         throw std::invalid_argument(

@@ -164,6 +164,16 @@ class Task {
     return scene;
   }
 
+  // Writing: `scene` showing a real handwritten digit of its label (the
+  // MNIST digits tools/bootstrap caches, docs/WRITING.md): one of the
+  // training part picked by `seed`, or with `held_out` the seed-th held-out
+  // one, which no training reads. Other tasks keep the default, which throws
+  // std::invalid_argument.
+  virtual Scene RealDigitScene(Scene scene, uint64_t seed, bool held_out) const {
+    (void)scene, (void)seed, (void)held_out;
+    throw std::invalid_argument(Name() + ": real digits belong to a task whose label is a digit");
+  }
+
   // A picture of what the execution did, for eval plots: scoop/pour draw the
   // tool path over the scene image, writing draws the digit beside the input.
   virtual cv::Mat RenderOutcome(const Scene& scene, const JointTrajectory& executed) const = 0;

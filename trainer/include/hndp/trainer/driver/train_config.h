@@ -36,6 +36,13 @@ struct TrainConfig {
   // Writing: images of each digit in other people's handwriting (the
   // pretraining stream) that learn its region's expert from round 0.
   int writer_obs = 0;
+  // Writing: where the pretraining digits and writer_obs come from. Each entry
+  // is "mnist" (the real MNIST digits tools/bootstrap caches) or a folder of
+  // labelled digit images (the layout of `hndp eval --images`); several are
+  // pooled. A share `real_digits` of those images are real, the rest the
+  // handwriting generator's (augmentation). docs/WRITING.md.
+  std::vector<std::string> pretrain_digits{"mnist"};
+  double real_digits = 0.75;
   int regions = 0;           // use the first N training regions (0 = all)
   int demos_per_region = 1;  // 5 = the "5x demos" baselines
   bool local_to_global =
