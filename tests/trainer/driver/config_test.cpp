@@ -38,6 +38,10 @@ TEST(TrainConfig, PresetThenFields) {
   EXPECT_DOUBLE_EQ(pour.at("lr").get<double>(), BudgetPreset("small").lr);
   EXPECT_EQ(write.at("writer_obs"), BudgetPreset("small").writer_obs);
   EXPECT_FALSE(pour.contains("writer_obs"));
+  EXPECT_EQ(write.at("pretrain_digits"), nlohmann::json::array({"mnist"}));
+  EXPECT_DOUBLE_EQ(write.at("real_digits").get<double>(), 0.75);
+  EXPECT_FALSE(pour.contains("pretrain_digits"));  // other tasks' models are as before
+  EXPECT_FALSE(pour.contains("real_digits"));
 }
 
 // The progress ETA's work: later rounds distil more observations.
@@ -108,6 +112,16 @@ TEST(TrainConfig, WritingHasItsOwnRatesUnlessGiven) {
                    0.25);
   EXPECT_EQ(Error(R"({"writer_obs":-1})"),
             "cfg.json: field 'writer_obs': expected an integer >= 0, got -1");
+  EXPECT_EQ(Error(R"({"real_digits":1.5})"),
+            "cfg.json: field 'real_digits': expected a share 0..1");
+  EXPECT_EQ(
+      Error(R"({"pretrain_digits":[]})"),
+      "cfg.json: field 'pretrain_digits': expected a non-empty array of \"mnist\" or folders");
+  EXPECT_EQ(Error(R"({"pretrain_digits":["mnist", 3]})"),
+            "cfg.json: field 'pretrain_digits': expected \"mnist\" or a folder, got 3");
+  EXPECT_EQ(ParseTrainConfig(nlohmann::json::parse(R"({"pretrain_digits":["mnist","mine/"]})"), "c")
+                .pretrain_digits,
+            (std::vector<std::string>{"mnist", "mine/"}));
 }
 
 TEST(Table1, MethodsKeepTheBudget) {
