@@ -13,6 +13,8 @@
 //     seed s at held-out location s % locations: the evaluation protocol's
 //     named sets (docs/TASKS.md, "Evaluation protocol"; `test` is what the
 //     docs report, nothing tunes on it). Reports per location and overall.
+//     --scenes-csv FILE (with --model on simulated scenes): per scene its
+//     draw, verdict, metrics and the tool's lowest point vs the expert's.
 //   hndp eval --task scoop --split test --trajectories DIR [--trials N] [--plots DIR]
 //     DIR holds one CSV per scene, named <split>-<region>-<trial>.csv (e.g.
 //     test-03-0.csv; t,j1..j7, 350 points at 50 Hz, optional t = 0 row), each
@@ -34,10 +36,12 @@
 
 #include "cli.h"
 #include "hndp/model.h"
+#include "hndp/trainer/atomic_file.h"
 #include "hndp/trainer/dataset.h"
 #include "hndp/trainer/demo_csv.h"
 #include "hndp/trainer/driver/evaluate.h"
 #include "hndp/trainer/driver/hndp_driver.h"
+#include "hndp/trainer/driver/scene_diagnostics.h"
 #include "hndp/trainer/driver/scene_seeds.h"
 #include "hndp/trainer/plot.h"
 #include "hndp/trainer/task.h"
@@ -58,6 +62,7 @@ struct EvalOptions {
   int trials = 1;
   uint64_t scene_seed = driver::kHeldOutSeed;
   std::string scene_seeds;  // the protocol's sets or a list (overrides trials, scene_seed)
+  std::string scenes_csv;   // per-scene diagnostics (SceneDiagnosticsCsv)
   bool trials_given = false;
   bool ignore_rate_limits = false;  // diagnostic: judge the motion, not its rates
 };
@@ -200,6 +205,12 @@ void Report(const EvalOptions& o, const Task& task, const std::string& what,
   }
 }
 
+void WriteScenesCsv(const EvalOptions& o, const Task& task, const driver::EvalResult& result) {
+  if (o.scenes_csv.empty()) return;
+  WriteFileAtomically(o.scenes_csv, driver::SceneDiagnosticsCsv(task, result));
+  std::printf("wrote %s (%zu scenes)\n", o.scenes_csv.c_str(), result.details.size());
+}
+
 void EvalModel(const EvalOptions& o, const Task& task, Split split) {
   const std::vector<uint8_t> bytes = ReadModel(o.model);
   const int regions = task.RegionCount(split);
@@ -218,6 +229,7 @@ void EvalModel(const EvalOptions& o, const Task& task, Split split) {
   }
   Report(o, task, SceneSetName(o, split), result, names);
   ReportPerLocation(task, result);
+  WriteScenesCsv(o, task, result);
 }
 
 // The model on the protocol's scenes: one per seed, named <split>-<location>-<k>
@@ -249,6 +261,7 @@ void EvalSceneSeeds(const EvalOptions& o, const Task& task, Split split) {
     what += " (" + o.scene_seeds + " set)";
   Report(o, task, what, result, names);
   ReportPerLocation(task, result);
+  WriteScenesCsv(o, task, result);
   const size_t tuned = driver::CountValidationSeeds(seeds);
   if (tuned > 0 && o.scene_seeds != "validation")
     std::printf(
@@ -336,6 +349,8 @@ void RunEval(const EvalOptions& o) {
     throw hndp::cli::UserError("give either --model or --trajectories, not both");
   if (o.scene_seed != driver::kHeldOutSeed && !o.images.empty())
     throw hndp::cli::UserError("--scene-seed draws simulated scenes; --images are the scenes");
+  if (!o.scenes_csv.empty() && (o.model.empty() || !o.images.empty()))
+    throw hndp::cli::UserError("--scenes-csv describes a --model's simulated scenes only");
   if (!o.images.empty()) {
     if (o.model.empty()) throw hndp::cli::UserError("--images needs --model FILE");
     if (!o.trajectories.empty())
@@ -365,6 +380,9 @@ hndp::cli::Registrar reg("eval", [](CLI::App& app) {
   s->add_option("--scene-seeds", o->scene_seeds,
                 "test | validation | seeds like 100000-100099 or 3,5,7-9 (one scene each, at "
                 "location seed % locations; docs/TASKS.md \"Evaluation protocol\")");
+  s->add_option("--scenes-csv", o->scenes_csv,
+                "write per scene its draw, verdict, metrics and the tool's lowest point (and the "
+                "expert's) as CSV");
   s->add_option("--images", o->images,
                 "write: folder of digit images DIR/<digit>/*.png or DIR/<digit>_*.png");
   s->add_option("--plots", o->plots, "write the tool path over each scene as PNG here");

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include "run_command.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -85,7 +86,8 @@ TEST(EvalCli, SceneSeedListsReportPerLocationAndKeepValidationApart) {
   EXPECT_EQ(old.out.find("note:"), std::string::npos) << old.out;
 
   // Twenty test seeds: two scenes at each location, none of them validation.
-  const Result fresh = RunHndp(eval + " --scene-seeds 100000-100019");
+  const std::string csv = (dir / "scenes.csv").string();
+  const Result fresh = RunHndp(eval + " --scene-seeds 100000-100019 --scenes-csv " + csv);
   ASSERT_EQ(fresh.code, 0) << fresh.out;
   EXPECT_NE(fresh.out.find("test-03-1, scene seed 100013: FAILURE"), std::string::npos)
       << fresh.out;
@@ -96,6 +98,11 @@ TEST(EvalCli, SceneSeedListsReportPerLocationAndKeepValidationApart) {
       << fresh.out;
   EXPECT_NE(fresh.out.find(", 09 0/2 (0-66%)\n"), std::string::npos) << fresh.out;
   EXPECT_EQ(fresh.out.find("note:"), std::string::npos) << fresh.out;
+  // One row per scene after the header, the seed first.
+  const std::string rows = hndp::test::ReadFile(csv);
+  EXPECT_EQ(std::count(rows.begin(), rows.end(), '\n'), 21) << rows;
+  EXPECT_EQ(rows.rfind("seed,location,success,reason,", 0), 0u) << rows;
+  EXPECT_NE(rows.find("\n100013,3,0,\""), std::string::npos) << rows;
 
   const struct {
     const char* flags;
@@ -104,6 +111,8 @@ TEST(EvalCli, SceneSeedListsReportPerLocationAndKeepValidationApart) {
       {" --scene-seeds 9-3", "hndp: error: --scene-seeds: range '9-3' runs backwards"},
       {" --scene-seeds 0-20000",
        "hndp: error: --scene-seeds: more than 10000 scenes (item '0-20000')"},
+      {" --images . --scenes-csv x.csv",
+       "hndp: error: --scenes-csv describes a --model's simulated scenes only"},
       {" --scene-seeds test --trials 2",
        "hndp: error: --scene-seeds lists the scenes; it does not take --trials or --scene-seed"},
   };

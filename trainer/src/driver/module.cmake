@@ -5,6 +5,7 @@ target_sources(hndp_trainer PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/labels.cpp
   ${CMAKE_CURRENT_LIST_DIR}/evaluate.cpp
   ${CMAKE_CURRENT_LIST_DIR}/scene_seeds.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/scene_diagnostics.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pretrain_cache.cpp
   ${CMAKE_CURRENT_LIST_DIR}/hndp_driver.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pretrain.cpp)
