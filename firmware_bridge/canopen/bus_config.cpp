@@ -104,6 +104,10 @@ bool ParseBusConfig(const std::string& text, const std::string& source, BusConfi
       m.direction = Number<int>(e, "direction", where, -1, 1, 1, false);
       if (m.direction == 0) throw Bad{where + "direction: must be 1 or -1"};
       for (int k = 0; k < i; ++k)
+        if (std::strcmp(c.joint[k].name, m.name) == 0)
+          throw Bad{where + "name: '" + name + "' is already used by joints[" + std::to_string(k) +
+                    "]"};
+      for (int k = 0; k < i; ++k)
         if (c.joint[k].node_id == m.node_id)
           throw Bad{where + "node_id: " + std::to_string(m.node_id) +
                     " is already used by joints[" + std::to_string(k) + "]"};

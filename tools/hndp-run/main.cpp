@@ -14,6 +14,7 @@
 //
 // Runtime + firmware bridge only: builds with HNDP_RUNTIME_ONLY (no OpenCV,
 // Ceres, CLI11 or nlohmann CMake packages), hence the small argv parser.
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -193,6 +194,27 @@ int main(int argc, char** argv) {
   Say("model   %s (%s, hash %016" PRIx64 ", %d joints, %d points at %.0f Hz, kernels %s)\n",
       args.model.c_str(), model->name(), model->content_hash(), dof, model->head().points,
       1.0 / model->head().control_period, policy->kernel_name());
+
+  // The recording, before any frame goes on the bus (docs/RECORDING.md): a run
+  // that cannot be recorded is not started.
+  if (!args.record.empty()) {
+    struct stat st;
+    if (::stat(args.record.c_str(), &st) == 0) {
+      Recording existing;
+      const RecordingError e = ReadRecording(args.record, &existing);
+      if (!e.ok()) Fail(std::string("--record: ") + RecordingErrorName(e.code) + ": " + e.message);
+      if (existing.header.joint_names != names)
+        Fail("--record " + args.record +
+             ": recording.json: robot.joints differ from the model's joints");
+    } else {
+      const size_t slash = args.record.find_last_of('/');
+      const std::string parent = slash == std::string::npos ? "." : args.record.substr(0, slash);
+      if (::stat((parent.empty() ? "/" : parent).c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+        Fail("--record " + args.record + ": the folder " + parent + " does not exist");
+      if (::access((parent.empty() ? "/" : parent).c_str(), W_OK) != 0)
+        Fail("--record " + args.record + ": the folder " + parent + " is not writable");
+    }
+  }
 
   // 2. Image, before any frame goes on the bus.
   std::string error;

@@ -1,11 +1,13 @@
 #include "cli.h"
 
+#include <unistd.h>
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 
 #include "hndp/model.h"
 #include "hndp/trainer/comm.h"
@@ -37,6 +39,20 @@ std::shared_ptr<hndp::Model> LoadModel(const std::string& path) {
   const hndp::Status s = hndp::Model::Load(path.c_str(), model.get());
   if (s.ok()) return model;
   throw UserError(hndp::deploy::ModelFileError(path, hndp::StatusCodeName(s.code()), s.message()));
+}
+
+void CheckOutputPath(const std::string& path, const std::string& flag) {
+  namespace fs = std::filesystem;
+  const std::string what = flag + " " + path + ": ";
+  if (path.empty()) throw UserError(flag + ": empty path");
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw UserError(what + "is a folder, expected a file name");
+  fs::path parent = fs::path(path).parent_path();
+  if (parent.empty()) parent = ".";
+  if (!fs::is_directory(parent, ec))
+    throw UserError(what + "the folder " + parent.string() + " does not exist");
+  if (::access(parent.c_str(), W_OK) != 0)
+    throw UserError(what + "the folder " + parent.string() + " is not writable");
 }
 
 std::vector<double> ParseDoubleList(const std::string& text, const std::string& what) {

@@ -61,6 +61,10 @@ std::shared_ptr<hndp::Model> LoadModel(const std::string& path);
 // other ranks waiting.
 void RunMpiJob(const std::function<void()>& command);
 
+// Checks before any work that `path` can be written: not a folder, its parent
+// folder exists and is writable. Throws UserError "<flag> <path>: ...".
+void CheckOutputPath(const std::string& path, const std::string& flag);
+
 // printf into a std::string (report lines; at most 511 characters).
 std::string Format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
 

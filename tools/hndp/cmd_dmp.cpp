@@ -12,6 +12,7 @@
 #include "hndp/trainer/demo_csv.h"
 #include "hndp/trainer/dmp_fit.h"
 #include "hndp/trainer/dmp_params_json.h"
+#include "hndp/trainer/input_range.h"
 #include "hndp/trainer/plot.h"
 
 namespace hndp::cli {
@@ -131,6 +132,13 @@ void RunFit(const FitArgs& a) {
   o.dy0_from_demo = a.dy0_from_demo;
   o.threads = a.threads;
   o.max_iterations = a.max_iterations;
+  if (const std::string bad = OutOfRange(a.max_iterations, 1, 100000); !bad.empty())
+    throw UserError("--max-iterations: " + bad);
+  if (const std::string bad = OutOfRange(a.threads, 1, 256); !bad.empty())
+    throw UserError("--threads: " + bad);
+  // Output paths first: a missing folder fails before the fit, not after it.
+  CheckOutputPath(a.out, "--out");
+  if (!a.plot.empty()) CheckOutputPath(a.plot, "--plot");
   if (!a.couple.empty()) {
     const Demo g = Guard([&] { return ReadDemoCsv(a.couple); });
     if (g.dof() != demo.dof()) {
@@ -187,6 +195,8 @@ void RunExample(const ExampleArgs& a) {
   if (!(a.rate > 0) || !(a.duration > 0) || a.rate * a.duration < 3) {
     throw UserError("example-demo: --rate and --duration must give at least 3 samples");
   }
+  if (const std::string bad = OutOfRange(a.rate * a.duration, 3, 1e6); !bad.empty())
+    throw UserError("example-demo: --rate x --duration (samples) " + bad);
   const double home[7] = {0, -M_PI / 4, 0, -3 * M_PI / 4, 0, M_PI / 2, M_PI / 4};
   const double move[7] = {0.6, 0.35, 0.0, 0.5, 0.0, -0.3, 0.4};  // net change
   const double bump[7] = {0.15, -0.2, 0.45, 0.25, -0.35, 0.2, 0.0};

@@ -7,7 +7,7 @@
 //     the task's outcome picture (tool path over the scene / digit beside the
 //     input). --scene-seed S draws other scenes of the same regions (camera,
 //     light, object jitter; writing: other writers) than the default 0, which
-//     the validation set starts with. Exit 0: the rate is the result.
+//     the validation set starts with.
 //   hndp eval --task pour --model m.hndp --scene-seeds test|validation|LIST
 //     one scene per seed (LIST: "100000-100099", "3,5,7-9"; at most 10000),
 //     seed s at held-out location s % locations: the evaluation protocol's
@@ -19,13 +19,14 @@
 //     DIR holds one CSV per scene, named <split>-<region>-<trial>.csv (e.g.
 //     test-03-0.csv; t,j1..j7, 350 points at 50 Hz, optional t = 0 row), each
 //     judged on the scene `--model` names the same way (its seed is printed;
-//     `hndp sim render --split test --region 3 --seed S` draws it). Exit 1 if
-//     any scene fails.
+//     `hndp sim render --split test --region 3 --seed S` draws it).
 //   hndp eval --task write --model m.hndp --images DIR [--plots DIR]
 //     runs the model on a folder of digit images from outside the simulator
 //     (DIR/<digit>/*.png or DIR/<digit>_*.png; photos, scans, MNIST PNGs),
 //     each converted as docs/WRITING.md "Outside images" says, and judges
-//     that the robot wrote that digit. Exit 0: the rate is the result.
+//     that the robot wrote that digit.
+//   Every form: exit 0 when every scene succeeded, 1 if any failed (the report
+//   is printed either way), 2 on bad input (docs/FORMATS.md).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -230,6 +231,7 @@ void EvalModel(const EvalOptions& o, const Task& task, Split split) {
   Report(o, task, SceneSetName(o, split), result, names);
   ReportPerLocation(task, result);
   WriteScenesCsv(o, task, result);
+  if (result.successes < result.trials) throw hndp::cli::ExitWith{hndp::cli::kExitFailure};
 }
 
 // The model on the protocol's scenes: one per seed, named <split>-<location>-<k>
@@ -268,6 +270,7 @@ void EvalSceneSeeds(const EvalOptions& o, const Task& task, Split split) {
         "note: %zu of these scenes have validation seeds (0-99999, what presets and A/B tests "
         "tune on); a figure to report uses --scene-seeds test\n",
         tuned);
+  if (result.successes < result.trials) throw hndp::cli::ExitWith{hndp::cli::kExitFailure};
 }
 
 // The model on a folder of outside digit images (writing).
@@ -293,6 +296,7 @@ void EvalImages(const EvalOptions& o, const Task& task) {
     throw RunFailure(o, task, bytes, e);
   }
   Report(o, task, "images", result, names);
+  if (result.successes < result.trials) throw hndp::cli::ExitWith{hndp::cli::kExitFailure};
 }
 
 // Recorded trajectories, each judged on the scene `--model` names the same way.
@@ -337,6 +341,7 @@ void RunEval(const EvalOptions& o) {
     throw hndp::cli::UserError(std::string("--split: ") + e.what());
   }
   if (o.trials < 1) throw hndp::cli::UserError("--trials must be >= 1");
+  if (!o.scenes_csv.empty()) hndp::cli::CheckOutputPath(o.scenes_csv, "--scenes-csv");
   if (!o.scene_seeds.empty()) {
     if (o.trials_given || o.scene_seed != driver::kHeldOutSeed)
       throw hndp::cli::UserError(

@@ -16,6 +16,7 @@
 #include "hndp/model.h"
 #include "hndp/model_builder.h"
 #include "hndp/policy.h"
+#include "hndp/trainer/image_file.h"
 #include "hndp/trainer/utc_time.h"
 #include "hndp/version.h"
 
@@ -163,8 +164,13 @@ struct InferOptions {
 };
 
 cv::Mat ReadImage(const std::string& path, int channels) {
-  cv::Mat img = cv::imread(path, channels == 1 ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
-  if (img.empty()) throw UserError(path + ": cannot read the image (PNG/JPEG expected)");
+  cv::Mat img;
+  try {
+    img =
+        hndp::trainer::ReadImageFile(path, channels == 1 ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
+  } catch (const hndp::trainer::ImageFileError& e) {
+    throw UserError(e.what());
+  }
   if (channels == 3) cv::cvtColor(img, img, cv::COLOR_BGR2RGB);  // models take RGB order
   return img;
 }
@@ -221,6 +227,8 @@ cv::Mat PlotTrajectory(const hndp::Model& m, const hndp::TrajectoryView& t, cons
 }
 
 void RunInfer(const InferOptions& o) {
+  hndp::cli::CheckOutputPath(o.out, "--out");
+  if (!o.plot.empty()) hndp::cli::CheckOutputPath(o.plot, "--plot");
   auto model = hndp::cli::LoadModel(o.model);
   const int dof = model->dof();
   const std::vector<double> q = hndp::cli::ParseDoubleList(o.joints, "--joints");

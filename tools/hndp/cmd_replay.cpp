@@ -14,7 +14,7 @@
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -296,8 +296,13 @@ void RunReplay(const ReplayOptions& o) {
   std::unique_ptr<hndp::Policy> policy;
   const hndp::Status cs = hndp::Policy::Create(model, &policy);
   if (!cs.ok()) throw UserError(o.model + ": " + cs.message());
-  if (!o.plots.empty() && std::system(("mkdir -p '" + o.plots + "'").c_str()) != 0)
-    throw UserError("--plots " + o.plots + ": cannot create the folder");
+  if (!o.plots.empty()) {  // std::filesystem, never a shell
+    std::error_code ec;
+    if (std::filesystem::exists(o.plots, ec) && !std::filesystem::is_directory(o.plots, ec))
+      throw UserError("--plots " + o.plots + ": exists and is not a folder");
+    std::filesystem::create_directories(o.plots, ec);
+    if (ec) throw UserError("--plots " + o.plots + ": cannot create the folder: " + ec.message());
+  }
 
   // Read (and check) every recording before replaying anything.
   std::vector<hndp::Recording> recs(o.recordings.size());
@@ -309,6 +314,8 @@ void RunReplay(const ReplayOptions& o) {
   }
   size_t total = 0;
   for (const hndp::Recording& r : recs) total += r.runs.size();
+  if (total == 0)
+    throw UserError("--recording: no runs to replay (\"runs\": [] in every recording)");
   std::printf("replay %s (%s, hash %016" PRIx64 ") on %zu run%s, tolerance %.0e rad\n",
               o.model.c_str(), model->name(), model->content_hash(), total, total == 1 ? "" : "s",
               o.tolerance);

@@ -20,6 +20,7 @@
 #include "hndp/trainer/atomic_file.h"
 #include "hndp/trainer/dataset.h"
 #include "hndp/trainer/demo_csv.h"
+#include "hndp/trainer/input_range.h"
 #include "hndp/trainer/task.h"
 #include "hndp/trainer/writing/font_digits.h"
 #include "hndp/trainer/writing/mnist_digits.h"
@@ -75,7 +76,9 @@ void AddSceneOptions(CLI::App* s, SimOptions* o) {
   s->add_option("--split", o->split, "train | test")->capture_default_str();
   s->add_option("--region", o->region, "region index within the split")->capture_default_str();
   s->add_option("--round", o->round, "refinement round (perturbations)")->capture_default_str();
-  s->add_option("--seed", o->seed, "seed of the perturbations")->capture_default_str();
+  s->add_option("--seed", o->seed, "seed of the perturbations")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   s->add_flag("--nominal", o->nominal, "the unperturbed scene (ignores --round/--seed)");
 }
 
@@ -122,14 +125,24 @@ void RunDataset(const SimOptions& o) {
   req.observations_per_region = o.obs_per_region;
   req.round = o.round;
   req.seed = o.seed;
-  if (o.obs_per_region < 1) throw hndp::cli::UserError("--obs-per-region must be >= 1");
-  const DatasetSummary s = WriteSimulatedDataset(*task, req, o.out);
+  if (const std::string bad = OutOfRange(o.obs_per_region, 1, kMaxObservationsPerRegion);
+      !bad.empty())
+    throw hndp::cli::UserError("--obs-per-region: " + bad);
+  if (const std::string bad = OutOfRange(o.round, 0, 1000); !bad.empty())
+    throw hndp::cli::UserError("--round: " + bad);
+  DatasetSummary s;
+  try {
+    s = WriteSimulatedDataset(*task, req, o.out);
+  } catch (const DatasetError& e) {
+    throw hndp::cli::UserError("--out " + std::string(e.what()));
+  }
   std::printf("%s: %s %s, %d regions, %d observations, %d demos\n", o.out.c_str(),
               task->Name().c_str(), o.split.c_str(), s.regions, s.observations, s.demos);
 }
 
 void RunDigitPhotos(const SimOptions& o) {
-  if (o.per_style < 1) throw hndp::cli::UserError("--per-style must be >= 1");
+  if (const std::string bad = OutOfRange(o.per_style, 1, 1000); !bad.empty())
+    throw hndp::cli::UserError("--per-style: " + bad);
   namespace fs = std::filesystem;
   int n = 0;
   for (int d = 0; d < 10; ++d) {
@@ -197,7 +210,7 @@ hndp::cli::Registrar reg("sim", [](CLI::App& app) {
   ds->add_option("--obs-per-region", o->obs_per_region, "observations (images) per region")
       ->capture_default_str();
   ds->add_option("--round", o->round, "refinement round")->capture_default_str();
-  ds->add_option("--seed", o->seed, "seed")->capture_default_str();
+  ds->add_option("--seed", o->seed, "seed")->capture_default_str()->check(CLI::NonNegativeNumber);
   ds->add_option("--out", o->out, "output folder")->required();
   ds->callback([o] { RunDataset(*o); });
   auto* photos = sim->add_subcommand(

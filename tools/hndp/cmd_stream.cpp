@@ -31,6 +31,8 @@
 #include "hndp/model.h"
 #include "hndp/policy.h"
 #include "hndp/safety.h"
+#include "hndp/trainer/image_file.h"
+#include "hndp/trainer/input_range.h"
 
 namespace {
 
@@ -110,6 +112,12 @@ struct CsvTrajectory {
   double period = 0;
 };
 
+// Streaming ceilings: one point per 0.1 ms .. 1 s, a final hold of at most 10 min,
+// at most 1e6 points (a 5.5 h trajectory at 50 Hz).
+constexpr double kMinPeriod = 1e-4, kMaxPeriod = 1;
+constexpr double kMaxHoldSeconds = 600;
+constexpr int kMaxCsvPoints = 1000000;
+
 CsvTrajectory ReadTrajectoryCsv(const std::string& path, int dof, double k_period) {
   std::ifstream in(path);
   if (!in) throw UserError(path + ": cannot open the trajectory");
@@ -156,6 +164,9 @@ CsvTrajectory ReadTrajectoryCsv(const std::string& path, int dof, double k_perio
     if (col != dof + 1)
       throw UserError(path + ":" + std::to_string(no) + ": " + std::to_string(col) +
                       " columns, expected " + std::to_string(dof + 1));
+    if (t.points >= kMaxCsvPoints)
+      throw UserError(path + ":" + std::to_string(no) + ": more than " +
+                      std::to_string(kMaxCsvPoints) + " trajectory points");
     times.push_back(row[0]);
     for (int j = 0; j < dof; ++j)
       t.q.push_back(static_cast<float>(row[static_cast<size_t>(j + 1)]));
@@ -165,6 +176,10 @@ CsvTrajectory ReadTrajectoryCsv(const std::string& path, int dof, double k_perio
     throw UserError(path + ": need at least 2 trajectory points, got " + std::to_string(t.points));
   t.period = timed ? times[1] - times[0] : k_period;
   if (!(t.period > 0)) throw UserError(path + ":3: time must increase ('t' column)");
+  if (timed && (t.period < kMinPeriod || t.period > kMaxPeriod))
+    throw UserError(path + ":3: time step " + hndp::trainer::ShortNumber(t.period) +
+                    " s: must be in [" + hndp::trainer::ShortNumber(kMinPeriod) + ", " +
+                    hndp::trainer::ShortNumber(kMaxPeriod) + "] s");
   if (timed) {
     for (int i = 1; i < t.points; ++i) {
       if (std::fabs((times[static_cast<size_t>(i)] - times[static_cast<size_t>(i - 1)]) -
@@ -196,7 +211,13 @@ void RunStream(const StreamCliOptions& o) {
     throw UserError("give either --model with --image, or --trajectory");
   if (!o.model.empty() && o.image.empty()) throw UserError("--model needs --image");
   if (!(o.rate >= 1.0 && o.rate <= 1000.0)) throw UserError("--rate: must be in 1..1000 Hz");
-  if (!(o.hold >= 0.0)) throw UserError("--hold: must be >= 0 s");
+  // Ceilings before any work (docs/BRIDGE.md): a typed 1e9 is an error, not std::bad_alloc.
+  if (const std::string bad = hndp::trainer::OutOfRange(o.hold, 0, kMaxHoldSeconds); !bad.empty())
+    throw UserError("--hold: " + bad + " s");
+  if (const std::string bad = hndp::trainer::OutOfRange(o.period, kMinPeriod, kMaxPeriod);
+      !bad.empty())
+    throw UserError("--period: " + bad + " s");
+
   hb::BusConfig cfg;
   std::string err;
   const std::string config_path = o.config.empty() ? HNDP_BRIDGE_DEFAULT_CONFIG : o.config;
@@ -214,6 +235,12 @@ void RunStream(const StreamCliOptions& o) {
                     std::to_string(robot.dof));
   std::vector<const char*> names(static_cast<size_t>(cfg.joints));
   for (int j = 0; j < cfg.joints; ++j) names[static_cast<size_t>(j)] = cfg.joint[j].name;
+  if (model)  // the drives must be the joints the model plans for, in its order
+    for (int j = 0; j < cfg.joints; ++j)
+      if (std::string(cfg.joint[j].name) != model->joint_name(j))
+        throw UserError(config_path + ": joints[" + std::to_string(j) + "].name: '" +
+                        cfg.joint[j].name + "', the model's joint " + std::to_string(j) + " is '" +
+                        model->joint_name(j) + "'");
 
   // The same --bus forms as hndp-run: sim, socketcan:can0, can0.
   hndp::deploy::BusSpec bus_spec;
@@ -227,8 +254,12 @@ void RunStream(const StreamCliOptions& o) {
   cv::Mat image;
   if (model) {
     const int ch = model->image().channels;
-    image = cv::imread(o.image, ch == 1 ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
-    if (image.empty()) throw UserError(o.image + ": cannot read the image (PNG/JPEG expected)");
+    try {
+      image =
+          hndp::trainer::ReadImageFile(o.image, ch == 1 ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
+    } catch (const hndp::trainer::ImageFileError& e) {
+      throw UserError(e.what());
+    }
     if (ch == 3) cv::cvtColor(image, image, cv::COLOR_BGR2RGB);
   }
 
@@ -441,9 +472,11 @@ hndp::cli::Registrar reg("stream", [](CLI::App& app) {
       ->capture_default_str();
   s->add_option("--log", o->log, "record every frame in candump -l format");
   s->add_option("--max-bus-load", o->max_bus_load,
-                "override the config's bus-load limit (fraction, e.g. 0.8)");
+                "override the config's bus-load limit (fraction, e.g. 0.8)")
+      ->check(CLI::Range(0.01, 1.0));
   s->add_option("--rt-priority", o->priority, "SCHED_FIFO priority 1..99 (0 = normal scheduling)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Range(0, 99));
   s->add_flag("--lock-memory", o->lock_memory, "mlockall() before streaming");
   s->add_flag("--virtual-time", o->virtual_time,
               "--bus sim only: run on a virtual clock (as fast as possible)");

@@ -54,6 +54,13 @@ void RunTrain(const TrainOptions& o) {
         "--round needs --recordings DIR, --labels L.csv and --checkpoint-dir D");
   if (!robot_round && (!o.recordings.empty() || !o.labels.empty()))
     throw hndp::cli::UserError("--recordings/--labels go with --round k");
+  if (o.resume && o.checkpoint_dir.empty())
+    throw hndp::cli::UserError("--resume needs --checkpoint-dir D (the run to continue)");
+  if (o.resume && !fs::exists(fs::path(o.checkpoint_dir) / "train.ckpt"))
+    throw hndp::cli::UserError("--resume: " + (fs::path(o.checkpoint_dir) / "train.ckpt").string() +
+                               ": no checkpoint to continue from");
+  // Every output path before any work: a typo fails now, not after training.
+  hndp::cli::CheckOutputPath(o.out, "--out");
   TrainConfig cfg;
   std::unique_ptr<Task> task;
   std::unique_ptr<Dataset> dataset;
@@ -132,7 +139,10 @@ void RunTrain(const TrainOptions& o) {
       std::printf("%s\n", line.c_str()), std::fflush(stdout);
     };
   if (!o.models_dir.empty() && lead) {
-    fs::create_directories(o.models_dir);
+    std::error_code ec;
+    fs::create_directories(o.models_dir, ec);
+    if (ec || !fs::is_directory(o.models_dir))
+      throw hndp::cli::UserError("--models-dir " + o.models_dir + ": cannot create the folder");
     ro.on_model = [&o](int round, const std::vector<uint8_t>& bytes) {
       WriteBytes((fs::path(o.models_dir) / ("model-" + std::to_string(round) + ".hndp")).string(),
                  bytes);
@@ -193,9 +203,12 @@ hndp::cli::Registrar reg("train", [](CLI::App& app) {
   t->add_option("--out", o->out, "output model (.hndp)")->required();
   t->add_option("--checkpoint-dir", o->checkpoint_dir, "checkpoint every epoch into D/train.ckpt");
   t->add_flag("--resume", o->resume, "continue from D/train.ckpt");
-  t->add_option("--seed", o->seed, "run seed")->capture_default_str();
+  t->add_option("--seed", o->seed, "run seed")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   t->add_flag("--progress", o->progress, "progress bar on stderr even when not a terminal");
-  t->add_option("--max-epochs", o->max_epochs, "stop after N epochs (continue with --resume)");
+  t->add_option("--max-epochs", o->max_epochs, "stop after N epochs (continue with --resume)")
+      ->check(CLI::Range(1, kMaxEpochs));
   t->add_option("--models-dir", o->models_dir, "also write every round's model-<k>.hndp here");
   t->add_option("--pretrained-dir", o->pretrained_dir,
                 "keep the pretrained trunk in D; a run with the same pretraining inputs "
@@ -205,8 +218,10 @@ hndp::cli::Registrar reg("train", [](CLI::App& app) {
                 "digits) or a folder laid out as for eval --images; repeat to pool them")
       ->take_all();
   t->add_option("--eval-trials", o->eval_trials,
-                "simulated task: evaluate the final model on N held-out scenes");
-  t->add_option("--round", o->round, "robot: refine with round k's recordings -> model k+1");
+                "simulated task: evaluate the final model on N held-out scenes")
+      ->check(CLI::Range(0, 1000));
+  t->add_option("--round", o->round, "robot: refine with round k's recordings -> model k+1")
+      ->check(CLI::Range(0, kMaxRounds));
   t->add_option("--recordings", o->recordings,
                 "robot: recording folder of round k (docs/RECORDING.md)");
   t->add_option("--labels", o->labels, "robot: labels CSV region,round,success[,run]");

@@ -42,6 +42,13 @@ struct DmpSettings {
   ForcingMode forcing = ForcingMode::kScaled;
 };
 
+// Ceilings DmpSettingsError checks (docs/DMP.md, "Ceilings").
+inline constexpr int kMaxDmpDof = 64;
+inline constexpr int kMaxDmpBasis = 1000;
+inline constexpr int kMaxDmpPoints = 100000;
+inline constexpr long long kMaxDmpSubsteps = 1000000;  // points * substeps_per_point
+inline constexpr double kMinDmpTau = 1e-3, kMaxDmpTau = 1e3;
+
 // nullptr when `s` is usable, else a static one-line explanation (no allocation).
 const char* DmpSettingsError(const DmpSettings& s) noexcept;
 

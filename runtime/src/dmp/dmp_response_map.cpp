@@ -8,15 +8,22 @@
 namespace hndp {
 
 const char* DmpSettingsError(const DmpSettings& s) noexcept {
-  if (s.dof < 1) return "DMP settings: dof must be >= 1";
+  // The ceilings (docs/DMP.md) keep a typed number from meaning hours of work
+  // or a rollout that overflows to NaN.
+  if (s.dof < 1 || s.dof > kMaxDmpDof) return "DMP settings: dof must be in [1, 64]";
   if (s.n_basis < 2) return "DMP settings: n_basis must be >= 2 (basis centres c_i use N-1)";
-  if (s.points < 1) return "DMP settings: points (T) must be >= 1";
+  if (s.n_basis > kMaxDmpBasis) return "DMP settings: n_basis must be in [2, 1000]";
+  if (s.points < 1 || s.points > kMaxDmpPoints)
+    return "DMP settings: points (T) must be in [1, 100000]";
   if (s.substeps_per_point < 1) return "DMP settings: substeps_per_point (l) must be >= 1";
-  if (static_cast<long long>(s.points) * s.substeps_per_point > 100000000LL)
-    return "DMP settings: points * substeps_per_point must be <= 1e8";
-  if (!(std::isfinite(s.a_x) && s.a_x > 0)) return "DMP settings: a_x must be finite and > 0";
-  if (!(std::isfinite(s.a_z) && s.a_z > 0)) return "DMP settings: a_z must be finite and > 0";
-  if (!(std::isfinite(s.tau) && s.tau > 0)) return "DMP settings: tau must be finite and > 0";
+  if (static_cast<long long>(s.points) * s.substeps_per_point > kMaxDmpSubsteps)
+    return "DMP settings: points * substeps_per_point must be in [1, 1000000]";
+  if (!(std::isfinite(s.a_x) && s.a_x > 0 && s.a_x <= 1000))
+    return "DMP settings: a_x must be in (0, 1000]";
+  if (!(std::isfinite(s.a_z) && s.a_z > 0 && s.a_z <= 10000))
+    return "DMP settings: a_z must be in (0, 10000]";
+  if (!(std::isfinite(s.tau) && s.tau >= kMinDmpTau && s.tau <= kMaxDmpTau))
+    return "DMP settings: tau must be in [0.001, 1000]";
   if (s.forcing != ForcingMode::kScaled && s.forcing != ForcingMode::kUnscaled)
     return "DMP settings: forcing must be scaled or unscaled";
   return nullptr;

@@ -10,6 +10,7 @@
 
 #include <cerrno>
 #include <cinttypes>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -53,6 +54,16 @@ bool ParseHex64(const std::string& s, uint64_t* out) {
 bool Exists(const std::string& path) {
   struct stat st;
   return ::stat(path.c_str(), &st) == 0;
+}
+
+// `rel` (which exists) resolved after symlinks lies inside `dir` resolved;
+// a missing file is left to the reader's "missing" error.
+bool ResolvesInside(const std::string& dir, const std::string& rel) {
+  char root[PATH_MAX], full[PATH_MAX];
+  if (!::realpath(dir.c_str(), root)) return true;
+  if (!::realpath((dir + "/" + rel).c_str(), full)) return errno == ENOENT;
+  const size_t n = std::strlen(root);
+  return std::strncmp(full, root, n) == 0 && (n == 1 || full[n] == '/');
 }
 
 bool IsDir(const std::string& path) {
@@ -436,11 +447,15 @@ RecordingError ReadRun(const std::string& dir, const std::string& file, const js
     f.Bad(p, "id", "must be a plain folder name");
   if (!err.ok()) return err;
 
-  // Files: paths are relative to the recording folder and stay inside it.
-  for (const std::string* rel : {&image_file, &traj_file, &stream_file})
-    if (rel->empty() || (*rel)[0] == '/' || rel->find("..") != std::string::npos)
-      return Err(Code::kBadField,
-                 file + ": " + p + ": file '" + *rel + "' must be a path inside the recording");
+  // Files: paths are relative to the recording folder and stay inside it,
+  // also after symlinks (a run's image.png linked to ../scene.png is refused).
+  const std::pair<const char*, const std::string*> files[] = {
+      {"image", &image_file}, {"trajectory", &traj_file}, {"stream", &stream_file}};
+  for (const auto& [field, rel] : files)
+    if (rel->empty() || (*rel)[0] == '/' || rel->find("..") != std::string::npos ||
+        !ResolvesInside(dir, *rel))
+      return Err(Code::kBadField, file + ": " + p + field + ".file: '" + *rel +
+                                      "' must be a path inside the recording folder");
 
   std::string image_bytes;
   RecordingError e = ReadAll(dir + "/" + image_file, &image_bytes);

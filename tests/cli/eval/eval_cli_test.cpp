@@ -31,7 +31,7 @@ TEST(EvalCli, BringUpModelFailsEveryHeldOutScoopWithReasonsAndPlots) {
 
   const Result r = RunHndp("eval --task scoop --model " + model +
                            " --split test --trials 1 --plots " + (dir / "plots").string());
-  ASSERT_EQ(r.code, 0) << r.out;
+  ASSERT_EQ(r.code, 1) << r.out;  // any failed scene: exit 1 (docs/FORMATS.md)
   // 10 held-out bowl locations, one trial each; a model that holds still never scoops.
   EXPECT_NE(r.out.find("scoop test: 0/10 succeeded = 0% (95% CI 0-28%, Wilson)"), std::string::npos)
       << r.out;
@@ -43,10 +43,10 @@ TEST(EvalCli, BringUpModelFailsEveryHeldOutScoopWithReasonsAndPlots) {
   // Other scenes of the same locations on request; the default seed is the documented one.
   const Result again = RunHndp("eval --task scoop --model " + model +
                                " --split test --scene-seed 0 --plots " + (dir / "same").string());
-  ASSERT_EQ(again.code, 0) << again.out;
+  ASSERT_EQ(again.code, 1) << again.out;
   const Result other = RunHndp("eval --task scoop --model " + model +
                                " --split test --scene-seed 7 --plots " + (dir / "other").string());
-  ASSERT_EQ(other.code, 0) << other.out;
+  ASSERT_EQ(other.code, 1) << other.out;
   EXPECT_NE(other.out.find("scoop test, scene seed 7: 0/10 succeeded"), std::string::npos)
       << other.out;
   const std::string first =
@@ -70,7 +70,7 @@ TEST(EvalCli, SceneSeedListsReportPerLocationAndKeepValidationApart) {
 
   const Result old = RunHndp(eval + " --trials 1 --plots " + (dir / "old").string());
   const Result listed = RunHndp(eval + " --scene-seeds 0-9 --plots " + (dir / "listed").string());
-  ASSERT_EQ(listed.code, 0) << listed.out;
+  ASSERT_EQ(listed.code, 1) << listed.out;  // every scene fails
   EXPECT_NE(listed.out.find("test-07-0, scene seed 7: FAILURE - "), std::string::npos)
       << listed.out;
   EXPECT_NE(listed.out.find("scoop test, scene seeds 0-9: 0/10 succeeded = 0% (95% CI 0-28%"),
@@ -88,7 +88,7 @@ TEST(EvalCli, SceneSeedListsReportPerLocationAndKeepValidationApart) {
   // Twenty test seeds: two scenes at each location, none of them validation.
   const std::string csv = (dir / "scenes.csv").string();
   const Result fresh = RunHndp(eval + " --scene-seeds 100000-100019 --scenes-csv " + csv);
-  ASSERT_EQ(fresh.code, 0) << fresh.out;
+  ASSERT_EQ(fresh.code, 1) << fresh.out;
   EXPECT_NE(fresh.out.find("test-03-1, scene seed 100013: FAILURE"), std::string::npos)
       << fresh.out;
   EXPECT_NE(fresh.out.find("scoop test, scene seeds 100000-100019: 0/20 succeeded"),
@@ -161,7 +161,7 @@ TEST(EvalCli, TrajectoriesAreJudgedOnTheScenesEvalModelNames) {
         << traj.out;
     const Result mod =
         RunHndp("eval --task scoop --model " + model + flags + " --plots " + (run / "m").string());
-    ASSERT_EQ(mod.code, 0) << mod.out;
+    ASSERT_EQ(mod.code, 1) << mod.out;  // never scoops either
     for (const char* plot : {"test-03-0_outcome.png", "test-03-0_joints.png"}) {
       const std::string expected = hndp::test::ReadFile((run / "m" / plot).string());
       ASSERT_FALSE(expected.empty()) << plot;
@@ -232,7 +232,7 @@ TEST(EvalCli, ImagesFolderIsJudgedPerImage) {
 
   const Result r = RunHndp("eval --task write --model " + model + " --images " + images +
                            " --plots " + (dir / "plots").string());
-  ASSERT_EQ(r.code, 0) << r.out;
+  ASSERT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("4/board.pgm: FAILURE - "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("7_scan.pgm: FAILURE - "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("write images: 0/2 succeeded = 0% (95% CI 0-66%, Wilson)"),
@@ -282,7 +282,7 @@ TEST(EvalCli, DigitPhotosFeedEvalImages) {
   ASSERT_EQ(RunHndp("model init --task write --seed 3 --out " + model).code, 0);
   const Result r =
       RunHndp("eval --task write --model " + model + " --images " + (dir / "photos").string());
-  ASSERT_EQ(r.code, 0) << r.out;
+  ASSERT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("9/script-complex-it-0.png: FAILURE - "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("write images: 0/160 succeeded"), std::string::npos) << r.out;
 }

@@ -196,7 +196,7 @@ TEST_F(ModelCli, InferBadArguments) {
   r = Hndp("infer --model " + P("s2.hndp") + " --image " + P("nope.png") + " --joints " + kHome +
            " --out " + P("x.csv"));
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(Contains(r.out, "nope.png: cannot read the image")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "nope.png: missing (or a broken symlink)")) << r.out;
   EXPECT_NE(access(P("x.csv").c_str(), F_OK), 0);
 }
 

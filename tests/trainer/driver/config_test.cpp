@@ -56,17 +56,30 @@ TEST(TrainConfig, DistillImagesLeftCountsTheGrowingRounds) {
 }
 
 TEST(TrainConfig, ErrorsNameTheField) {
-  EXPECT_EQ(Error(R"({"rounds":0})"), "cfg.json: field 'rounds': expected an integer >= 1, got 0");
+  EXPECT_EQ(Error(R"({"rounds":0})"), "cfg.json: field 'rounds': must be in [1, 100], got 0");
+  EXPECT_EQ(Error(R"({"n_basis":100000})"),
+            "cfg.json: field 'n_basis': must be in [2, 500], got 100000");
+  EXPECT_EQ(Error(R"({"epochs":1000000000000})"),
+            "cfg.json: field 'epochs': must be in [0, 100000], got 1000000000000");
+  EXPECT_EQ(Error(R"({"image":8})"),
+            "cfg.json: field 'image': must be 0 (native) or in [16, 1024], got 8");
+  EXPECT_EQ(Error(R"({"hidden":[0]})"),
+            "cfg.json: field 'hidden': widths must be integers in [1, 4096], got 0");
+  EXPECT_EQ(Error(R"({"robust_loss":"tukey:1"})"),
+            "cfg.json: field 'robust_loss': robust loss 'tukey:1': expected none, huber:<scale> "
+            "or cauchy:<scale>");
   EXPECT_EQ(Error(R"({"head":"mlp"})"), "cfg.json: field 'head': 'mlp' is not one of ndp, vanilla");
   EXPECT_EQ(Error(R"({"rouns":3})"), "cfg.json: unknown field 'rouns' (see docs/HNDP.md)");
   EXPECT_EQ(Error(R"({"lr_schedule":"step"})"),
             "cfg.json: field 'lr_schedule': 'step' is not one of cosine, constant");
   EXPECT_EQ(Error(R"({"refine_lr":0})"),
-            "cfg.json: field 'refine_lr': expected a number > 0.000000, got 0");
+            "cfg.json: field 'refine_lr': must be in (0, 1000], got 0");
   EXPECT_EQ(Error(R"({"budget":"huge"})"),
             "cfg.json: field 'budget': 'huge' is not one of tiny, small, paper");
   EXPECT_EQ(Error(R"({"convs":[[8,5]]})"),
-            "cfg.json: field 'convs': entry 0 is not [out_channels, kernel, stride]");
+            "cfg.json: field 'convs[0]': expected [out_channels, kernel, stride], got [8,5]");
+  EXPECT_EQ(Error(R"({"convs":[[8,5,9]]})"),
+            "cfg.json: field 'convs[0]': stride must be in [1, 8], got 9");
 }
 
 TEST(TrainConfig, DistillLearningRateIsACosinePerRound) {
@@ -111,9 +124,9 @@ TEST(TrainConfig, WritingHasItsOwnRatesUnlessGiven) {
   EXPECT_DOUBLE_EQ(TrainConfigForTaskJson(small, /*digits=*/false).at("refine_lr").get<double>(),
                    0.25);
   EXPECT_EQ(Error(R"({"writer_obs":-1})"),
-            "cfg.json: field 'writer_obs': expected an integer >= 0, got -1");
+            "cfg.json: field 'writer_obs': must be in [0, 10000], got -1");
   EXPECT_EQ(Error(R"({"real_digits":1.5})"),
-            "cfg.json: field 'real_digits': expected a share 0..1");
+            "cfg.json: field 'real_digits': must be in [0, 1], got 1.5");
   EXPECT_EQ(
       Error(R"({"pretrain_digits":[]})"),
       "cfg.json: field 'pretrain_digits': expected a non-empty array of \"mnist\" or folders");

@@ -294,6 +294,32 @@ TEST(HndpLoop, RobotRoundFromRecordingsAndLabels) {
         },
         LabelsError);
   }
+  // One verdict per recorded run: a run labelled twice, or a run left without
+  // a label, is the operator's mistake, named before anything is learned.
+  const struct {
+    const char* text;
+    std::string want;
+  } kInconsistent[] = {
+      {"region,round,success,run\ntrain-00,0,1,run-0001\ntrain-01,0,1,run-0001\n"
+       "train-02,0,1,run-0003\n",
+       ":3: run 'run-0001' is already labelled at line 2"},
+      {"region,round,success,run\ntrain-00,0,1,run-0001\ntrain-00,0,0,run-0001\n",
+       ":3: run 'run-0001' is already labelled at line 2"},
+      {"region,round,success\ntrain-00,0,1\ntrain-01,0,0\n",
+       ": run 'run-0003' of " + rec + " has no label for round 0 (2 labels, 3 runs)"},
+  };
+  for (const auto& c : kInconsistent) {
+    const std::string path = TempPath("inconsistent.csv");
+    std::ofstream(path) << c.text;
+    RecordingExecutor ex(rec, path);
+    try {
+      t->Run([&](int) -> RoundExecutor* { return &ex; }, {});
+      ADD_FAILURE() << c.text;
+    } catch (const LabelsError& e) {
+      EXPECT_EQ(std::string(e.what()), path + c.want) << c.text;
+    }
+    ASSERT_EQ(t->state().round, 0);  // nothing learned
+  }
   const std::vector<double> before = t->state().experts[0].rollout;
   RecordingExecutor ex(rec, labels);
   EXPECT_FALSE(t->Run([&](int r) -> RoundExecutor* { return r == 0 ? &ex : nullptr; }, {}));

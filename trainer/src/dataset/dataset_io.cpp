@@ -4,10 +4,15 @@
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <set>
 #include <sstream>
 
 #include "hndp/trainer/atomic_file.h"
 #include "hndp/trainer/dataset.h"
+#include "hndp/trainer/image_file.h"
+#include "hndp/trainer/input_range.h"
+#include "hndp/trainer/json_file.h"
+#include "hndp/trainer/path_inside.h"
 
 namespace hndp::trainer {
 
@@ -39,6 +44,9 @@ double Number(const json& j, const char* key, const std::string& file, const std
 int Integer(const json& j, const char* key, const std::string& file, const std::string& where) {
   const json& v = Field(j, key, file, where);
   if (!v.is_number_integer()) Fail(file, where + "." + key, "expected an integer, got " + v.dump());
+  const double d = v.is_number_unsigned() ? double(v.get<uint64_t>()) : double(v.get<int64_t>());
+  if (const std::string bad = OutOfRange(d, -1e9, 1e9); !bad.empty())
+    Fail(file, where + "." + key, bad);
   return v.get<int>();
 }
 
@@ -172,8 +180,12 @@ std::string Dataset::Path(const std::string& relative) const {
 
 cv::Mat Dataset::LoadImage(const DatasetObservation& o) const {
   const std::string path = Path(o.image);
-  cv::Mat bgr = cv::imread(path, image.channels == 1 ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
-  if (bgr.empty()) throw DatasetError(path + ": cannot read image (missing or not PNG/JPEG)");
+  cv::Mat bgr;
+  try {
+    bgr = ReadImageFile(path, image.channels == 1 ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
+  } catch (const ImageFileError& e) {
+    throw DatasetError(e.what());
+  }
   if (bgr.cols != image.width || bgr.rows != image.height) {
     throw DatasetError(path + ": image is " + std::to_string(bgr.cols) + "x" +
                        std::to_string(bgr.rows) + ", dataset.json says " +
@@ -189,27 +201,19 @@ Dataset LoadDataset(const std::string& dir) {
   Dataset d;
   d.dir = dir;
   const std::string file = (fs::path(dir) / "dataset.json").string();
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw DatasetError(file + ": cannot open (not a dataset folder?)");
-  std::stringstream text;
-  text << in.rdbuf();
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw DatasetError(dir + ": not a folder (a dataset is a folder)");
+  if (!fs::exists(file, ec)) throw DatasetError(file + ": cannot open (not a dataset folder?)");
   json j;
   try {
-    j = json::parse(text.str());
-  } catch (const json::parse_error& e) {
-    // e.byte is the offset of the error; report it as line:column.
-    const std::string s = text.str();
-    size_t line = 1, col = 1;
-    for (size_t i = 0; i + 1 < e.byte && i < s.size(); ++i) {
-      if (s[i] == '\n')
-        ++line, col = 1;
-      else
-        ++col;
-    }
-    throw DatasetError(file + ":" + std::to_string(line) + ":" + std::to_string(col) +
-                       ": invalid JSON");
+    j = ReadJsonFile(file);
+  } catch (const JsonFileError& e) {
+    throw DatasetError(e.what());
   }
   if (!j.is_object()) throw DatasetError(file + ": expected a JSON object at the top");
+  if (j.contains("format") && j["format"] != "hndp-dataset")
+    Fail(file, "format", "expected \"hndp-dataset\", got " + j["format"].dump());
   d.schema_version = Integer(j, "schema_version", file, "dataset");
   if (d.schema_version != kDatasetSchemaVersion) {
     Fail(file, "schema_version",
@@ -228,31 +232,51 @@ Dataset LoadDataset(const std::string& dir) {
   d.control_period = Number(j, "control_period_s", file, "dataset");
   if (!(d.control_period > 0)) Fail(file, "control_period_s", "must be > 0");
   d.trajectory_points = Integer(j, "trajectory_points", file, "dataset");
+  if (const std::string bad = OutOfRange(d.trajectory_points, 2, kMaxTrajectoryPoints);
+      !bad.empty())
+    Fail(file, "trajectory_points", bad);
   d.task = Field(j, "task", file, "dataset");
   d.task_name = String(d.task, "name", file, "task");
   d.split = String(d.task, "split", file, "task");
   const json& img = Field(d.task, "image", file, "task");
   d.image = {Integer(img, "width", file, "task.image"), Integer(img, "height", file, "task.image"),
              Integer(img, "channels", file, "task.image")};
-  if (d.image.width < 1 || d.image.height < 1 || (d.image.channels != 1 && d.image.channels != 3)) {
-    Fail(file, "task.image", "needs width, height >= 1 and channels 1 or 3");
-  }
+  for (const auto& [key, v] :
+       {std::pair<const char*, int>{"width", d.image.width}, {"height", d.image.height}})
+    if (const std::string bad = OutOfRange(v, 1, kMaxImageFileSide); !bad.empty())
+      Fail(file, std::string("task.image.") + key, bad);
+  if (d.image.channels != 1 && d.image.channels != 3)
+    Fail(file, "task.image.channels", "must be 1 or 3, got " + std::to_string(d.image.channels));
   const json& regions = Field(j, "regions", file, "dataset");
   if (!regions.is_array() || regions.empty()) Fail(file, "regions", "expected a non-empty array");
+  if (regions.size() > size_t(kMaxDatasetRegions))
+    Fail(file, "regions", OutOfRange(double(regions.size()), 1, kMaxDatasetRegions));
+  std::set<int> ids;
+  std::set<std::string> region_names;
   for (size_t i = 0; i < regions.size(); ++i) {
     const std::string w = "regions[" + std::to_string(i) + "]";
     const json& rj = regions[i];
     DatasetRegion r;
     r.id = Integer(rj, "id", file, w);
+    if (const std::string bad = OutOfRange(r.id, 0, kMaxDatasetRegions - 1); !bad.empty())
+      Fail(file, w + ".id", bad);
+    if (!ids.insert(r.id).second)
+      Fail(file, w + ".id", std::to_string(r.id) + " is already used by another region");
     r.name = String(rj, "name", file, w);
+    if (r.name.empty()) Fail(file, w + ".name", "must not be empty");
+    if (!region_names.insert(r.name).second)
+      Fail(file, w + ".name", "'" + r.name + "' is already used by another region");
     r.label = rj.contains("label") ? Digit(rj, file, w) : -1;
     if (rj.contains("object") && !rj["object"].is_null()) {
       r.has_object = true;
       r.object = PoseField(rj["object"], file, w + ".object");
     }
     r.demo_file = String(rj, "demo", file, w);
+    const std::string demo_path = ResolveInsideFolder(dir, r.demo_file);
+    if (demo_path.empty())
+      Fail(file, w + ".demo", "'" + r.demo_file + "' must be a path inside the dataset folder");
     try {
-      r.demo = ReadDemoCsv(d.Path(r.demo_file));
+      r.demo = ReadDemoCsv(demo_path);
     } catch (const FileFormatError& e) {
       throw DatasetError(file + ": " + w + ".demo: " + e.what());
     }
@@ -261,22 +285,58 @@ Dataset LoadDataset(const std::string& dir) {
            r.demo_file + " has " + std::to_string(r.demo.dof()) + " joint columns, robot has " +
                std::to_string(d.robot.dof));
     }
+    for (int k = 0; k < r.demo.rows(); ++k)
+      for (int q = 0; q < d.robot.dof; ++q) {
+        const double v = r.demo.q[size_t(k) * size_t(d.robot.dof) + size_t(q)];
+        const JointLimits& m = d.robot.limits[q];
+        if (v < m.q_min || v > m.q_max)
+          Fail(file, w + ".demo",
+               r.demo_file + ":" + std::to_string(k + 2) + ": " + d.joint_names[size_t(q)] + " = " +
+                   ShortNumber(v) + " rad is outside the robot's limits [" + ShortNumber(m.q_min) +
+                   ", " + ShortNumber(m.q_max) + "]");
+      }
     const json& obs = Field(rj, "observations", file, w);
-    if (!obs.is_array()) Fail(file, w + ".observations", "expected an array");
+    if (!obs.is_array() || obs.empty())
+      Fail(file, w + ".observations", "expected a non-empty array");
+    if (obs.size() > size_t(kMaxObservationsPerRegion))
+      Fail(file, w + ".observations",
+           OutOfRange(double(obs.size()), 1, kMaxObservationsPerRegion) + " observations");
     for (size_t k = 0; k < obs.size(); ++k) {
       const std::string wo = w + ".observations[" + std::to_string(k) + "]";
       DatasetObservation o;
       o.image = String(obs[k], "image", file, wo);
-      if (!fs::exists(d.Path(o.image)))
-        Fail(file, wo + ".image", "file '" + o.image + "' not found");
+      const std::string image_path = ResolveInsideFolder(dir, o.image);
+      if (image_path.empty())
+        Fail(file, wo + ".image", "'" + o.image + "' must be a path inside the dataset folder");
+      if (!fs::exists(image_path)) Fail(file, wo + ".image", "file '" + o.image + "' not found");
+      try {
+        const ImageFileHeader h = CheckImageFile(image_path);
+        if (h.width != d.image.width || h.height != d.image.height ||
+            h.channels != d.image.channels)
+          Fail(file, wo + ".image",
+               o.image + " is " + std::to_string(h.width) + "x" + std::to_string(h.height) + "x" +
+                   std::to_string(h.channels) + ", task.image says " +
+                   std::to_string(d.image.width) + "x" + std::to_string(d.image.height) + "x" +
+                   std::to_string(d.image.channels));
+      } catch (const ImageFileError& e) {
+        Fail(file, wo + ".image", e.what());
+      }
       o.joint_state =
           Numbers(Field(obs[k], "joint_state", file, wo), d.robot.dof, file, wo + ".joint_state");
+      for (int q = 0; q < d.robot.dof; ++q) {
+        const JointLimits& m = d.robot.limits[q];
+        if (const std::string bad = OutOfRange(o.joint_state[size_t(q)], m.q_min, m.q_max);
+            !bad.empty())
+          Fail(file, wo + ".joint_state[" + std::to_string(q) + "]",
+               "outside the robot's limits: " + bad);
+      }
       if (obs[k].contains("object") && !obs[k]["object"].is_null()) {
         o.has_object = true;
         o.object = PoseField(obs[k]["object"], file, wo + ".object");
       }
       o.label = obs[k].contains("label") ? Digit(obs[k], file, wo) : -1;
       o.round = obs[k].contains("round") ? Integer(obs[k], "round", file, wo) : 0;
+      if (o.round < 0) Fail(file, wo + ".round", "must be >= 0, got " + std::to_string(o.round));
       if (obs[k].contains("seed")) {
         const json& s = obs[k]["seed"];
         if (!s.is_number_unsigned() && !s.is_number_integer()) {

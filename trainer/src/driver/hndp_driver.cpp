@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
@@ -18,6 +19,7 @@
 #include "hndp/trainer/driver/evaluate.h"
 #include "hndp/trainer/export/model_export.h"
 #include "hndp/trainer/hndp/distill.h"
+#include "hndp/trainer/image_file.h"
 #include "hndp/trainer/nn/checkpoint.h"
 #include "hndp/trainer/nn/image_input.h"
 #include "hndp/trainer/nn/parallel.h"
@@ -236,8 +238,7 @@ cv::Mat FileImageSource::Load(const Observation& o) const {
     if (!sim_) throw std::runtime_error("observation of a simulated scene but no simulated task");
     return sim_->Load(o);
   }
-  cv::Mat img = cv::imread(o.image, cv::IMREAD_UNCHANGED);
-  if (img.empty()) throw std::runtime_error(o.image + ": cannot read image");
+  cv::Mat img = ReadImageFile(o.image, cv::IMREAD_UNCHANGED);
   if (img.depth() != CV_8U) throw std::runtime_error(o.image + ": not an 8-bit image");
   cv::Mat rgb;
   if (img.channels() == 3)
@@ -464,6 +465,7 @@ std::vector<RegionRun> RecordingExecutor::Execute(const TrainingState& state,
   if (Model::LoadBytes(bytes.data(), bytes.size(), &model).ok()) hash = model.content_hash();
   std::vector<RegionRun> runs;
   int n = 0;
+  std::map<std::string, int> labelled;  // run id -> line of its label
   for (const Label& l : all) {
     if (l.round != round) continue;
     const std::string where = labels_ + ":" + std::to_string(l.line);
@@ -479,6 +481,10 @@ std::vector<RegionRun> RecordingExecutor::Execute(const TrainingState& state,
       r = &rec.runs[n];
     }
     ++n;
+    // One verdict per run: a run labelled twice (two regions, or 1 and 0) is ambiguous.
+    if (const auto [it, fresh] = labelled.emplace(r->id, l.line); !fresh)
+      throw LabelsError(where + ": run '" + r->id + "' is already labelled at line " +
+                        std::to_string(it->second));
     if (r->points != state.points || r->dof != int(state.joint_names.size()))
       throw std::runtime_error(dir_ + "/" + r->id + ": trajectory is " + std::to_string(r->points) +
                                "x" + std::to_string(r->dof) + ", the model's is " +
@@ -500,6 +506,12 @@ std::vector<RegionRun> RecordingExecutor::Execute(const TrainingState& state,
     runs.push_back(std::move(run));
   }
   if (runs.empty()) throw LabelsError(labels_ + ": no labels for round " + std::to_string(round));
+  if (labelled.size() < rec.runs.size())
+    for (const auto& x : rec.runs)
+      if (!labelled.count(x.id))
+        throw LabelsError(labels_ + ": run '" + x.id + "' of " + dir_ + " has no label for round " +
+                          std::to_string(round) + " (" + std::to_string(labelled.size()) +
+                          " labels, " + std::to_string(rec.runs.size()) + " runs)");
   return runs;
 }
 

@@ -6,6 +6,11 @@
 #include <set>
 #include <sstream>
 
+#include "hndp/trainer/dataset.h"
+#include "hndp/trainer/dmp_fit.h"
+#include "hndp/trainer/input_range.h"
+#include "hndp/trainer/json_file.h"
+
 namespace hndp::trainer::driver {
 
 using nlohmann::json;
@@ -91,19 +96,27 @@ struct Reader {
     auto it = j.find(f);
     return it == j.end() ? nullptr : &*it;
   }
-  void Int(const std::string& f, int* out, int lo) {
+  // An integer in [lo, hi] (the ceiling is checked before any work).
+  void Int(const std::string& f, int* out, int lo, int hi) {
     if (const json* v = Get(f)) {
-      if (!v->is_number_integer() || v->get<long long>() < lo)
-        Fail(f, "expected an integer >= " + std::to_string(lo) + ", got " + v->dump());
+      if (!v->is_number_integer())
+        Fail(f, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                    "], got " + v->dump());
+      const double d =
+          v->is_number_unsigned() ? double(v->get<uint64_t>()) : double(v->get<long long>());
+      if (const std::string bad = OutOfRange(d, lo, hi); !bad.empty()) Fail(f, bad);
       *out = v->get<int>();
     }
   }
-  void Num(const std::string& f, double* out, double lo, bool strict) {
+  // A number in [lo, hi], or (lo, hi] when `strict`.
+  void Num(const std::string& f, double* out, double lo, bool strict, double hi) {
     if (const json* v = Get(f)) {
-      if (!v->is_number() || (strict ? v->get<double>() <= lo : v->get<double>() < lo))
-        Fail(f, std::string("expected a number ") + (strict ? "> " : ">= ") + std::to_string(lo) +
-                    ", got " + v->dump());
-      *out = v->get<double>();
+      if (!v->is_number()) Fail(f, "expected a number, got " + v->dump());
+      const double d = v->get<double>();
+      if (strict && !(d > lo))
+        Fail(f, "must be in (" + ShortNumber(lo) + ", " + ShortNumber(hi) + "], got " + v->dump());
+      if (const std::string bad = OutOfRange(d, lo, hi); !bad.empty()) Fail(f, bad);
+      *out = d;
     }
   }
   void Bool(const std::string& f, bool* out) {
@@ -135,23 +148,17 @@ TrainConfig ParseTrainConfig(const json& j, const std::string& source) {
   Reader r{j, source, {}};
   r.Str("budget", &budget, {"tiny", "small", "paper"});
   TrainConfig c = BudgetPreset(budget);
-  r.Int("rounds", &c.rounds, 1);
-  r.Int("epochs", &c.epochs, 0);
-  r.Int("batch", &c.batch, 1);
-  if (const json* v = r.Get("lr")) {
-    if (!v->is_number() || v->get<double>() <= 0)
-      r.Fail("lr", "expected a number > 0, got " + v->dump());
-    c.lr = v->get<double>();
+  r.Int("rounds", &c.rounds, 1, kMaxRounds);
+  r.Int("epochs", &c.epochs, 0, kMaxEpochs);
+  r.Int("batch", &c.batch, 1, 4096);
+  if (r.Get("lr")) {
+    r.Num("lr", &c.lr, 0, true, 1);
     c.lr_write = c.lr;  // one rate for every task when given
   }
-  if (const json* v = r.Get("alpha")) {
-    if (!v->is_number() || v->get<double>() < 0)
-      r.Fail("alpha", "expected a number >= 0, got " + v->dump());
-    c.alpha = v->get<double>();
-  }
-  r.Num("beta", &c.beta, 0, false);
-  r.Int("obs_per_region", &c.obs_per_region, 1);
-  r.Int("writer_obs", &c.writer_obs, 0);
+  if (r.Get("alpha")) r.Num("alpha", &c.alpha, 0, false, 1e6);
+  r.Num("beta", &c.beta, 0, false, 1e6);
+  r.Int("obs_per_region", &c.obs_per_region, 1, kMaxObservationsPerRegion);
+  r.Int("writer_obs", &c.writer_obs, 0, kMaxObservationsPerRegion);
   if (const json* v = r.Get("pretrain_digits")) {
     if (!v->is_array() || v->empty())
       r.Fail("pretrain_digits", "expected a non-empty array of \"mnist\" or folders");
@@ -162,50 +169,65 @@ TrainConfig ParseTrainConfig(const json& j, const std::string& source) {
       c.pretrain_digits.push_back(e.get<std::string>());
     }
   }
-  r.Num("real_digits", &c.real_digits, 0, false);
-  if (c.real_digits > 1) r.Fail("real_digits", "expected a share 0..1");
-  r.Int("regions", &c.regions, 0);
-  r.Int("demos_per_region", &c.demos_per_region, 1);
+  r.Num("real_digits", &c.real_digits, 0, false, 1);
+  r.Int("regions", &c.regions, 0, kMaxDatasetRegions);
+  r.Int("demos_per_region", &c.demos_per_region, 1, 100);
   r.Bool("local_to_global", &c.local_to_global);
   r.Str("head", &c.head, {"ndp", "vanilla"});
-  r.Int("image", &c.image, 0);
-  if (c.image != 0 && c.image < 16) r.Fail("image", "expected 0 (native) or >= 16");
-  r.Int("n_basis", &c.n_basis, 2);
+  r.Int("image", &c.image, 0, kMaxConfigImage);
+  if (c.image != 0 && c.image < 16)
+    r.Fail("image", "must be 0 (native) or in [16, " + std::to_string(kMaxConfigImage) + "], got " +
+                        std::to_string(c.image));
+  r.Int("n_basis", &c.n_basis, 2, kMaxBasis);
   r.Str("forcing", &c.forcing, {"scaled", "unscaled"});
-  r.Int("vanilla_knots", &c.vanilla_knots, 0);
+  r.Int("vanilla_knots", &c.vanilla_knots, 0, 1000);
   if (const json* v = r.Get("convs")) {
-    if (!v->is_array() || v->empty())
-      r.Fail("convs", "expected a non-empty array of [out_channels, kernel, stride]");
+    if (!v->is_array() || v->empty() || v->size() > size_t(kMaxConvs))
+      r.Fail("convs", "expected 1.." + std::to_string(kMaxConvs) +
+                          " entries [out_channels, kernel, stride]");
     c.convs.clear();
     for (size_t i = 0; i < v->size(); ++i) {
       const json& e = (*v)[i];
+      const std::string f = "convs[" + std::to_string(i) + "]";
       if (!e.is_array() || e.size() != 3 || !e[0].is_number_integer() ||
-          !e[1].is_number_integer() || !e[2].is_number_integer() || e[0].get<int>() < 1 ||
-          e[1].get<int>() < 1 || e[2].get<int>() < 1)
-        r.Fail("convs", "entry " + std::to_string(i) + " is not [out_channels, kernel, stride]");
+          !e[1].is_number_integer() || !e[2].is_number_integer())
+        r.Fail(f, "expected [out_channels, kernel, stride], got " + e.dump());
+      const char* names[3] = {"out_channels", "kernel", "stride"};
+      const int hi[3] = {kMaxConvChannels, kMaxConvKernel, kMaxConvStride};
+      for (int k = 0; k < 3; ++k)
+        if (const std::string bad = OutOfRange(e[k].get<double>(), 1, hi[k]); !bad.empty())
+          r.Fail(f, std::string(names[k]) + " " + bad);
       c.convs.push_back({e[0].get<int>(), e[1].get<int>(), e[2].get<int>(), 0});
     }
   }
   if (const json* v = r.Get("hidden")) {
-    if (!v->is_array()) r.Fail("hidden", "expected an array of layer widths");
+    if (!v->is_array() || v->size() > size_t(kMaxConvs))
+      r.Fail("hidden",
+             "expected an array of at most " + std::to_string(kMaxConvs) + " layer widths");
     c.hidden.clear();
     for (const json& e : *v) {
-      if (!e.is_number_integer() || e.get<int>() < 1)
-        r.Fail("hidden", "expected positive integers, got " + e.dump());
+      if (!e.is_number_integer() || !OutOfRange(e.get<double>(), 1, kMaxHiddenWidth).empty())
+        r.Fail("hidden", "widths must be integers in [1, " + std::to_string(kMaxHiddenWidth) +
+                             "], got " + e.dump());
       c.hidden.push_back(e.get<int>());
     }
   }
-  r.Int("pretrain_scenes", &c.pretrain_scenes, 0);
-  r.Int("pretrain_epochs", &c.pretrain_epochs, 0);
-  r.Num("pretrain_lr", &c.pretrain_lr, 0, true);
-  r.Num("velocity_weight", &c.velocity_weight, 0, false);
-  r.Num("rest_weight", &c.rest_weight, 0, false);
-  r.Num("refine_lr", &c.refine_lr, 0, true);
+  r.Int("pretrain_scenes", &c.pretrain_scenes, 0, 100000);
+  r.Int("pretrain_epochs", &c.pretrain_epochs, 0, kMaxEpochs);
+  r.Num("pretrain_lr", &c.pretrain_lr, 0, true, 1);
+  r.Num("velocity_weight", &c.velocity_weight, 0, false, 1e6);
+  r.Num("rest_weight", &c.rest_weight, 0, false, 1e6);
+  r.Num("refine_lr", &c.refine_lr, 0, true, 1e3);
   if (r.Get("refine_lr")) c.refine_lr_write = c.refine_lr;  // every task's when given
   r.Str("lr_schedule", &c.lr_schedule, {"cosine", "constant"});
-  r.Num("max_grad_norm", &c.max_grad_norm, 0, false);
-  r.Int("threads", &c.threads, 0);
+  r.Num("max_grad_norm", &c.max_grad_norm, 0, false, 1e6);
+  r.Int("threads", &c.threads, 0, 1024);
   r.Str("robust_loss", &c.robust_loss, {});
+  try {
+    ParseRobustLoss(c.robust_loss);
+  } catch (const std::invalid_argument& e) {
+    r.Fail("robust_loss", e.what());
+  }
   for (auto it = j.begin(); it != j.end(); ++it)
     if (!r.seen.count(it.key()))
       throw ConfigError(source + ": unknown field '" + it.key() + "' (see docs/HNDP.md)");
@@ -213,15 +235,11 @@ TrainConfig ParseTrainConfig(const json& j, const std::string& source) {
 }
 
 TrainConfig ReadTrainConfig(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open");
-  std::stringstream ss;
-  ss << in.rdbuf();
   json j;
   try {
-    j = json::parse(ss.str());
-  } catch (const json::parse_error& e) {
-    throw ConfigError(path + ": not valid JSON (byte " + std::to_string(e.byte) + ")");
+    j = ReadJsonFile(path);
+  } catch (const JsonFileError& e) {
+    throw ConfigError(e.what());
   }
   return ParseTrainConfig(j, path);
 }

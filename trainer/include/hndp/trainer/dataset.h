@@ -24,6 +24,11 @@ namespace hndp::trainer {
 
 inline constexpr int kDatasetSchemaVersion = 1;
 
+// Ceilings a dataset is checked against before any work (docs/FORMATS.md).
+inline constexpr int kMaxDatasetRegions = 1000;
+inline constexpr int kMaxObservationsPerRegion = 10000;
+inline constexpr int kMaxTrajectoryPoints = 10000;
+
 // A malformed dataset. The message is one line naming the item, e.g.
 // "data/x/dataset.json: regions[2].observations[0].joint_state: expected 7 numbers, got 6".
 struct DatasetError : std::runtime_error {

@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "hndp/trainer/image_file.h"
+
 namespace hndp::trainer::writing {
 namespace {
 
@@ -130,8 +132,7 @@ cv::Mat DigitObservationFromImage(const cv::Mat& image, int size) {
 }
 
 cv::Mat LoadDigitObservation(const std::string& path, int size) {
-  const cv::Mat raw = cv::imread(path, cv::IMREAD_UNCHANGED);
-  if (raw.empty()) throw std::runtime_error(path + ": cannot read the image");
+  const cv::Mat raw = ReadImageFile(path, cv::IMREAD_UNCHANGED);
   try {
     return DigitObservationFromImage(raw, size);
   } catch (const std::invalid_argument& e) {

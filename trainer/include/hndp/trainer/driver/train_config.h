@@ -18,6 +18,18 @@ struct ConfigError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Ceilings of the config fields (docs/HNDP.md, "Config JSON"): a typo such as
+// "n_basis": 100000 is an error naming the field, not hours of work.
+inline constexpr int kMaxRounds = 100;
+inline constexpr int kMaxEpochs = 100000;
+inline constexpr int kMaxConfigImage = 1024;
+inline constexpr int kMaxBasis = 500;
+inline constexpr int kMaxConvs = 16;  // also the most dense layers
+inline constexpr int kMaxConvChannels = 1024;
+inline constexpr int kMaxConvKernel = 31;
+inline constexpr int kMaxConvStride = 8;
+inline constexpr int kMaxHiddenWidth = 4096;
+
 struct TrainConfig {
   std::string budget = "small";
   // Algorithm 1

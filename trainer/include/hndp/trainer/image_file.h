@@ -1,0 +1,39 @@
+// The one way the trainer and `hndp` read an image file: the bytes are
+// checked before decoding (regular file, size and header dimensions under a
+// ceiling, PNG chunks complete with good CRCs, JPEG ending in its EOI marker,
+// BMP and PGM/PPM holding all their pixels; TIFF and WebP the size only),
+// so a truncated or hostile image is one clear error naming the file, never a
+// half-grey picture, an OpenCV/libpng warning or a 120 GB allocation
+// (docs/FORMATS.md, "Images").
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include <stdexcept>
+#include <string>
+#include "hndp/model.h"
+
+namespace hndp::trainer {
+
+struct ImageFileError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+inline constexpr int kMaxImageFileSide = hndp::kMaxImageSide;  // pixels, either side (8192)
+inline constexpr long long kMaxImagePixels = 64LL << 20;       // 64 Mpixel
+inline constexpr long long kMaxImageFileBytes = 256LL << 20;
+
+struct ImageFileHeader {
+  int width = 0, height = 0;  // 0: not in the header we check (TIFF, WebP)
+  int channels = 0;  // colour channels the file stores: 1 (gray) or 3 (colour); alpha not counted
+};
+
+// The header of a PNG/JPEG file, with every check above. Throws
+// ImageFileError "path: ...".
+ImageFileHeader CheckImageFile(const std::string& path);
+
+// CheckImageFile, then decode with `imread_flags` (cv::IMREAD_COLOR gives
+// BGR, as cv::imread). Throws ImageFileError "path: ...".
+cv::Mat ReadImageFile(const std::string& path, int imread_flags);
+
+}  // namespace hndp::trainer

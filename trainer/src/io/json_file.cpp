@@ -1,0 +1,68 @@
+#include "hndp/trainer/json_file.h"
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <vector>
+
+namespace hndp::trainer {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+std::string LineColumn(const std::string& s, size_t byte) {
+  size_t line = 1, col = 1;
+  for (size_t i = 0; i + 1 < byte && i < s.size(); ++i) {
+    if (s[i] == '\n')
+      ++line, col = 1;
+    else
+      ++col;
+  }
+  return std::to_string(line) + ":" + std::to_string(col);
+}
+
+struct DuplicateKey {
+  std::string key;
+};
+
+}  // namespace
+
+json ParseJsonText(const std::string& text, const std::string& name) {
+  // One set of keys per open object; the callback sees every key as parsed.
+  std::vector<std::set<std::string>> open;
+  const json::parser_callback_t cb = [&open](int, json::parse_event_t event, json& parsed) {
+    if (event == json::parse_event_t::object_start) open.emplace_back();
+    if (event == json::parse_event_t::object_end && !open.empty()) open.pop_back();
+    if (event == json::parse_event_t::key && !open.empty() &&
+        !open.back().insert(parsed.get<std::string>()).second)
+      throw DuplicateKey{parsed.get<std::string>()};
+    return true;
+  };
+  try {
+    return json::parse(text, cb);
+  } catch (const json::parse_error& e) {
+    throw JsonFileError(name + ":" + LineColumn(text, e.byte) + ": invalid JSON");
+  } catch (const DuplicateKey& d) {
+    throw JsonFileError(name + ": key '" + d.key + "' given twice in one object");
+  }
+}
+
+json ReadJsonFile(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw JsonFileError(path + ": is a folder, expected a JSON file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw JsonFileError(path + ": cannot open");
+  const auto bytes = fs::file_size(path, ec);
+  if (!ec && bytes > uintmax_t(kMaxJsonFileBytes))
+    throw JsonFileError(path + ": " + std::to_string(bytes) +
+                        " bytes; a JSON file may have at most " +
+                        std::to_string(kMaxJsonFileBytes));
+  std::stringstream text;
+  text << in.rdbuf();
+  return ParseJsonText(text.str(), path);
+}
+
+}  // namespace hndp::trainer
