@@ -272,11 +272,10 @@ Dataset LoadDataset(const std::string& dir) {
       r.object = PoseField(rj["object"], file, w + ".object");
     }
     r.demo_file = String(rj, "demo", file, w);
-    const std::string demo_path = ResolveInsideFolder(dir, r.demo_file);
-    if (demo_path.empty())
+    if (ResolveInsideFolder(dir, r.demo_file).empty())
       Fail(file, w + ".demo", "'" + r.demo_file + "' must be a path inside the dataset folder");
     try {
-      r.demo = ReadDemoCsv(demo_path);
+      r.demo = ReadDemoCsv(d.Path(r.demo_file));
     } catch (const FileFormatError& e) {
       throw DatasetError(file + ": " + w + ".demo: " + e.what());
     }
@@ -305,14 +304,15 @@ Dataset LoadDataset(const std::string& dir) {
       const std::string wo = w + ".observations[" + std::to_string(k) + "]";
       DatasetObservation o;
       o.image = String(obs[k], "image", file, wo);
-      const std::string image_path = ResolveInsideFolder(dir, o.image);
-      if (image_path.empty())
+      if (ResolveInsideFolder(dir, o.image).empty())
         Fail(file, wo + ".image", "'" + o.image + "' must be a path inside the dataset folder");
+      const std::string image_path = d.Path(o.image);
       if (!fs::exists(image_path)) Fail(file, wo + ".image", "file '" + o.image + "' not found");
       try {
         const ImageFileHeader h = CheckImageFile(image_path);
-        if (h.width != d.image.width || h.height != d.image.height ||
-            h.channels != d.image.channels)
+        const bool known = h.width > 0;  // TIFF/WebP: checked when decoded (LoadImage)
+        if (known && (h.width != d.image.width || h.height != d.image.height ||
+                      h.channels != d.image.channels))
           Fail(file, wo + ".image",
                o.image + " is " + std::to_string(h.width) + "x" + std::to_string(h.height) + "x" +
                    std::to_string(h.channels) + ", task.image says " +
