@@ -340,7 +340,8 @@ void RunEval(const EvalOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw hndp::cli::UserError(std::string("--split: ") + e.what());
   }
-  if (o.trials < 1) throw hndp::cli::UserError("--trials must be >= 1");
+  if (o.trials < 1 || o.trials > 1000)
+    throw hndp::cli::UserError("--trials: must be in [1, 1000], got " + std::to_string(o.trials));
   if (!o.scenes_csv.empty()) hndp::cli::CheckOutputPath(o.scenes_csv, "--scenes-csv");
   if (!o.scene_seeds.empty()) {
     if (o.trials_given || o.scene_seed != driver::kHeldOutSeed)
