@@ -31,6 +31,11 @@ constexpr double kNearBottom = 0.02;  // [m] tip this close to the inner floor
 constexpr double kMinDrag = 0.03;     // [m] horizontal travel near the bottom
 constexpr double kLevelTilt = 25 * kDeg;
 constexpr double kHoldAfterExit = 0.5;  // [s] stay level after leaving the bowl
+// Where the expert dips, this far from the bowl's centre toward its near
+// side: 2 cm inside the 4.5 cm floor radius. At 3.5 cm (before 2026-12-22)
+// a policy 1-2 cm off at the dip hit the wall in fresh scenes (docs/TASKS.md,
+// "Why fresh scenes fail").
+constexpr double kDipOffset = 0.025;
 
 Vessel BowlAt(const ObjectPose& p) {
   Vessel v;
@@ -77,10 +82,11 @@ class ScoopTask final : public TabletopTask {
     const double floor = bowl.floor;
     const std::vector<CartesianWaypoint> w = {
         // Above the near side of the bowl, handle vertical.
-        {center - 0.035 * u + Eigen::Vector3d(0, 0, bowl.height + 0.08), SpoonOrientation(psi, 0),
-         1.8},
+        {center - kDipOffset * u + Eigen::Vector3d(0, 0, bowl.height + 0.08),
+         SpoonOrientation(psi, 0), 1.8},
         // Dip to just above the floor.
-        {center - 0.035 * u + Eigen::Vector3d(0, 0, floor + 0.008), SpoonOrientation(psi, 0), 1.1},
+        {center - kDipOffset * u + Eigen::Vector3d(0, 0, floor + 0.008), SpoonOrientation(psi, 0),
+         1.1},
         // Drag forward along the bottom, turning the cup level.
         {center + 0.02 * u + Eigen::Vector3d(0, 0, floor + 0.012),
          SpoonOrientation(psi, -45 * kDeg), 1.4},
