@@ -31,7 +31,7 @@ struct TrainOptions {
   std::string recordings, labels;
   std::vector<std::string> pretrain_digits;
   int round = -1;
-  bool resume = false, progress = false;
+  bool resume = false, progress = false, timings = false;
   int max_epochs = 0;
   int eval_trials = 0;
   uint64_t seed = 1;
@@ -163,6 +163,14 @@ void RunTrain(const TrainOptions& o) {
     throw hndp::cli::UserError(e.what());
   }
   if (!lead) return;
+  if (o.timings) {
+    const PhaseTimes& t = trainer->times();
+    std::printf(
+        "timings: fit %.2f s, pretrain %.2f s, distill %.2f s, judge %.2f s, %lld optimiser "
+        "steps, %d ranks, %d parameters\n",
+        t.fit, t.pretrain, t.distill, t.judge, (long long)t.steps, comm.size(),
+        trainer->network().parameter_count());
+  }
   if (!finished && trainer->state().phase != "judge") {
     std::printf("stopped after %d epochs at round %d (%s epoch %d); continue with --resume\n",
                 o.max_epochs, trainer->state().round, trainer->state().phase.c_str(),
@@ -207,6 +215,7 @@ hndp::cli::Registrar reg("train", [](CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   t->add_flag("--progress", o->progress, "progress bar on stderr even when not a terminal");
+  t->add_flag("--timings", o->timings, "print the wall time of each phase at the end");
   t->add_option("--max-epochs", o->max_epochs, "stop after N epochs (continue with --resume)")
       ->check(CLI::Range(1, kMaxEpochs));
   t->add_option("--models-dir", o->models_dir, "also write every round's model-<k>.hndp here");

@@ -136,4 +136,32 @@ TEST(MpiTrain, AKilledRankEndsTheJobAndResumeFinishesWithTheSameBytes) {
       << "resumed after a killed rank differs from an uninterrupted run";
 }
 
+TEST(MpiTrain, TableOneCellsOnTwoRanksAreTheOneProcessCells) {
+  SKIP_WITHOUT_MPI();
+  hndp::test::ScratchDir dir("mpi_table1");
+  const std::string args =
+      " bench table1 --tasks scoop --budget tiny --trials 1 "
+      "--methods ndp-1x,vanilla-1x --out ";
+  const CommandResult one = RunCommand(std::string(HNDP_EXE) + args + dir / "one");
+  ASSERT_EQ(one.code, 0) << one.out;
+  const CommandResult two =
+      RunCommand("HNDP_THREADS=1 " + kMpirun + "-np 2 " + HNDP_EXE + args + dir / "two");
+  ASSERT_EQ(two.code, 0) << two.out;
+  // Each rank trained one cell; rank 0 printed the table once.
+  EXPECT_TRUE(Contains(two.out, "rank 0: trained ndp-1x scoop")) << two.out;
+  EXPECT_TRUE(Contains(two.out, "rank 1: trained vanilla-1x scoop")) << two.out;
+  auto count = [](const std::string& text, const std::string& what) {
+    int n = 0;
+    for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count(two.out, "#Demos"), count(one.out, "#Demos")) << two.out;
+  for (const std::string cell : {"scoop-ndp-1x.hndp", "scoop-vanilla-1x.hndp"}) {
+    const std::string a = ReadFile(dir / ("one/cells/" + cell));
+    ASSERT_GT(a.size(), 1000u) << cell;
+    EXPECT_TRUE(ReadFile(dir / ("two/cells/" + cell)) == a) << cell << " differs on 2 ranks";
+  }
+  EXPECT_TRUE(fs::exists(dir / "two/table1.md"));
+}
+
 }  // namespace

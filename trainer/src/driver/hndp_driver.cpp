@@ -87,6 +87,10 @@ void ChooseDigitSource(const RealDigits& r, double real_digits, Observation* o) 
   }
 }
 
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
 double Rms(const std::vector<double>& a, const std::vector<double>& b) {
   double s = 0;
   for (size_t i = 0; i < a.size(); ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
@@ -522,7 +526,9 @@ HndpTrainer::HndpTrainer(TrainingInputs inputs, const ImageSource* images)
   TrainingState& s = inputs_.state;
   if (s.experts.empty()) throw std::invalid_argument("no training regions");
   if (s.observations.empty()) throw std::invalid_argument("no observations to train on");
+  const auto t0 = std::chrono::steady_clock::now();
   FitExperts(nullptr);
+  times_.fit = Seconds(t0);
   s.phase = "pretrain";
   s.round = 0;
   s.epoch = 0;
@@ -770,6 +776,7 @@ void HndpTrainer::Distill(const RunOptions& o, int* budget, bool last) {
     Distiller dist(net_.get(), opt);
     if (adam_steps_ > 0) dist.optimizer().Restore(adam_steps_, adam_m_, adam_v_);
     const DistillStats st = dist.RunEpoch(samples);
+    times_.steps += st.steps;
     adam_steps_ = dist.optimizer().steps();
     adam_m_ = dist.optimizer().first_moment();
     adam_v_ = dist.optimizer().second_moment();
@@ -868,13 +875,16 @@ bool HndpTrainer::Run(const std::function<RoundExecutor*(int)>& executor, const 
       Save(o);
       return false;
     }
+    const auto t0 = std::chrono::steady_clock::now();
     if (s.phase == "pretrain") {
       Pretrain(o, &budget);
+      times_.pretrain += Seconds(t0);
     } else if (s.phase == "distill") {
       if (!net_) throw std::logic_error("distill without a network");
       // The round after this one is distilled here only if this one's model
       // is judged here (a robot round ends at the recordings).
       Distill(o, &budget, !executor || !executor(s.round));
+      times_.distill += Seconds(t0);
     } else if (s.phase == "judge") {
       RoundExecutor* ex = executor ? executor(s.round) : nullptr;
       if (!ex) {
@@ -913,6 +923,7 @@ bool HndpTrainer::Run(const std::function<RoundExecutor*(int)>& executor, const 
       } else {
         s.phase = "done";
       }
+      times_.judge += Seconds(t0);
       Save(o);
     } else {
       throw std::logic_error("unknown phase '" + s.phase + "'");

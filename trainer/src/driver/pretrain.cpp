@@ -153,6 +153,7 @@ bool HndpTrainer::TrainTrunk(const RunOptions& o, const nn::NetworkSpec& ps, con
       };
       loss += mt.ComputeGradient(n, input, lossf) * n;
       adam.Step(net_->parameters().data(), mt.gradient().data());
+      ++times_.steps;
     }
     adam_steps_ = adam.steps();
     adam_m_ = adam.first_moment();

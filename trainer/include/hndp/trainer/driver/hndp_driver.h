@@ -193,6 +193,13 @@ struct RunOptions {
   std::string pretrained_dir;
 };
 
+// Wall time per phase of this process's calls (not checkpointed): what
+// `hndp train --timings` prints and tools/bench.d/70-mpi.sh compares.
+struct PhaseTimes {
+  double fit = 0, pretrain = 0, distill = 0, judge = 0;  // [s]; judge includes the refits
+  int64_t steps = 0;                                     // optimiser steps (pretrain + distill)
+};
+
 class HndpTrainer {
  public:
   // Fresh run.
@@ -213,6 +220,7 @@ class HndpTrainer {
   const TrainingState& state() const { return inputs_.state; }
   const nn::Network<float>& network() const { return *net_; }
   std::vector<uint8_t> ModelBytes() const;  // .hndp of the current network
+  const PhaseTimes& times() const { return times_; }
 
  private:
   void FitExperts(const std::vector<std::vector<double>>* couple);
@@ -233,6 +241,7 @@ class HndpTrainer {
 
   TrainingInputs inputs_;
   const ImageSource* images_;
+  PhaseTimes times_;
   std::unique_ptr<nn::Network<float>> net_;
   // Adam state of the running phase.
   int64_t adam_steps_ = 0;
