@@ -43,8 +43,8 @@ RlBenchResult RunRlBench(const RlBenchOptions& o) {
     fig.panel_width = 640;
     fig.panel_height = 400;
     trainer::Panel& panel = fig.panels.emplace_back();
-    panel.title = task + ": evaluation success vs env steps (mean of " + std::to_string(o.seeds) +
-                  " seeds, dashed: min / max)";
+    panel.title =
+        task + ": success, mean of " + std::to_string(o.seeds) + " seeds (dashed: min, max)";
     panel.x_label = "env steps";
     panel.y_label = "success";
     for (size_t mi = 0; mi < o.methods.size(); ++mi) {
