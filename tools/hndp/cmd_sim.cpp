@@ -204,7 +204,7 @@ hndp::cli::Registrar reg("sim", [](CLI::App& app) {
   judge->add_option("--trajectory", o->trajectory, "CSV t,j1..j7 (350 points, optional t=0 row)")
       ->required();
   judge->callback([o] { RunJudge(*o); });
-  auto* ds = sim->add_subcommand("dataset", "write a dataset (DESIGN.md §6, docs/FORMATS.md)");
+  auto* ds = sim->add_subcommand("dataset", "write a dataset (docs/FORMATS.md)");
   ds->add_option("--task", o->task, "scoop | pour | write")->capture_default_str();
   ds->add_option("--split", o->split, "train | test")->capture_default_str();
   ds->add_option("--obs-per-region", o->obs_per_region, "observations (images) per region")

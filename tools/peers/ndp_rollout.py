@@ -3,7 +3,7 @@
 
 Written after the public reference (shikharbahl/neural-dynamic-policies,
 dmp/dmp/utils/dmp_layer.py, `integrate`): a Python for-loop over the Euler
-sub-steps on torch tensors, conventions of DESIGN.md section 3 (scaled forcing).
+sub-steps on torch tensors, conventions of docs/DMP.md (scaled forcing).
 Times a 350-point x 7-DoF rollout with N = 10 on one thread (thread CPU time) and prints JSON
 {"median_us", "p10_us", "p90_us", "runs"}. With --golden FILE it instead checks
 the loop against a golden rollout and prints {"max_abs_err"}.

@@ -1,5 +1,5 @@
-// Discrete Dynamic Movement Primitives with the NDP conventions (DESIGN.md §3,
-// docs/DMP.md). Per DoF, explicit Euler, S = points * substeps_per_point
+// Discrete Dynamic Movement Primitives with the NDP conventions (docs/DMP.md,
+// "Conventions"). Per DoF, explicit Euler, S = points * substeps_per_point
 // sub-steps of dt = tau / S, each in this order:
 //   x <- x + (-a_x x / tau) dt                     (phase, x0 = 1)
 //   f  = (sum_i psi_i(x) w_i / sum_i psi_i(x)) * x * s,  s = g - y0 (kScaled) | 1 (kUnscaled)

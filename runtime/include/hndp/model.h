@@ -118,7 +118,7 @@ struct HeadInfo {
   int points = 0;             // T
   double control_period = 0;  // [s]
   int outputs = 0;            // values the last layer must produce
-  // NDP head: DMP settings (DESIGN.md §3) and output scales
+  // NDP head: DMP settings (docs/DMP.md, "Conventions") and output scales
   int n_basis = 0;
   double a_x = 1, a_z = 25, tau = 1;
   int substeps = 1;

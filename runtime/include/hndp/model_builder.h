@@ -66,7 +66,7 @@ struct HeadSpec {
   int n_basis = 10;
   double a_x = 1, a_z = 25, tau = 1;
   int substeps = 1;
-  bool forcing_scaled = true;       // false: "unscaled" forcing (DESIGN.md §3)
+  bool forcing_scaled = true;       // false: "unscaled" forcing (docs/DMP.md)
   std::vector<float> goal_scale;    // [dof]
   std::vector<float> weight_scale;  // [dof]
   // vanilla
@@ -111,7 +111,7 @@ enum class Task { kScoop, kPour, kWrite };
 bool ParseTask(const std::string& text, Task* task);
 const char* TaskName(Task task);
 
-// The paper's network (DESIGN.md §4) for a task: 224x224 RGB (scoop, pour) or
+// The paper's network (docs/TRAINING.md, "The network") for a task: 224x224 RGB (scoop, pour) or
 // 100x100 gray (write), conv 7x7/2 64, conv 5x5 32, conv 5x5 32 (ReLU each),
 // spatial softmax, + q + tool position, FC 40 ReLU, FC 40 ReLU, NDP head with
 // N = 10, T = 350 at 50 Hz. Weights empty (sized but zero): see FillRandomWeights.

@@ -1,5 +1,5 @@
 // Recordings: what the runtime did on the robot, kept for replay tests and
-// round-based training (DESIGN.md §6, docs/RECORDING.md).
+// round-based training (docs/RECORDING.md).
 //
 // A recording is a folder:
 //   recording.json          schema version, robot, one entry per run (the index)

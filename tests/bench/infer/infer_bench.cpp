@@ -1,4 +1,4 @@
-// Latency of the default H-NDP policy on one thread (DESIGN.md §4, §10):
+// Latency of the default H-NDP policy on one thread (docs/KERNELS.md):
 // Policy::Infer end to end (resize/normalise, conv7x7/2 64, conv5x5 32,
 // conv5x5 32 (ReLU each), spatial softmax, + q + tool position (FK), FC 40,
 // FC 40, NDP head, DMP rollout 350 x 7, safety check) at 224x224x3 (scoop) and

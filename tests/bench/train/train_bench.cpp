@@ -1,4 +1,4 @@
-// Training throughput of the default H-NDP network (DESIGN.md §4, §10):
+// Training throughput of the default H-NDP network (docs/TRAINING.md):
 // forward + backward (+ the deterministic gradient reduction) of one
 // minibatch of 32 through conv7x7/2 64, conv5x5 32, conv5x5 32 (ReLU each),
 // spatial softmax, + q + tool position, FC 40, FC 40, NDP head and DMP

@@ -113,7 +113,8 @@ TEST(Network, ToolPositionFeatureIsForwardKinematics) {
   Network<float> net(SmallSpec(HeadType::kNdp));
   std::vector<float> q(7, 0.0f), p(3);
   net.ToolPosition(q.data(), p.data());
-  // DESIGN.md §11: all-zero joints put the flange at (0.088, 0, 0.926).
+  // Franka's modified DH (docs/TASKS.md "Conventions"): all-zero joints put
+  // the flange at (0.088, 0, 0.926).
   EXPECT_NEAR(p[0], 0.088f, 1e-4f);
   EXPECT_NEAR(p[1], 0.0f, 1e-4f);
   EXPECT_NEAR(p[2], 0.926f, 1e-4f);

@@ -1,4 +1,4 @@
-// Pouring (paper §IV-C, DESIGN.md §9): a 100 ml paper cup of almonds in the
+// Pouring (paper §IV-C, docs/TASKS.md): a 100 ml paper cup of almonds in the
 // hand, a target cup at one of 16 training / 10 held-out table locations.
 // The expert brings the cup over the target, tilts it past the pouring angle
 // with the lip over the target opening, holds, and turns it back upright.

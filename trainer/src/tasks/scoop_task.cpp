@@ -1,4 +1,4 @@
-// Scooping (paper §IV-B, DESIGN.md §9): a spoon on the flange, a bowl of
+// Scooping (paper §IV-B, docs/TASKS.md): a spoon on the flange, a bowl of
 // almonds at one of 18 training / 10 held-out table locations. The expert
 // dips into the near side of the bowl, drags along the bottom while turning
 // the spoon level, and lifts it out level.

@@ -1,4 +1,4 @@
-// Digit writing (paper §IV-A, appendix "Writing"; DESIGN.md §9): a marker in
+// Digit writing (paper §IV-A, appendix "Writing"; docs/WRITING.md): a marker in
 // the Panda's hand, a whiteboard in front of it, a 100 x 100 MNIST-like image
 // of the digit to write. Regions are digits: train = the 10 template images
 // (the demonstrator's own digits), test = 10 held-out images from the

@@ -1,5 +1,5 @@
 // Atomic file writes: an interrupted run never leaves a truncated file under
-// the final name (DESIGN.md §6).
+// the final name (docs/FORMATS.md).
 #pragma once
 
 #include <string>

@@ -1,4 +1,4 @@
-// Datasets (DESIGN.md §6, docs/FORMATS.md): a folder with dataset.json,
+// Datasets (docs/FORMATS.md): a folder with dataset.json,
 // demos as CSV (t,j1..jD) and observation images (PNG/JPEG). One writer for
 // the simulated tasks (`hndp sim dataset`) and the one loader the trainer uses.
 //

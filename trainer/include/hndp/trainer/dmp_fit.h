@@ -1,4 +1,4 @@
-// Local DMP fits with Ceres (DESIGN.md §5, paper Eq. 5): per DoF, find the
+// Local DMP fits with Ceres (docs/DMP.md "Fitting", paper Eq. 5): per DoF, find the
 // forcing weights w and goal g whose rolled-out trajectory (not the forcing
 // term) matches a demonstration resampled to T points:
 //

@@ -1,5 +1,5 @@
 // The simulated-task interface shared by the trainer's simulated H-NDP driver,
-// `hndp sim dataset` and `hndp eval` (DESIGN.md §9).
+// `hndp sim dataset` and `hndp eval` (docs/TASKS.md).
 //
 // A task (writing, scooping, pouring) is a Panda with a tool, a fixed set of
 // regions split into train and held-out test, and four operations:
@@ -9,7 +9,7 @@
 //   cv::Mat img = task.RenderObservation(s);                          // what the camera sees
 //   Verdict v = task.Judge(s, executed);                              // did it work, and why not
 //
-// Conventions (shared with the runtime, DESIGN.md §3): rad, m, s, Panda joint
+// Conventions (shared with the runtime, docs/TASKS.md "Conventions"): rad, m, s, Panda joint
 // order j1..j7, base frame z up with the table plane at z = 0. A trajectory
 // holds kDemoPoints points at kControlPeriod; point k is the commanded state
 // at time (k+1)*period — the start state (scene.start_q, at t = 0) is NOT
