@@ -11,6 +11,7 @@ robot state -> 3 dense. Prints one JSON line.
 """
 import argparse
 import json
+import resource
 import sys
 import time
 
@@ -82,18 +83,27 @@ def rel_err(a, b):
 
 
 def time_calls(call, runs, warmup=20):
-    """Wall-clock and thread-CPU milliseconds of `runs` calls, after `warmup` unmeasured ones."""
+    """Wall-clock and thread-CPU milliseconds of `runs` calls, after `warmup` unmeasured ones,
+    and the page faults and context switches of each (getrusage of the thread), as
+    `infer_bench --latency` reports them; every run is listed so that rounds can be pooled."""
     for _ in range(warmup):
         call()
-    wall, cpu = [], []
+    wall, cpu, faults, switches = [], [], [], []
     for _ in range(runs):
+        r0 = resource.getrusage(resource.RUSAGE_THREAD)
         w0, c0 = time.perf_counter_ns(), time.thread_time_ns()
         call()
-        cpu.append((time.thread_time_ns() - c0) * 1e-6)
-        wall.append((time.perf_counter_ns() - w0) * 1e-6)
+        c1, w1 = time.thread_time_ns(), time.perf_counter_ns()
+        r1 = resource.getrusage(resource.RUSAGE_THREAD)
+        cpu.append((c1 - c0) * 1e-6)
+        wall.append((w1 - w0) * 1e-6)
+        faults.append(r1.ru_minflt - r0.ru_minflt + r1.ru_majflt - r0.ru_majflt)
+        switches.append(r1.ru_nivcsw - r0.ru_nivcsw + r1.ru_nvcsw - r0.ru_nvcsw)
     return {"runs": runs,
             "p50_ms": float(np.median(wall)), "p99_ms": float(np.percentile(wall, 99)),
-            "cpu_p50_ms": float(np.median(cpu)), "cpu_p99_ms": float(np.percentile(cpu, 99))}
+            "cpu_p50_ms": float(np.median(cpu)), "cpu_p99_ms": float(np.percentile(cpu, 99)),
+            "wall_ms": [round(v, 4) for v in wall], "cpu_ms": [round(v, 4) for v in cpu],
+            "faults": faults, "switches": switches}
 
 
 def main():

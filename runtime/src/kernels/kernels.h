@@ -67,6 +67,14 @@ void PackConvWeights(const ConvShape& s, const float* ohwi, float* packed) noexc
 // stride-1 layers (~150 KB for the default net). Largest over all ISAs.
 size_t ConvScratchFloats(const ConvShape& s) noexcept;
 
+// Floating-point operations the dispatched conv executes for this shape
+// (an FMA counts 2, padded lanes of a partial 16-channel block count): direct
+// layers 2 * macs() over whole blocks; Winograd layers their 36 GEMMs plus
+// the input and output transforms. Read against 2 * macs() (the direct
+// convolution's count) to see what Winograd saves; benchmarks divide by it
+// to report the fraction of the FMA peak actually used.
+double ConvExecutedFlops(const ConvShape& s) noexcept;
+
 // ---- Image input ---------------------------------------------------------------
 // An 8-bit camera image, gray (channels 1) or RGB (channels 3), rows
 // `row_bytes` apart (>= width * channels).

@@ -61,4 +61,15 @@ size_t ConvScratchFloats(const ConvShape& s) noexcept {
   return padded + (detail::UseWinograd(s) ? detail::WinogradScratchFloats(s) : 0);
 }
 
+double ConvExecutedFlops(const ConvShape& s) noexcept {
+  const double icp = detail::Round16(s.in_c), ocp = detail::Round16(s.out_c);
+  if (!detail::UseWinograd(s))
+    return 2.0 * s.out_h() * s.out_w() * s.kernel_h * s.kernel_w * s.in_c * ocp;
+  const double tiles = double((s.out_h() + 1) / 2) * ((s.out_w() + 1) / 2);
+  // Per tile: 12 six-point input transforms (WinoBt, 24 operations each) per
+  // input lane; 8 two-point output transforms (WinoAt, 9 each) + the bias per
+  // output lane; the 36 GEMMs 2 * icp * ocp each.
+  return tiles * (detail::kWinoPoints * 2.0 * icp * ocp + 12 * 24 * icp + (8 * 9 + 4) * ocp);
+}
+
 }  // namespace hndp::kernels

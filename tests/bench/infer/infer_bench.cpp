@@ -8,12 +8,20 @@
 // BM_Conv times each conv layer alone through the dispatched kernels.
 //
 //   infer_bench [--runs N] [benchmark flags]   time (N repetitions, default 500)
+//   infer_bench --latency N HxWxC              N inferences, one JSON line (below)
 //   infer_bench --export DIR                   write weights, input and our output
+// --latency times each inference alone (wall clock and thread CPU time) and
+// counts the page faults and context switches it saw (getrusage of the
+// thread), so a slow inference can be told apart as ours (CPU time up, no
+// switch) or the machine's (switched out); it prints every run's numbers for
+// tools/bench.d/20-infer.sh to pool over interleaved rounds.
 // --export writes DIR/net_<H>x<W>x<C>.{txt,bin}: a manifest (name, offset,
 // shape) of float32 tensors and their raw little-endian data, so that the peer
 // scripts (tools/peers/infer_*.py) run the same network on the same weights
 // and input and check that they compute our output.
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
 #include <cmath>
@@ -178,6 +186,76 @@ BENCHMARK(BM_Conv)
       return *std::min_element(v.begin(), v.end());
     });
 
+// ---- --latency ------------------------------------------------------------------------
+double Seconds(clockid_t clock) {
+  timespec ts;
+  clock_gettime(clock, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+void PrintList(const char* name, const std::vector<double>& v, const char* format) {
+  std::printf(", \"%s\": [", name);
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (i) std::printf(", ");
+    std::printf(format, v[i]);
+  }
+  std::printf("]");
+}
+
+int Latency(int runs, const std::string& net) {
+  int which = -1;
+  for (int w : {0, 1})
+    if (Get(w).Label() == net) which = w;
+  if (which < 0) {
+    std::fprintf(stderr, "infer_bench: --latency: no network '%s' (224x224x3, 100x100x1)\n",
+                 net.c_str());
+    return 2;
+  }
+  Setup& s = Get(which);
+  for (int i = 0; i < 20; ++i)  // warm-up, unmeasured (as the peers)
+    if (const hndp::Status st = s.Infer(); !st.ok()) Fail("infer", st);
+  const size_t n = size_t(runs);
+  std::vector<double> wall(n), cpu(n), faults(n), switches(n);
+  rusage r0, r1;
+  getrusage(RUSAGE_THREAD, &r0);  // the first calls fault in their own pages: not ours
+  Seconds(CLOCK_THREAD_CPUTIME_ID);
+  Seconds(CLOCK_MONOTONIC);
+  getrusage(RUSAGE_THREAD, &r1);
+  for (int i = 0; i < runs; ++i) {
+    getrusage(RUSAGE_THREAD, &r0);
+    const double c0 = Seconds(CLOCK_THREAD_CPUTIME_ID), w0 = Seconds(CLOCK_MONOTONIC);
+    const hndp::Status st = s.Infer();
+    const double w1 = Seconds(CLOCK_MONOTONIC), c1 = Seconds(CLOCK_THREAD_CPUTIME_ID);
+    getrusage(RUSAGE_THREAD, &r1);
+    if (!st.ok()) Fail("infer", st);
+    wall[size_t(i)] = (w1 - w0) * 1e3;
+    cpu[size_t(i)] = (c1 - c0) * 1e3;
+    faults[size_t(i)] = double(r1.ru_minflt - r0.ru_minflt + r1.ru_majflt - r0.ru_majflt);
+    switches[size_t(i)] = double(r1.ru_nivcsw - r0.ru_nivcsw + r1.ru_nvcsw - r0.ru_nvcsw);
+  }
+  // FLOPs: the direct convolution's count, and the one the kernels execute
+  // (Winograd layers fewer; padded lanes included).
+  const hndp::Model& m = *s.model;
+  double direct = 2 * m.total_macs(), executed = direct;
+  for (int i = 0; i < m.layer_count(); ++i) {
+    const hndp::LayerInfo& L = m.layer(i);
+    if (L.kind != hndp::LayerKind::kConv2D) continue;
+    const hk::ConvShape shape{L.input.h,  L.input.w,  L.input.c, L.output.c,
+                              L.kernel_h, L.kernel_w, L.stride,  L.padding};
+    executed += hk::ConvExecutedFlops(shape) - 2 * shape.macs();
+  }
+  std::printf(
+      "{\"peer\": \"ours\", \"net\": \"%s\", \"kernels\": \"%s\", \"runs\": %d, "
+      "\"gflop\": %.6f, \"gflop_executed\": %.6f",
+      net.c_str(), s.policy->kernel_name(), runs, direct * 1e-9, executed * 1e-9);
+  PrintList("wall_ms", wall, "%.4f");
+  PrintList("cpu_ms", cpu, "%.4f");
+  PrintList("faults", faults, "%.0f");
+  PrintList("switches", switches, "%.0f");
+  std::printf("}\n");
+  return 0;
+}
+
 // ---- --export ------------------------------------------------------------------------
 struct Writer {
   std::string txt;
@@ -261,6 +339,15 @@ int Export(const std::string& dir) {
 
 int main(int argc, char** argv) {
   if (argc == 3 && std::strcmp(argv[1], "--export") == 0) return Export(argv[2]);
+  if (argc == 4 && std::strcmp(argv[1], "--latency") == 0) {
+    const int runs = std::atoi(argv[2]);
+    if (runs < 1 || runs > 1000000) {
+      std::fprintf(stderr, "infer_bench: --latency needs a count in 1..1000000, got '%s'\n",
+                   argv[2]);
+      return 2;
+    }
+    return Latency(runs, argv[3]);
+  }
   if (argc >= 3 && std::strcmp(argv[1], "--runs") == 0) {
     g_runs = std::atoi(argv[2]);
     if (g_runs < 2) {

@@ -4,7 +4,11 @@
 // spatial softmax, + q + tool position, FC 40, FC 40, NDP head and DMP
 // rollout (T = 350, N = 10, Panda), trajectory MSE loss. 100x100x1 (writing)
 // and 224x224x3 (scooping/pouring), on all cores (HNDP_THREADS to override).
-// Counter "images_per_s" = batch / wall time per batch.
+// Counter "images_per_s" = batch / wall time per batch; "images_per_cpu_s"
+// the same per CPU second of all threads; "gflop_per_image" the convolutions'
+// direct FLOPs of forward + backward (weight gradient, and the input gradient
+// of every conv but the first, which skips it): the im2col GEMMs execute
+// exactly these, so tools/bench.d/30-train.sh reads them against the FMA peak.
 #include <benchmark/benchmark.h>
 
 #include <time.h>
@@ -52,6 +56,16 @@ void BM_TrainStep(benchmark::State& state) {
     return double(
         nn::TrajectoryMse(ws.position.data(), target.data(), 350, 7, 1.0f, ws.d_position.data()));
   };
+  double flop = 0;  // per image
+  int h = side, w = side, c = channels;
+  for (size_t i = 0; i < spec.convs.size(); ++i) {
+    const nn::ConvLayerSpec& L = spec.convs[i];
+    const int oh = (h + 2 * L.pad - L.kernel) / L.stride + 1;
+    const int ow = (w + 2 * L.pad - L.kernel) / L.stride + 1;
+    const double forward = 2.0 * oh * ow * L.out_channels * L.kernel * L.kernel * c;
+    flop += forward * (i == 0 ? 2 : 3);
+    h = oh, w = ow, c = L.out_channels;
+  }
   trainer.ComputeGradient(kBatch, input, loss);  // warm-up: workspaces, scratch
   const double cpu0 = ProcessCpuSeconds();
   for (auto _ : state) benchmark::DoNotOptimize(trainer.ComputeGradient(kBatch, input, loss));
@@ -61,6 +75,7 @@ void BM_TrainStep(benchmark::State& state) {
   // All threads' CPU time: the steadier number when other work shares the cores.
   state.counters["images_per_cpu_s"] = done / cpu;
   state.counters["threads"] = threads;
+  state.counters["gflop_per_image"] = flop * 1e-9;
   state.SetLabel(std::to_string(side) + "x" + std::to_string(side) + "x" +
                  std::to_string(channels));
 }

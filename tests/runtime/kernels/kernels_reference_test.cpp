@@ -157,6 +157,21 @@ TEST(PackConvWeights, BlocksOfSixteenOutputChannelsZeroPadded) {
     }
 }
 
+// What the benchmarks read against the FMA peak (docs/KERNELS.md "Performance").
+TEST(ConvExecutedFlops, DirectCountsWholeBlocksWinogradItsGemmsAndTransforms) {
+  const hk::ConvShape direct{9, 9, 3, 20, 3, 3, 2, 0};  // 4x4 outputs, 20 -> 32 lanes
+  EXPECT_DOUBLE_EQ(hk::ConvExecutedFlops(direct), 2.0 * 16 * 9 * 3 * 32);
+  // One 6x6 tile, 16 -> 16 channels: 36 GEMMs of 2 * 16 * 16, 12 input
+  // transforms of 24 operations per input lane, 8 output transforms of 9 + 4
+  // bias additions per output lane; against 2 * 4 * 25 * 16 * 16 direct.
+  const hk::ConvShape wino{6, 6, 16, 16, 5, 5, 1, 0};
+  EXPECT_DOUBLE_EQ(hk::ConvExecutedFlops(wino), 36.0 * 2 * 16 * 16 + 12 * 24 * 16 + 76 * 16);
+  EXPECT_LT(hk::ConvExecutedFlops(wino), 0.5 * 2 * wino.macs());
+  // An odd 5x5 output still needs 3x3 tiles (the edge tiles read zeros).
+  const hk::ConvShape odd{9, 9, 1, 1, 5, 5, 1, 0};
+  EXPECT_DOUBLE_EQ(hk::ConvExecutedFlops(odd), 9 * (36.0 * 2 * 16 * 16 + 12 * 24 * 16 + 76 * 16));
+}
+
 TEST(Dispatch, DetectedIsaIsSelectable) {
   const hk::Isa isa = hk::DetectIsa();
   EXPECT_EQ(hk::SelectKernels(isa).isa, isa);
