@@ -19,6 +19,7 @@
 #include "hndp/trainer/source_fingerprint.h"
 
 #include "driver/driver_steps.h"
+#include "driver/progress.h"
 
 namespace hndp::trainer::driver {
 
