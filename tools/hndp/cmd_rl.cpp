@@ -1,6 +1,7 @@
 // `hndp rl`: the RL half (docs/RL.md, "Command line").
 //   hndp rl train --task throw|pick|catch --method hndp|ndp|ppo|dnc|mppo --steps N --seed S
 //                 --out DIR [--resume] [--eval-episodes N] [--regions M] [--kl-alpha A]
+//                 [--local-updates U] [--global-updates G]
 //   hndp rl eval --model M.hndp [--task T] [--episodes N] [--context-seed S] [--frames DIR]
 //   hndp bench rl --tasks throw,pick,catch --methods hndp,ndp,ppo,dnc --seeds 3 --steps N
 //                 --out DIR
@@ -60,8 +61,8 @@ void RunTrain(TrainFlags f, const CLI::App& cmd) {
       if (!cmd.count("--eval-episodes")) s.eval_episodes = old.eval_episodes;
       if (!cmd.count("--regions")) s.regions = old.regions;
       if (!cmd.count("--kl-alpha")) s.kl_alpha = old.kl_alpha;
-      s.local_updates = old.local_updates;
-      s.global_updates = old.global_updates;
+      if (!cmd.count("--local-updates")) s.local_updates = old.local_updates;
+      if (!cmd.count("--global-updates")) s.global_updates = old.global_updates;
       s.eval_seed = old.eval_seed;
       s.log_points = old.log_points;
     } catch (const RunError& e) {
@@ -99,8 +100,7 @@ void RunTrain(TrainFlags f, const CLI::App& cmd) {
       "episodes)\n",
       RlMethodName(s.method), s.task.c_str(), (unsigned long long)s.seed, (long long)last.env_steps,
       100 * last.eval_success, last.eval_return, s.eval_episodes);
-  std::printf("wrote %s/run.json, log.jsonl, checkpoint.bin%s\n", f.out.c_str(),
-              IsNdpMethod(s.method) ? ", policy.hndp" : "");
+  std::printf("wrote %s/run.json, log.jsonl, checkpoint.bin, policy.hndp\n", f.out.c_str());
 }
 
 struct EvalFlags {
@@ -217,6 +217,12 @@ hndp::cli::Registrar reg("rl", [](CLI::App& app) {
       ->capture_default_str();
   t->add_option("--regions", tf->s.regions, "regions (hndp, dnc)")->capture_default_str();
   t->add_option("--kl-alpha", tf->s.kl_alpha, "alpha of the locals' KL to the global")
+      ->capture_default_str();
+  t->add_option("--local-updates", tf->s.local_updates,
+                "PPO updates per local per iteration (hndp, dnc; 0: from the budget)")
+      ->capture_default_str();
+  t->add_option("--global-updates", tf->s.global_updates,
+                "PPO updates of the global per iteration (hndp; 0: from the budget)")
       ->capture_default_str();
   t->callback([tf, t] { RunTrain(*tf, *t); });
 

@@ -23,13 +23,18 @@ RobotSpec JacoRobotSpec(const JacoEnv& env) {
 
 ModelSpec PolicyModelSpec(const PpoAgent& agent, const JacoEnv& env, const ExportInfo& info) {
   const PolicySpec& p = agent.policy_spec();
-  if (p.kind != PolicyKind::kNdp)
-    throw ExportError("export: only NDP policies (methods hndp, ndp) have a .hndp form; " +
-                      info.method + " trains a Gaussian MLP");
+  const EnvSpec& es = env.spec();
+  if (p.observation_size != es.observation_size || p.action_size != es.action_size)
+    throw ExportError("export: the policy's observation/action sizes are not the " + es.task +
+                      " task's");
   if (!agent.options().normalize_observations)
     throw ExportError("export: the policy was trained without observation normalisation");
-  ModelSpec m = StateModelSpec(JacoRobotSpec(env), p.observation_size, p.joint_position_offset,
-                               p.joint_velocity_offset, p.hidden);
+  ModelSpec m = StateModelSpec(JacoRobotSpec(env), p.observation_size, es.joint_position_offset,
+                               es.joint_velocity_offset, p.hidden);
+  if (p.kind == PolicyKind::kGaussianMlp) {  // the output layer emits the mean actions
+    LayerSpec& out = m.layers.back();
+    out = LayerSpec::Dense(out.name, out.in_features, DecisionSize(p));
+  }
   m.name = "rl-" + info.task + "-" + info.method;
   const ObservationNormalizer& norm = agent.observation_normalizer();
   m.state.mean = norm.stats().mean;
@@ -49,6 +54,27 @@ ModelSpec PolicyModelSpec(const PpoAgent& agent, const JacoEnv& env, const Expor
     ++dense;
   }
   HeadSpec& h = m.head;
+  m.trainer_version = "hndp rl train";
+  m.dataset_id = "rl:" + info.task + ":" + info.method + ":" + std::to_string(info.env_steps);
+  m.task = info.task;
+  m.seed = info.seed;
+  m.created_utc = trainer::UtcNow();
+  if (p.kind == PolicyKind::kGaussianMlp) {
+    // Per-step actions (schema v3, docs/MODEL.md): the vanilla head whose
+    // plan is the joint path the mean actions command from the observed q,
+    // y_t = q + action_scale (a_0 + ... + a_t).
+    const int steps = p.action_steps;
+    h = HeadSpec{};
+    h.kind = HeadKind::kVanilla;
+    h.points = steps;
+    h.basis_size = steps;
+    h.control_period = es.control_period;
+    h.basis.assign(size_t(steps) * size_t(steps), 0.0f);
+    for (int t = 0; t < steps; ++t)
+      for (int k = 0; k <= t; ++k) h.basis[size_t(t) * size_t(steps) + size_t(k)] = 1.0f;
+    h.traj_scale.assign(size_t(p.action_size), float(es.action_scale));
+    return m;
+  }
   h.kind = HeadKind::kNdp;
   h.points = p.dmp.points;
   h.n_basis = p.dmp.n_basis;
@@ -60,11 +86,6 @@ ModelSpec PolicyModelSpec(const PpoAgent& agent, const JacoEnv& env, const Expor
   h.control_period = p.control_period;
   h.goal_scale.assign(size_t(p.action_size), float(p.goal_scale));
   h.weight_scale.assign(size_t(p.action_size), float(p.weight_scale));
-  m.trainer_version = "hndp rl train";
-  m.dataset_id = "rl:" + info.task + ":" + info.method + ":" + std::to_string(info.env_steps);
-  m.task = info.task;
-  m.seed = info.seed;
-  m.created_utc = trainer::UtcNow();
   return m;
 }
 

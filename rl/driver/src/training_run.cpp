@@ -282,10 +282,9 @@ RunLogRow TrainingRun::Advance() {
   // and the redone row replaces this one.
   WriteLog();
   WriteCheckpoint();
-  if (IsNdpMethod(settings_.method)) {
-    ExportInfo info{settings_.task, RlMethodName(settings_.method), settings_.seed, row.env_steps};
-    ExportPolicy(policy(), l.export_env->jaco(), info, dir_ + "/policy.hndp");
-  }
+  const ExportInfo info{settings_.task, RlMethodName(settings_.method), settings_.seed,
+                        row.env_steps};
+  ExportPolicy(policy(), l.export_env->jaco(), info, dir_ + "/policy.hndp");
   return row;
 }
 

@@ -30,7 +30,8 @@ namespace hndp {
 // with the oldest version that expresses it: RequiredSchemaVersion). Bump it
 // (schemas/README.md) whenever a reader must understand a new field.
 // v2: state-input models (StateInput) and the Tanh layer.
-inline constexpr uint32_t kSchemaVersion = 2;
+// v3: state-input models with a vanilla head (per-step actions: PPO, DnC).
+inline constexpr uint32_t kSchemaVersion = 3;
 // Oldest version still read (kept loading by tests/data/model/).
 inline constexpr uint32_t kMinSchemaVersion = 1;
 

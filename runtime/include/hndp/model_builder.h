@@ -102,8 +102,8 @@ struct ModelSpec {
 };
 
 // The oldest schema version that expresses `spec` (the version a reader needs,
-// as ZIP's "version needed to extract"): 2 for state-input models and tanh
-// layers, else 1.
+// as ZIP's "version needed to extract"): 3 for state-input models with a
+// vanilla head, 2 for other state-input models and tanh layers, else 1.
 uint32_t RequiredSchemaVersion(const ModelSpec& spec);
 
 enum class Task { kScoop, kPour, kWrite };

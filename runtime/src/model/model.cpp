@@ -606,10 +606,11 @@ Status LoadOwned(AlignedBytes buffer, size_t size, const LoadOptions& options,
   }
   s = CheckHead(root, options, m.get());
   if (!s.ok()) return s;
-  if (state && m->head.kind != HeadKind::kNdp)
+  if (state && m->head.kind == HeadKind::kVanilla && version < 3)
     return Status::Error(StatusCode::kBadHead,
-                         "head: a state-input model needs an NDP head (its plan starts at the "
-                         "joint state inside the observation)");
+                         "head: a state-input model with a vanilla head needs schema version 3, "
+                         "the file says %u",
+                         version);
   s = CheckLayers(root, options, m.get());
   if (!s.ok()) return s;
   if (const fb::Provenance* pv = root.provenance()) {

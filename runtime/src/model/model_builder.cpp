@@ -288,7 +288,7 @@ fbs::Pose ToFb(const Pose& p) {
 }  // namespace
 
 uint32_t RequiredSchemaVersion(const ModelSpec& spec) {
-  if (spec.input == InputKind::kState) return 2;
+  if (spec.input == InputKind::kState) return spec.head.kind == HeadKind::kVanilla ? 3 : 2;
   for (const LayerSpec& l : spec.layers)
     if (l.kind == LayerKind::kTanh) return 2;
   return 1;

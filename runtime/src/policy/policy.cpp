@@ -212,15 +212,7 @@ Status Policy::Infer(const ImageView& image, const JointState& state,
   if (head.kind == HeadKind::kNdp) {
     state_->NdpRollout(m, o, state.position, state.velocity, trajectory);
   } else {
-    const int K = head.basis_size;
-    for (int t = 0; t < T; ++t) {
-      const float* b = head.basis + size_t(t) * size_t(K);
-      for (int d = 0; d < dof; ++d) {
-        double acc = 0;
-        for (int kk = 0; kk < K; ++kk) acc += double(b[kk]) * o[size_t(kk) * dof + d];
-        y[size_t(t) * dof + d] = float(state.position[d] + head.traj_scale[d] * acc);
-      }
-    }
+    State::VanillaPlan(m, o, state.position, y);
   }
 
   // ---- safety

@@ -29,6 +29,22 @@ struct Policy::State {
   void NdpRollout(const Model::Impl& m, const float* o, const double* q, const double* dq,
                   TrajectoryView* out) noexcept;
 
+  // Vanilla head (docs/RUNTIME.md): y[t][d] = q_d + traj_scale[d] *
+  // sum_k basis[t][k] o[k dof + d], positions only, into the arena.
+  static void VanillaPlan(const Model::Impl& m, const float* o, const double* q,
+                          float* y) noexcept {
+    const HeadInfo& head = m.head;
+    const int K = head.basis_size, dof = head.dof;
+    for (int t = 0; t < head.points; ++t) {
+      const float* b = head.basis + size_t(t) * size_t(K);
+      for (int d = 0; d < dof; ++d) {
+        double acc = 0;
+        for (int kk = 0; kk < K; ++kk) acc += double(b[kk]) * o[size_t(kk) * dof + d];
+        y[size_t(t) * dof + d] = float(q[d] + head.traj_scale[d] * acc);
+      }
+    }
+  }
+
   // One dense (+ fused ReLU), ReLU or tanh step on `cur`; returns where its
   // output is (dense writes the other of ping/pong, the others work in place).
   float* VectorStep(const Step& step, const LayerInfo& L, bool ref, float* cur, float* ping,

@@ -1,5 +1,6 @@
 // Policy::InferState: observation -> normalised input -> dense/tanh layers ->
-// NDP plan from the joint state inside the observation -> plan-chunk check.
+// plan (NDP or vanilla head) from the joint state inside the observation ->
+// plan-chunk check.
 // The same arena, kernels and DMP response map as Policy::Infer.
 #include <cmath>
 #include <cstring>
@@ -59,14 +60,18 @@ Status Policy::InferState(const StateView& state, TrajectoryView* plan) noexcept
     return Status::Error(StatusCode::kNonFiniteOutput,
                          "infer_state: the network output is not finite");
 
-  // ---- NDP head from the joint state inside the observation
+  // ---- head from the joint state inside the observation
   const double* q = state.values + in.joint_position_offset;
   const double* dq = state.values + in.joint_velocity_offset;
   plan->points = head.points;
   plan->dof = head.dof;
   plan->period = head.control_period;
-  plan->position = st.Region(m.plan.position);
-  st.NdpRollout(m, o, q, dq, plan);
+  float* y = st.Region(m.plan.position);
+  plan->position = y;
+  if (head.kind == HeadKind::kNdp)
+    st.NdpRollout(m, o, q, dq, plan);
+  else
+    State::VanillaPlan(m, o, q, y);  // positions only (velocity, acceleration null)
 
   // ---- safety: one chunk of a continuing motion
   if (options_.check_safety &&

@@ -1,10 +1,11 @@
-// The exported global NDP policy, loaded by the runtime and run through
+// The exported policy, loaded by the runtime and run through
 // Policy::InferState in MuJoCo, reproduces the trainer's deterministic
 // episodes: every decision's actions to float rounding and every episode's
 // return to 1e-4 (relative above 1), on each task, after real training
-// updates (the normaliser's statistics are the run's, not the identity). A Gaussian-MLP policy is
-// refused with a message naming the method; a model of another task's size
-// is refused naming the field.
+// updates (the normaliser's statistics are the run's, not the identity):
+// the H-NDP and NDP-PPO NDPs (schema v2) and the per-step action policies of
+// PPO and DnC on throw (schema v3, the vanilla head). A policy of another task's sizes
+// and a model of another task's size are refused naming the field.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -37,8 +38,9 @@ void CheckReplay(const std::string& task, RlMethod method) {
   RunSettings s;
   s.task = task;
   s.method = method;
-  // Three PPO updates; H-NDP: one iteration of 4 local + 1 global update.
-  s.steps = method == RlMethod::kHndp ? 2500 : 1500;
+  // Three PPO updates; H-NDP: one iteration of 4 local + 1 global update;
+  // DnC: 4 local updates and the distillation.
+  s.steps = method == RlMethod::kHndp ? 2500 : method == RlMethod::kDnc ? 2000 : 1500;
   s.seed = 11;
   s.eval_episodes = 2;
   s.log_points = 1;
@@ -56,7 +58,9 @@ void CheckReplay(const std::string& task, RlMethod method) {
                (dir / "policy.hndp").string());
   std::shared_ptr<Model> model = LoadOrDie(dir / "policy.hndp");
   ASSERT_EQ(model->input_kind(), InputKind::kState);
-  EXPECT_EQ(model->schema_version(), 2u);
+  const bool ndp = method == RlMethod::kHndp || method == RlMethod::kNdp;
+  EXPECT_EQ(model->schema_version(), ndp ? 2u : 3u);
+  EXPECT_EQ(model->head().kind, ndp ? HeadKind::kNdp : HeadKind::kVanilla);
   EXPECT_STREQ(model->provenance().task, task.c_str());
 
   // The normaliser is the run's statistics.
@@ -120,22 +124,22 @@ void CheckReplay(const std::string& task, RlMethod method) {
 TEST(ExportReplay, ThrowHndpGlobalReproducesTheTrainer) { CheckReplay("throw", RlMethod::kHndp); }
 TEST(ExportReplay, PickReproducesTheTrainer) { CheckReplay("pick", RlMethod::kNdp); }
 TEST(ExportReplay, CatchReproducesTheTrainer) { CheckReplay("catch", RlMethod::kNdp); }
+TEST(ExportReplay, ThrowPpoReproducesTheTrainer) { CheckReplay("throw", RlMethod::kPpo); }
+TEST(ExportReplay, ThrowDncGlobalReproducesTheTrainer) { CheckReplay("throw", RlMethod::kDnc); }
 
-TEST(ExportReplay, RefusesWhatTheSchemaCannotHold) {
+TEST(ExportReplay, RefusesAnotherTasksSizes) {
   RunSettings s;
   s.method = RlMethod::kPpo;
   s.steps = 500;
   const test::ScratchDir scratch("rl_export_refusals");
   const fs::path dir = scratch / "ppo";
   TrainingRun run(s, dir.string(), false);
-  ContextSeededEnv env("throw", 1);
+  ContextSeededEnv other("pick", 1);
   try {
-    PolicyModelSpec(run.policy(), env.jaco(), ExportInfo{"throw", "ppo", 1, 0});
+    PolicyModelSpec(run.policy(), other.jaco(), ExportInfo{"pick", "ppo", 1, 0});
     FAIL();
   } catch (const ExportError& e) {
-    EXPECT_STREQ(e.what(),
-                 "export: only NDP policies (methods hndp, ndp) have a .hndp form; ppo trains a "
-                 "Gaussian MLP");
+    EXPECT_STREQ(e.what(), "export: the policy's observation/action sizes are not the pick task's");
   }
   // A throw model (25 values) on pick (23).
   RunSettings n = s;

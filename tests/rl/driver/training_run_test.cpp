@@ -92,7 +92,7 @@ void CheckResume(RlMethod method, int64_t steps, int stop_after) {
   int lines = 0;
   for (std::string l; std::getline(log, l);) ++lines;
   EXPECT_EQ(lines, int(rows.size()));
-  EXPECT_EQ(fs::exists(b / "policy.hndp"), IsNdpMethod(method));
+  EXPECT_TRUE(fs::exists(b / "policy.hndp"));
 }
 
 TEST(TrainingRun, NdpPpoResumesBitForBit) { CheckResume(RlMethod::kNdp, 2000, 2); }

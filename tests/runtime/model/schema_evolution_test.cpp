@@ -35,13 +35,14 @@ void ExpectVersion1ReaderRefusesByVersion(const std::vector<uint8_t>& bytes, con
   EXPECT_TRUE(fb_v1::VerifyModelBuffer(verifier)) << what << ": a v1 runtime would say "
                                                   << "verifier_failed, not future_schema_version";
   const fb_v1::Model* m = fb_v1::GetModel(bytes.data());
-  EXPECT_EQ(m->schema_version(), kSchemaVersion) << what;
+  EXPECT_LE(m->schema_version(), kSchemaVersion) << what;
   EXPECT_GT(m->schema_version(), kVersion1) << what << ": a v1 runtime would go on reading it";
 }
 
 TEST(SchemaEvolution, AVersion1RuntimeRefusesVersion2FilesByTheirVersion) {
   ExpectVersion1ReaderRefusesByVersion(ReadFile("v2_state.hndp"), "v2_state.hndp");
   ExpectVersion1ReaderRefusesByVersion(ReadFile("v2_small.hndp"), "v2_small.hndp");
+  ExpectVersion1ReaderRefusesByVersion(ReadFile("v3_state_action.hndp"), "v3_state_action.hndp");
   ModelSpec state = StateModelSpec(PandaRobotSpec(), 24, 0, 7, {16});
   FillRandomWeights(&state, 3);
   ExpectVersion1ReaderRefusesByVersion(BuildModel(state), "a state model built now");

@@ -1,5 +1,6 @@
-// State-input models (schema v2): builder/loader round trip, the checked-in v2
-// files, and every verification failure with its exact message.
+// State-input models (schema v2; the vanilla head v3): builder/loader round
+// trip, the checked-in v2 and v3 files, and every verification failure with
+// its exact message.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -35,7 +36,7 @@ TEST(StateModelLoad, RoundTripsEveryField) {
   Model m;
   const Status s = test::LoadSpec(spec, &m);
   ASSERT_TRUE(s.ok()) << s.message();
-  EXPECT_EQ(m.schema_version(), kSchemaVersion);
+  EXPECT_EQ(m.schema_version(), 2u);  // an NDP head: nothing of v3
   EXPECT_EQ(m.input_kind(), InputKind::kState);
   EXPECT_STREQ(InputKindName(m.input_kind()), "state");
   const StateInputInfo& in = m.state_input();
@@ -123,6 +124,56 @@ TEST(StateModelLoad, CheckedInVersion2ModelsStillLoad) {
   // What they compute is checked against the oracles in tests/runtime/policy.
 }
 
+// A per-step action model (schema v3, docs/MODEL.md): the vanilla head with
+// the cumulative basis, written as v3; the same file claiming v2 is refused.
+TEST(StateModelLoad, ActionHeadNeedsVersion3) {
+  ModelSpec spec = StateSpec(7);
+  test::UseActionHead(&spec, 5, 0.05);
+  trainer::Rng rng(8);
+  test::FillStateWeights(&spec, rng);
+  EXPECT_EQ(RequiredSchemaVersion(spec), 3u);
+  Model m;
+  Status s = test::LoadSpec(spec, &m);
+  ASSERT_TRUE(s.ok()) << s.message();
+  EXPECT_EQ(m.schema_version(), 3u);
+  EXPECT_EQ(m.head().kind, HeadKind::kVanilla);
+  EXPECT_EQ(m.head().points, 5);
+  EXPECT_EQ(m.head().basis_size, 5);
+  spec.schema_version = 2;
+  s = test::LoadSpec(spec, &m);
+  EXPECT_EQ(s.code(), StatusCode::kBadHead);
+  EXPECT_STREQ(s.message(),
+               "head: a state-input model with a vanilla head needs schema version 3, the file "
+               "says 2");
+}
+
+// Written by schema version 3, checked in (rule 5): a per-step action state
+// model (multi-action, T = 5). HNDP_WRITE_TEST_DATA=1 writes it.
+TEST(StateModelLoad, CheckedInVersion3ModelStillLoads) {
+  const std::string path = std::string(HNDP_TEST_DATA_DIR) + "/model/v3_state_action.hndp";
+  if (std::getenv("HNDP_WRITE_TEST_DATA")) {
+    ModelSpec spec = StateSpec(2027);
+    test::UseActionHead(&spec, 5, 0.05);
+    trainer::Rng rng(2027);
+    test::FillStateWeights(&spec, rng);
+    spec.name = "v3-state-action";
+    spec.task = "throw";
+    spec.seed = 2027;
+    spec.created_utc = "2027-01-05T09:00:00Z";
+    ASSERT_TRUE(WriteModelFile(spec, path).ok());
+  }
+  Model m;
+  const Status s = Model::Load(path.c_str(), &m);
+  ASSERT_TRUE(s.ok()) << s.message();
+  EXPECT_EQ(m.schema_version(), 3u);
+  EXPECT_STREQ(m.name(), "v3-state-action");
+  EXPECT_EQ(m.input_kind(), InputKind::kState);
+  EXPECT_EQ(m.head().kind, HeadKind::kVanilla);
+  EXPECT_EQ(m.head().points, 5);
+  EXPECT_EQ(m.state_input().size, 30);
+  // What it computes: StatePolicyOracle.CheckedInVersion3ActionModel.
+}
+
 struct BadCase {
   const char* what;
   std::function<void(ModelSpec*)> edit;
@@ -197,17 +248,17 @@ TEST(StateModelBad, EveryCheckNamesItsField) {
        },
        StatusCode::kBadHead,
        "last layer 'head' outputs 40 values, the NDP head needs 42 (dof x (n_basis + 1))"},
-      {"vanilla head",
+      {"vanilla head in a file of version 2",
        [](ModelSpec* s) {
          HeadSpec& h = s->head;
          h.kind = HeadKind::kVanilla;
          h.basis_size = 1;
          h.basis.assign(size_t(h.points), 1.f);
          h.traj_scale.assign(7, 0.05f);
+         s->schema_version = 2;
        },
        StatusCode::kBadHead,
-       "head: a state-input model needs an NDP head (its plan starts at the joint state inside "
-       "the observation)"},
+       "head: a state-input model with a vanilla head needs schema version 3, the file says 2"},
       {"tanh layer weights are still checked", [](ModelSpec* s) { s->layers[2].bias[5] = NAN; },
        StatusCode::kNonFiniteWeight, "layer 2 'fc2' (dense) bias: value 5 is NaN"},
   };

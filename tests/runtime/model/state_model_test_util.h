@@ -76,6 +76,27 @@ inline ModelSpec RandomStateSpec(uint64_t seed) {
   return s;
 }
 
+// The per-step action head (schema v3, docs/MODEL.md): a vanilla head of
+// `steps` points whose basis is the lower triangle of ones and traj_scale
+// `action_scale`, the output layer resized to steps x dof (weights zero:
+// fill them after).
+inline void UseActionHead(ModelSpec* spec, int steps, double action_scale) {
+  const int dof = spec->robot.model.dof;
+  const double period = spec->head.control_period;
+  HeadSpec h;
+  h.kind = HeadKind::kVanilla;
+  h.points = steps;
+  h.basis_size = steps;
+  h.control_period = period;
+  h.basis.assign(size_t(steps) * size_t(steps), 0.0f);
+  for (int t = 0; t < steps; ++t)
+    for (int k = 0; k <= t; ++k) h.basis[size_t(t) * size_t(steps) + size_t(k)] = 1.0f;
+  h.traj_scale.assign(size_t(dof), float(action_scale));
+  spec->head = h;
+  const LayerSpec last = spec->layers.back();
+  spec->layers.back() = LayerSpec::Dense(last.name, last.in_features, steps * dof);
+}
+
 // An observation for `spec`: values around the normaliser's mean (some beyond
 // its clip), joint positions inside the robot's limits, velocities in +-1 rad/s.
 inline std::vector<double> RandomState(const ModelSpec& spec, trainer::Rng& rng) {

@@ -56,6 +56,16 @@ Forward OracleForward(const ModelSpec& spec, const std::vector<double>& s) {
   f.head = v;
   const HeadSpec& h = spec.head;
   const int dof = spec.robot.model.dof, N = h.n_basis;
+  if (h.kind == HeadKind::kVanilla) {  // y[t][d] = q_d + scale_d sum_k basis[t][k] o[k][d]
+    for (int t = 0; t < h.points; ++t)
+      for (int j = 0; j < dof; ++j) {
+        double acc = 0;
+        for (int k = 0; k < h.basis_size; ++k)
+          acc += double(h.basis[size_t(t * h.basis_size + k)]) * v[size_t(k * dof + j)];
+        f.y.push_back(s[size_t(in.joint_position_offset + j)] + h.traj_scale[size_t(j)] * acc);
+      }
+    return f;
+  }
   const DmpSettings d = test::HeadDmpSettings(spec);
   // The plan's DMP time runs over tau; the robot's over T control periods.
   const double k = h.tau / (h.points * h.control_period);
@@ -117,9 +127,16 @@ void ExpectMatchesOracle(const ModelSpec& spec, bool reference_kernels, uint64_t
     ASSERT_EQ(plan.dof, spec.robot.model.dof);
     EXPECT_DOUBLE_EQ(plan.period, spec.head.control_period);
     ASSERT_EQ(policy->feature_count(), spec.state.size);
+    SCOPED_TRACE("state " + std::to_string(n));
+    if (spec.head.kind == HeadKind::kVanilla) {
+      EXPECT_LT(WorstError(policy->features(), want.input), 1e-6) << "normalised input";
+      EXPECT_LT(WorstError(policy->head_output(), want.head), 1e-5) << "head outputs";
+      EXPECT_LT(WorstError(plan.position, want.y), 1e-5) << "positions";
+      EXPECT_EQ(plan.velocity, nullptr);
+      continue;
+    }
     ASSERT_NE(plan.velocity, nullptr);
     ASSERT_NE(plan.acceleration, nullptr);
-    SCOPED_TRACE("state " + std::to_string(n));
     EXPECT_LT(WorstError(policy->features(), want.input), 1e-6) << "normalised input";
     EXPECT_LT(WorstError(policy->head_output(), want.head), 1e-5) << "head outputs";
     EXPECT_LT(WorstError(policy->dmp_goal(), want.goal), 1e-5) << "goal";
@@ -144,6 +161,19 @@ TEST(StatePolicyOracle, RandomModelsReferenceKernels) {
   }
 }
 
+// Per-step action models (schema v3): the vanilla head's cumulative plan, T = 1
+// (PPO) and T = 5 (multi-action), both kernel sets.
+TEST(StatePolicyOracle, ActionHeadModels) {
+  for (uint64_t seed = 1; seed <= 8; ++seed) {
+    SCOPED_TRACE("model seed " + std::to_string(seed));
+    ModelSpec spec = test::RandomStateSpec(seed);
+    test::UseActionHead(&spec, seed % 2 ? 1 : 5, 0.05 * double(seed));
+    trainer::Rng rng(seed);
+    test::FillStateWeights(&spec, rng);
+    ExpectMatchesOracle(spec, seed > 4, 300 + seed, 6);
+  }
+}
+
 TEST(StatePolicyOracle, PaperSizedNetworkWithReluInsteadOfTanh) {
   // 2 x 100 as in the paper, but ReLU hidden layers (fused into the dense
   // kernels) to cover that path in a state model too.
@@ -156,14 +186,8 @@ TEST(StatePolicyOracle, PaperSizedNetworkWithReluInsteadOfTanh) {
   ExpectMatchesOracle(spec, true, 10, 4);
 }
 
-// The checked-in schema v2 state model (tests/data/model/v2_state.hndp)
-// computes what its contents say: the spec is rebuilt from the file.
-TEST(StatePolicyOracle, CheckedInVersion2StateModel) {
-  const std::string path = std::string(HNDP_TEST_DATA_DIR) + "/model/v2_state.hndp";
-  auto model = std::make_shared<Model>();
-  ASSERT_TRUE(Model::Load(path.c_str(), model.get()).ok());
-  const Model& m = *model;
-  ASSERT_EQ(m.input_kind(), InputKind::kState);
+// A state model's spec rebuilt from what the loaded file holds.
+ModelSpec SpecFromModel(const Model& m) {
   const StateInputInfo& in = m.state_input();
   ModelSpec spec;
   spec.input = InputKind::kState;
@@ -188,18 +212,45 @@ TEST(StatePolicyOracle, CheckedInVersion2StateModel) {
     spec.layers.push_back(l);
   }
   const HeadInfo& h = m.head();
-  spec.head.n_basis = h.n_basis;
+  spec.head.kind = h.kind;
   spec.head.points = h.points;
+  spec.head.control_period = h.control_period;
+  if (h.kind == HeadKind::kVanilla) {
+    spec.head.basis_size = h.basis_size;
+    spec.head.basis.assign(h.basis, h.basis + size_t(h.points) * size_t(h.basis_size));
+    spec.head.traj_scale.assign(h.traj_scale, h.traj_scale + h.dof);
+    return spec;
+  }
+  spec.head.n_basis = h.n_basis;
   spec.head.substeps = h.substeps;
   spec.head.a_x = h.a_x;
   spec.head.a_z = h.a_z;
   spec.head.tau = h.tau;
   spec.head.forcing_scaled = h.forcing_scaled;
-  spec.head.control_period = h.control_period;
   spec.head.goal_scale.assign(h.goal_scale, h.goal_scale + h.dof);
   spec.head.weight_scale.assign(h.weight_scale, h.weight_scale + h.dof);
-  ExpectMatchesOracle(spec, false, 11, 8, model);
-  ExpectMatchesOracle(spec, true, 12, 4, model);
+  return spec;
+}
+
+// The checked-in state models (tests/data/model/v2_state.hndp, schema v2,
+// and v3_state_action.hndp, schema v3) compute what their contents say: the
+// spec is rebuilt from the file.
+void ExpectCheckedInModelMatches(const char* file, uint64_t seed) {
+  const std::string path = std::string(HNDP_TEST_DATA_DIR) + "/model/" + file;
+  auto model = std::make_shared<Model>();
+  ASSERT_TRUE(Model::Load(path.c_str(), model.get()).ok()) << file;
+  ASSERT_EQ(model->input_kind(), InputKind::kState);
+  const ModelSpec spec = SpecFromModel(*model);
+  ExpectMatchesOracle(spec, false, seed, 8, model);
+  ExpectMatchesOracle(spec, true, seed + 1, 4, model);
+}
+
+TEST(StatePolicyOracle, CheckedInVersion2StateModel) {
+  ExpectCheckedInModelMatches("v2_state.hndp", 11);
+}
+
+TEST(StatePolicyOracle, CheckedInVersion3ActionModel) {
+  ExpectCheckedInModelMatches("v3_state_action.hndp", 13);
 }
 
 }  // namespace

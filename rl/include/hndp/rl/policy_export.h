@@ -1,9 +1,11 @@
-// Export of a trained NDP policy (H-NDP's global, NDP-PPO's) to a .hndp
-// state-input model (schema v2, docs/MODEL.md "State-input models",
-// docs/RL.md "Export"): the observation normaliser's running mean and
-// variance become the model's StateInput (same epsilon and clip), the MLP's
-// dense + tanh layers and the NDP head's DMP settings and output scales are
-// copied as they are, so Policy::InferState computes the trainer's mean plan.
+// Export of a trained policy of any method to a .hndp state-input model
+// (docs/MODEL.md "State-input models", docs/RL.md "Export"): the observation
+// normaliser's running mean and variance become the model's StateInput (same
+// epsilon and clip), the MLP's dense + tanh layers are copied as they are,
+// and the head is the NDP head with the policy's DMP settings and output
+// scales (hndp, ndp; schema v2) or, for per-step actions (ppo, dnc, mppo;
+// schema v3), the vanilla head whose plan is the joint path the mean actions
+// command. Policy::InferState then computes the trainer's mean decision.
 #ifndef HNDP_RL_POLICY_EXPORT_H_
 #define HNDP_RL_POLICY_EXPORT_H_
 
@@ -17,8 +19,8 @@
 
 namespace hndp::rl {
 
-// A policy that cannot be expressed in the schema (not an NDP: the state
-// models have an NDP head only), or a file that cannot be written.
+// A policy that cannot be expressed (not of the env's sizes, or trained
+// without observation normalisation), or a file that cannot be written.
 struct ExportError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
@@ -37,8 +39,7 @@ struct ExportInfo {
   int64_t env_steps = 0;
 };
 
-// The model for `agent` (an NDP policy trained on `env`'s task); ExportError
-// for another kind.
+// The model for `agent`, a policy trained on `env`'s task; ExportError if not.
 ModelSpec PolicyModelSpec(const PpoAgent& agent, const JacoEnv& env, const ExportInfo& info);
 
 // PolicyModelSpec, checked by loading it, written atomically.

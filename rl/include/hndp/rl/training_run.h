@@ -2,13 +2,13 @@
 // a task with an env-step budget and a seed, trained in chunks; after each
 // chunk the global policy is evaluated (deterministic episodes at a fixed
 // set of contexts, the same for every method and seed), a log row is
-// written, then the checkpoint, then (NDP methods) the exported policy:
+// written, then the checkpoint, then the exported policy:
 //
 //   DIR/run.json         the settings (resume checks them)
 //   DIR/log.jsonl        one row per chunk: env steps, evaluation success and
 //                        return, the training episodes' success and return
 //   DIR/checkpoint.bin   the learners' SaveState bytes after the last chunk
-//   DIR/policy.hndp      the global NDP policy (hndp, ndp)
+//   DIR/policy.hndp      the policy to deploy (the global for hndp, dnc)
 //
 // Every file is written atomically. Resuming loads the checkpoint, drops log
 // rows past it and continues bit for bit: the same checkpoint bytes and log
