@@ -86,6 +86,8 @@ TEST(LocalGlobal, HndpGlobalLearnsTheWholeTask) {
     EXPECT_GT(s.local_updates[0].kl_loss, 0);  // alpha 1e-3 by default
     // 4 locals + the global, 10 updates each of 10 envs x 50 steps.
     EXPECT_EQ(s.env_steps, (4 + 1) * 10 * 500);
+    // L_BC alone first fits the global to the locals' plans.
+    EXPECT_LT(s.distill.last_epoch_loss, 0.5 * s.distill.first_epoch_loss);
     if (i == 0) bc_first = s.global_updates[0].bc_loss;
     bc_last = s.global_updates[0].bc_loss;
   }
@@ -95,6 +97,29 @@ TEST(LocalGlobal, HndpGlobalLearnsTheWholeTask) {
       before, after, bc_first, bc_last);
   EXPECT_GT(after, before + 10);
   EXPECT_EQ(t.env_steps(), 4 * (4 + 1) * 10 * 500);
+}
+
+// H-NDP's locals restart from the global at every iteration: each then holds
+// the global's observation statistics plus its own iteration's states; without
+// the warm start only its own two iterations'.
+TEST(LocalGlobal, HndpLocalsStartFromTheGlobal) {
+  for (const bool warm : {true, false}) {
+    LocalGlobalOptions lg;
+    lg.local_updates = 2;
+    lg.global_updates = 1;
+    lg.bc_distill_epochs = 2;
+    lg.warm_start_locals = warm;
+    LocalGlobalTrainer t(Spec(PolicyKind::kNdp, 16), Options(PolicyKind::kNdp, 16, 2), lg, Toy(),
+                         Quadrants(), Arc(0, 2 * M_PI), 5);
+    t.Iterate();
+    const double global_count = t.global().observation_normalizer().stats().count;
+    t.Iterate();
+    const double own = 2 * 2 * 50;  // 2 updates of 2 envs x 50 steps
+    for (int i = 0; i < 4; ++i) {
+      const double count = t.local(i).observation_normalizer().stats().count;
+      EXPECT_NEAR(count, warm ? global_count + own : 2 * own, 1e-3) << "warm " << warm << " " << i;
+    }
+  }
 }
 
 TEST(LocalGlobal, DncDistilsTheLocalsAndRestartsThemFromTheGlobal) {
@@ -124,6 +149,9 @@ TEST(LocalGlobal, KlTermPullsTheLocalTowardsTheGlobal) {
     LocalGlobalOptions lg;
     lg.local_updates = 5;
     lg.global_updates = 1;
+    // The KL's pull alone: the local from its own start, no fit of the global.
+    lg.warm_start_locals = false;
+    lg.bc_distill_epochs = 0;
     lg.kl_alpha = alpha;
     LocalGlobalTrainer t(Spec(PolicyKind::kGaussianMlp, 16),
                          Options(PolicyKind::kGaussianMlp, 16, 2), lg, Toy(), {Arc(0, M_PI / 2)},

@@ -51,8 +51,19 @@ std::vector<double> Observation(double offset = 0, const double* dq = nullptr) {
   return s;
 }
 
-TEST(StatePolicy, ThousandsOfInfersAllocateNothing) {
-  auto policy = MakePolicy(PaperStateSpec());
+// The per-step action head (schema v3, one action per plan), its outputs
+// small enough for the plan-chunk check.
+ModelSpec ActionStateSpec() {
+  ModelSpec spec = PaperStateSpec();
+  test::UseActionHead(&spec, 1, 0.05);
+  FillRandomWeights(&spec, 4);
+  for (float& w : spec.layers.back().weights) w *= 0.1f;
+  for (float& b : spec.layers.back().bias) b *= 0.1f;
+  return spec;
+}
+
+void ExpectThousandsOfInfersAllocateNothing(const ModelSpec& spec) {
+  auto policy = MakePolicy(spec);
   ASSERT_TRUE(policy);
   std::vector<double> s = Observation();
   std::vector<double> nan = s;
@@ -74,9 +85,17 @@ TEST(StatePolicy, ThousandsOfInfersAllocateNothing) {
   EXPECT_EQ(scope.Count(), 0u);
   EXPECT_EQ(ok, 5000);
   EXPECT_EQ(refused, 100);
-  EXPECT_EQ(plan.points, 5);
+  EXPECT_EQ(plan.points, spec.head.points);
   EXPECT_EQ(plan.dof, 7);
   EXPECT_DOUBLE_EQ(plan.period, 0.05);
+}
+
+TEST(StatePolicy, ThousandsOfInfersAllocateNothing) {
+  ExpectThousandsOfInfersAllocateNothing(PaperStateSpec());
+}
+
+TEST(StatePolicy, ThousandsOfActionHeadInfersAllocateNothing) {
+  ExpectThousandsOfInfersAllocateNothing(ActionStateSpec());
 }
 
 TEST(StatePolicy, EachInputKindRefusesTheOtherInfer) {

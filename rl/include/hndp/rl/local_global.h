@@ -1,10 +1,12 @@
 // The local-to-global RL loops (docs/RL.md, "Learning"), over PpoAgents:
 //
 //  * H-NDP (the paper's Algorithm 1, RL): per iteration, every local NDP policy
-//    pi_i trains with PPO on its region's contexts, its loss J_i + alpha
-//    KL(pi_i || pi_g) (pi_g frozen meanwhile); then the global NDP pi_g trains
-//    with PPO on the whole task, its loss J_g + bc_coef L_BC, L_BC towards the
-//    locals' mean plans on the states the locals visited.
+//    pi_i starts from the global (warm start) and trains with PPO on its
+//    region's contexts, its loss J_i + alpha KL(pi_i || pi_g) (pi_g frozen
+//    meanwhile); then the global NDP pi_g is fitted to the locals' mean plans
+//    on the states they visited by L_BC alone ("until convergence": a
+//    supervised distillation, no env steps), and trains with PPO on the whole
+//    task, its loss J_g + bc_coef L_BC.
 //  * PPO-DnC (Ghosh et al. 2018 with PPO): the locals train with PPO (+ the
 //    same optional KL), then the global is distilled from them by minimising
 //    KL(pi_i || pi_g) on their states, and the locals restart from the global.
@@ -35,6 +37,12 @@ struct LocalGlobalOptions {
   double kl_alpha = 1e-3;   // alpha of KL(pi_i || pi_g); the paper: "0 or a very low value"
   int global_updates = 50;  // H-NDP: PPO updates of the global per iteration
   double bc_coef = 1.0;     // H-NDP: weight of L_BC in the global's loss
+  // H-NDP: the locals restart from the global at every iteration's start
+  // (policy and observation statistics; each keeps its value net and Adam).
+  bool warm_start_locals = true;
+  // H-NDP: epochs of the L_BC distillation of the global before its PPO
+  // updates (0: none, the global meets L_BC only inside its PPO loss).
+  int bc_distill_epochs = 30;
   // Visited states kept per local per iteration for L_BC / distillation (the
   // last rollouts' decision states, newest first; 0 = all of the iteration's).
   int states_per_local = 1000;
@@ -49,7 +57,7 @@ struct LocalGlobalStats {
   int iteration = 0;
   std::vector<EpisodeStats> local_episodes, global_episodes;  // this iteration's
   std::vector<UpdateStats> local_updates, global_updates;  // last update of each local / the global
-  DistillStats distill;                                    // DnC
+  DistillStats distill;                                    // DnC; H-NDP's L_BC fit
   int64_t env_steps = 0;                                   // all agents, this iteration
 };
 

@@ -9,7 +9,9 @@ namespace hndp::rl {
 
 namespace {
 constexpr char kMagic[8] = {'H', 'N', 'D', 'P', 'R', 'L', 'L', 'G'};
-constexpr uint32_t kVersion = 1;
+// 2: H-NDP's locals start from the global and the global is fitted by L_BC
+// (an H-NDP state of version 1 was saved by the older loop; DnC's is the same).
+constexpr uint32_t kVersion = 2;
 }  // namespace
 
 LocalGlobalTrainer::LocalGlobalTrainer(const PolicySpec& policy, const PpoOptions& options,
@@ -24,6 +26,8 @@ LocalGlobalTrainer::LocalGlobalTrainer(const PolicySpec& policy, const PpoOption
     throw std::invalid_argument("local/global: global_updates must be >= 1");
   if (lg.states_per_local < 0) throw std::invalid_argument("local/global: states_per_local < 0");
   if (!(lg.kl_alpha >= 0)) throw std::invalid_argument("local/global: kl_alpha must be >= 0");
+  if (lg.bc_distill_epochs < 0)
+    throw std::invalid_argument("local/global: bc_distill_epochs must be >= 0");
   // One seed per learner, drawn in a fixed order: the global, then region 0, 1, ...
   uint64_t s = seed;
   global_ = MakeLearner(std::move(whole_task), trainer::SplitMix64(s));
@@ -77,10 +81,12 @@ LocalGlobalStats LocalGlobalTrainer::Iterate() {
   const int obs = policy_.observation_size;
   PpoAgent& g = *global_.agent;
 
-  // Locals: PPO on their regions (+ alpha KL to the frozen global); keep the
-  // newest visited states, labelled by the local as it ends the iteration.
+  // Locals: from the global (H-NDP's warm start), PPO on their regions
+  // (+ alpha KL to the frozen global); keep the newest visited states,
+  // labelled by the local as it ends the iteration.
   PolicyDataset visited;
   for (Learner& l : locals_) {
+    if (lg_.method == LocalGlobalMethod::kHndp && lg_.warm_start_locals) l.agent->CopyPolicyFrom(g);
     std::vector<double> states;
     for (int u = 0; u < lg_.local_updates; ++u) {
       const UpdateStats s = TrainOnce(l, &g, nullptr, lg_.total_iterations * lg_.local_updates,
@@ -98,7 +104,15 @@ LocalGlobalStats LocalGlobalTrainer::Iterate() {
   }
 
   if (lg_.method == LocalGlobalMethod::kHndp) {
-    // Global: PPO on the whole task + bc_coef L_BC towards the locals' plans.
+    // Global: fitted to the locals' plans by L_BC, then PPO on the whole
+    // task + bc_coef L_BC towards them.
+    if (lg_.bc_distill_epochs > 0) {
+      DistillOptions d = lg_.distill;
+      d.loss = DistillLoss::kMeanSquared;
+      d.epochs = lg_.bc_distill_epochs;
+      d.update_observation_statistics = true;
+      stats.distill = g.Distill(visited, d);
+    }
     for (int u = 0; u < lg_.global_updates; ++u) {
       const UpdateStats s =
           TrainOnce(global_, nullptr, &visited, lg_.total_iterations * lg_.global_updates,
@@ -138,8 +152,10 @@ std::string LocalGlobalTrainer::SaveState() const {
 
 void LocalGlobalTrainer::LoadState(const std::string& bytes) {
   detail::ByteReader r(bytes, kMagic, "local/global state");
-  if (const uint32_t v = r.Get<uint32_t>(); v != kVersion)
-    r.Fail("version " + std::to_string(v) + ", this build reads " + std::to_string(kVersion));
+  if (const uint32_t v = r.Get<uint32_t>();
+      v != kVersion && !(v == 1 && lg_.method == LocalGlobalMethod::kDnc))
+    r.Fail("version " + std::to_string(v) + ", this build reads " + std::to_string(kVersion) +
+           (v == 1 ? " (saved by the H-NDP loop before its locals started from the global)" : ""));
   if (r.Get<uint32_t>() != uint32_t(lg_.method)) r.Fail("saved by the other method");
   if (const uint64_t m = r.Get<uint64_t>(); m != locals_.size())
     r.Fail("saved with " + std::to_string(m) + " regions, this run has " +
