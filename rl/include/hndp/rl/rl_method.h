@@ -28,7 +28,7 @@ bool ParseRlMethod(const std::string& name, RlMethod* method);
 
 // Regions and a local/global loop (hndp, dnc).
 bool UsesRegions(RlMethod method);
-// Its policy is an NDP (hndp, ndp): exports to .hndp.
+// Its policy is an NDP (hndp, ndp); every method exports to .hndp.
 bool IsNdpMethod(RlMethod method);
 
 // The policy each method trains on `env`: NDP-PPO's settings
