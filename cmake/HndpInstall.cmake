@@ -4,7 +4,8 @@
 #
 # installs
 #   include/hndp/*.h, include/hndp/version.h (generated), include/hndp/bridge/*.h
-#   lib/libhndp_runtime.a, lib/libhndp_recording.a, lib/libhndp_bridge.a
+#   include/hndp/io/*.h
+#   lib/libhndp_runtime.a, lib/libhndp_io.a, lib/libhndp_recording.a, lib/libhndp_bridge.a
 #   lib/hndp/libhndp_camera_opencv.so           (hndp-run --camera plugin, OpenCV builds)
 #   bin/hndp, bin/hndp-run                       (installed by tools/hndp, tools/hndp-run)
 #   lib/cmake/hndp/hndp{Config,ConfigVersion,Targets}.cmake
@@ -37,6 +38,10 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/runtime/include/hndp
 install(FILES ${PROJECT_BINARY_DIR}/runtime/include/hndp/version.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hndp
         COMPONENT hndp_development)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/deploy/io/include/hndp/io
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hndp
+        COMPONENT hndp_development
+        FILES_MATCHING PATTERN "*.h")
 if(TARGET hndp_bridge AND EXISTS ${PROJECT_SOURCE_DIR}/firmware_bridge/include/hndp/bridge)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/firmware_bridge/include/hndp/bridge
           DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hndp
@@ -57,7 +62,7 @@ endif()
 # it must be in the export set too. Its include dir is $<BUILD_INTERFACE:>
 # only: the generated header is not part of the installed API.
 set(_hndp_export_targets)
-foreach(_t IN ITEMS hndp_schema hndp_runtime hndp_recording hndp_bridge)
+foreach(_t IN ITEMS hndp_schema hndp_io hndp_runtime hndp_recording hndp_bridge)
   if(TARGET ${_t})
     list(APPEND _hndp_export_targets ${_t})
   endif()
@@ -114,7 +119,7 @@ else()
   set(HNDP_PC_PREFIX "\${pcfiledir}/${_hndp_pc_up}")
 endif()
 # Static libraries in link order (users first); unused ones cost nothing.
-set(HNDP_PC_LIBS "-lhndp_runtime")
+set(HNDP_PC_LIBS "-lhndp_runtime -lhndp_io")
 if(TARGET hndp_recording)
   set(HNDP_PC_LIBS "-lhndp_recording ${HNDP_PC_LIBS}")
 endif()

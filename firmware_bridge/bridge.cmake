@@ -28,7 +28,7 @@ target_include_directories(hndp_bridge PUBLIC
 # nlohmann/json.hpp is used header-only (no CMake package needed in HNDP_RUNTIME_ONLY builds).
 find_path(HNDP_NLOHMANN_INCLUDE nlohmann/json.hpp REQUIRED)
 target_include_directories(hndp_bridge SYSTEM PRIVATE ${HNDP_NLOHMANN_INCLUDE})
-target_link_libraries(hndp_bridge PUBLIC hndp::runtime Threads::Threads)
+target_link_libraries(hndp_bridge PUBLIC hndp::runtime hndp::io Threads::Threads)
 hndp_target_defaults(hndp_bridge)
 
 # The shipped Panda bus layout (nodes 1..7), found by tools at run time.

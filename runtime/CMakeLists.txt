@@ -11,6 +11,8 @@ target_include_directories(hndp_runtime PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(hndp_runtime PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(hndp_runtime PUBLIC Eigen3::Eigen)
+# The model writer's atomic write (deploy/io: C++ and POSIX only).
+target_link_libraries(hndp_runtime PRIVATE hndp::io)
 hndp_target_defaults(hndp_runtime)
 
 # Each module (dmp, model, kernels, kinematics, ...) lives in src/<module>/ and

@@ -6,6 +6,7 @@ add_subdirectory(support)
 # Suites live in tests/<area>/<module>/CMakeLists.txt and use hndp_add_gtest().
 hndp_add_module_dirs(${CMAKE_CURRENT_SOURCE_DIR}/runtime)
 hndp_add_module_dirs(${CMAKE_CURRENT_SOURCE_DIR}/bridge)
+hndp_add_module_dirs(${CMAKE_CURRENT_SOURCE_DIR}/deploy)
 if(NOT HNDP_RUNTIME_ONLY)
   hndp_add_module_dirs(${CMAKE_CURRENT_SOURCE_DIR}/trainer)
   hndp_add_module_dirs(${CMAKE_CURRENT_SOURCE_DIR}/cli)

@@ -8,7 +8,7 @@ target_include_directories(hndp_trainer PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(hndp_trainer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
                                                 ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(hndp_trainer PUBLIC hndp::runtime Ceres::ceres ${OpenCV_LIBS}
+target_link_libraries(hndp_trainer PUBLIC hndp::runtime hndp::io Ceres::ceres ${OpenCV_LIBS}
                                           nlohmann_json::nlohmann_json Threads::Threads)
 hndp_target_defaults(hndp_trainer)
 

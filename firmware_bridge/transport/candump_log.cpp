@@ -160,37 +160,23 @@ CandumpWriter::~CandumpWriter() {
 }
 
 bool CandumpWriter::Open(const std::string& path, const std::string& iface, std::string* error) {
-  path_ = path;
-  tmp_ = path + ".tmp";
   iface_ = iface;
-  file_ = std::fopen(tmp_.c_str(), "w");
-  if (file_ == nullptr) {
-    *error = tmp_ + ": cannot create log (" + std::strerror(errno) + ")";
-    return false;
-  }
   lines_ = 0;
-  return true;
+  return file_.Open(path, error);
 }
 
 void CandumpWriter::Write(const CanFrame& f, int64_t t) {
-  if (file_ == nullptr) return;
+  if (!file_.is_open()) return;
   char line[256];
   const int n = FormatCandumpLine(f, t, iface_.c_str(), line, sizeof line);
   line[n] = '\n';
-  std::fwrite(line, 1, static_cast<size_t>(n) + 1, file_);
+  file_.Write(line, static_cast<size_t>(n) + 1);
   ++lines_;
 }
 
 bool CandumpWriter::Close(std::string* error) {
-  if (file_ == nullptr) return true;
-  const bool ok = std::fflush(file_) == 0 && std::fclose(file_) == 0;
-  file_ = nullptr;
-  if (!ok || std::rename(tmp_.c_str(), path_.c_str()) != 0) {
-    *error = path_ + ": cannot write log (" + std::strerror(errno) + ")";
-    std::remove(tmp_.c_str());
-    return false;
-  }
-  return true;
+  if (!file_.is_open()) return true;
+  return file_.Commit(error);
 }
 
 bool ReadCandumpLog(const std::string& path, std::vector<CandumpRecord>* out, std::string* error) {

@@ -16,7 +16,7 @@ target_include_directories(hndp_deploy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(hndp_deploy SYSTEM PRIVATE ${HNDP_STB_INCLUDE})
 # Third-party implementation file: not held to our warning level.
 set_source_files_properties(image_io_stb.cpp PROPERTIES COMPILE_OPTIONS "-w")
-target_link_libraries(hndp_deploy PUBLIC hndp::runtime hndp::firmware_bridge ${CMAKE_DL_LIBS})
+target_link_libraries(hndp_deploy PUBLIC hndp::runtime hndp::firmware_bridge hndp::io ${CMAKE_DL_LIBS})
 
 # --camera: OpenCV videoio in a plugin that hndp-run dlopen()s only when a
 # camera is asked for (linking OpenCV into hndp-run would cost every start

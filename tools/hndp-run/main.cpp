@@ -24,12 +24,16 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "bus_spec.h"
 #include "drive_session.h"
+#include "hndp/io/comma_list.h"
+#include "hndp/io/error.h"
+#include "hndp/io/utc_clock.h"
 #include "hndp/model.h"
 #include "hndp/policy.h"
 #include "hndp/recording.h"
@@ -40,7 +44,7 @@
 
 namespace {
 
-constexpr int kExitOk = 0, kExitRefused = 1, kExitUsage = 2;
+constexpr int kExitOk = 0, kExitRefused = 1, kExitUsage = 2, kExitInternal = 3;
 
 const char kUsage[] =
     "usage: hndp-run --model FILE (--image FILE | --camera DEV) [options]\n"
@@ -81,25 +85,6 @@ struct Args {
   std::exit(kExitUsage);
 }
 
-std::vector<double> ParseList(const std::string& text, const char* flag) {
-  std::vector<double> out;
-  size_t start = 0;
-  while (start <= text.size()) {
-    const size_t comma = text.find(',', start);
-    const std::string cell =
-        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    char* end = nullptr;
-    const double v = std::strtod(cell.c_str(), &end);
-    if (cell.empty() || *end != '\0' || !std::isfinite(v))
-      Usage(std::string(flag) + ": '" + cell +
-            "' is not a number (expected e.g. 0,-0.78,0,-2.36,0,1.57,0.78)");
-    out.push_back(v);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
-  }
-  return out;
-}
-
 Args Parse(int argc, char** argv) {
   Args a;
   for (int i = 1; i < argc; ++i) {
@@ -127,7 +112,11 @@ Args Parse(int argc, char** argv) {
     } else if (flag == "--bus-config") {
       a.bus_config = value();
     } else if (flag == "--sim-start") {
-      a.sim_start = ParseList(value(), "--sim-start");
+      try {
+        a.sim_start = hndp::io::ParseNumberList(value(), "--sim-start");
+      } catch (const hndp::InputError& e) {
+        Usage(e.what());
+      }
     } else if (flag == "--record") {
       a.record = value();
     } else if (flag == "--no-stream") {
@@ -174,7 +163,7 @@ std::string Hostname() {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int Run(int argc, char** argv) {
   using namespace hndp;
   const Args args = Parse(argc, argv);
   g_quiet = args.quiet;
@@ -249,7 +238,7 @@ int main(int argc, char** argv) {
 
   // 4. Infer (+ safety check inside).
   RecordedRun run;
-  run.started_utc = UtcNowIso8601();
+  run.started_utc = io::UtcNowMilliseconds();
   run.source = args.image.empty() ? "camera:" + args.camera : args.image;
   JointState state;
   state.position = q0.data();
@@ -325,4 +314,18 @@ int main(int argc, char** argv) {
         run.approved ? "approved" : "not approved");
   }
   return run.approved || (!args.stream && run.safety_ok) ? kExitOk : kExitRefused;
+}
+
+// Errors the steps above do not turn into a message themselves end here
+// (docs/DEPLOY.md, exit codes): bad input 2, anything else 3.
+int main(int argc, char** argv) {
+  try {
+    return Run(argc, argv);
+  } catch (const hndp::InputError& e) {
+    Fail(e.what());
+  } catch (const std::exception& e) {
+    std::fflush(stdout);
+    std::fprintf(stderr, "hndp-run: internal error: %s\n", e.what());
+    return kExitInternal;
+  }
 }

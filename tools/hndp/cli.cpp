@@ -55,27 +55,6 @@ void CheckOutputPath(const std::string& path, const std::string& flag) {
     throw UserError(what + "the folder " + parent.string() + " is not writable");
 }
 
-std::vector<double> ParseDoubleList(const std::string& text, const std::string& what) {
-  std::vector<double> out;
-  size_t start = 0;
-  while (start <= text.size()) {
-    size_t end = text.find(',', start);
-    if (end == std::string::npos) end = text.size();
-    const std::string item = text.substr(start, end - start);
-    char* stop = nullptr;
-    errno = 0;
-    const double v = std::strtod(item.c_str(), &stop);
-    if (item.empty() || stop != item.c_str() + item.size() || errno == ERANGE ||
-        !std::isfinite(v)) {
-      throw UserError(what + ": item " + std::to_string(out.size() + 1) + " ('" + item +
-                      "') is not a finite number");
-    }
-    out.push_back(v);
-    start = end + 1;
-  }
-  return out;
-}
-
 void RunMpiJob(const std::function<void()>& command) {
   hndp::trainer::JobScope job;
   const hndp::trainer::Comm& world = hndp::trainer::WorldComm();
@@ -84,7 +63,7 @@ void RunMpiJob(const std::function<void()>& command) {
                 hndp::trainer::nn::DefaultThreadCount(), world.host().c_str());
   try {
     command();
-  } catch (const UserError& e) {
+  } catch (const hndp::InputError& e) {
     job.Fail(e.what(), kExitUsage);
     throw;
   } catch (const std::exception& e) {

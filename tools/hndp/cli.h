@@ -5,9 +5,11 @@
 //
 //   static hndp::cli::Registrar reg("dmp", [](CLI::App& app) { ... });
 //
-// Errors: throw UserError for anything the user can fix (bad file, bad field,
-// bad flag value). main() prints it as one line "hndp: error: <message>" and
-// exits with kExitUsage. The message names the file, line or field.
+// Errors (docs/ARCHITECTURE.md, "Errors"): throw UserError (or any
+// hndp::InputError) for anything the user can fix (bad file, bad field, bad
+// flag value). main() prints it as one line "hndp: error: <message>" and
+// exits with kExitUsage. The message names the file, line or field. Any
+// other hndp::Error is printed the same way and exits kExitInternal.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -17,6 +19,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "hndp/io/error.h"
 
 namespace hndp {
 class Model;
@@ -29,8 +33,9 @@ inline constexpr int kExitFailure = 1;   // the job ran and its verdict is "no" 
 inline constexpr int kExitUsage = 2;     // bad input: flags, files, fields
 inline constexpr int kExitInternal = 3;  // a bug: please report
 
-struct UserError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+// The CLI's name for hndp::InputError (hndp/io/error.h): exit kExitUsage.
+struct UserError : hndp::InputError {
+  using hndp::InputError::InputError;
 };
 
 // Thrown by a command to end with a given exit code after printing its own report.
@@ -46,9 +51,6 @@ struct Registrar {
 
 // All registered groups, sorted by name (so --help is stable).
 std::vector<std::pair<std::string, RegisterFn>>& Registry();
-
-// "0.1,-0.2,0.3" -> {0.1,-0.2,0.3}; throws UserError naming `what` on bad input.
-std::vector<double> ParseDoubleList(const std::string& text, const std::string& what);
 
 // Loads and checks a model file. A bad one is a UserError in hndp-run's form,
 // "model.hndp: hash_mismatch: content_hash is ...": the file once, then the code.

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "cli.h"
+#include "hndp/io/comma_list.h"
 #include "hndp/kinematics.h"
 
 namespace {
@@ -30,12 +31,12 @@ void PrintPose(const char* name, const hndp::Pose& p) {
 }
 
 void RunFk(const KinOptions& o) {
-  const std::vector<double> q = hndp::cli::ParseDoubleList(o.q, "--q");
+  const std::vector<double> q = hndp::io::ParseNumberList(o.q, "--q");
   if (q.size() != hndp::kPandaDof) {
     throw hndp::cli::UserError("--q: expected 7 joint angles (Panda j1..j7, rad), got " +
                                std::to_string(q.size()));
   }
-  const std::vector<double> tool = hndp::cli::ParseDoubleList(o.tool, "--tool");
+  const std::vector<double> tool = hndp::io::ParseNumberList(o.tool, "--tool");
   if (tool.size() != 3) {
     throw hndp::cli::UserError("--tool: expected x,y,z in the flange frame [m], got " +
                                std::to_string(tool.size()) + " values");

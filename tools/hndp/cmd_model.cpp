@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "cli.h"
+#include "hndp/io/atomic_file.h"
+#include "hndp/io/comma_list.h"
 #include "hndp/model.h"
 #include "hndp/model_builder.h"
 #include "hndp/policy.h"
@@ -231,7 +233,7 @@ void RunInfer(const InferOptions& o) {
   if (!o.plot.empty()) hndp::cli::CheckOutputPath(o.plot, "--plot");
   auto model = hndp::cli::LoadModel(o.model);
   const int dof = model->dof();
-  const std::vector<double> q = hndp::cli::ParseDoubleList(o.joints, "--joints");
+  const std::vector<double> q = hndp::io::ParseNumberList(o.joints, "--joints");
   if (int(q.size()) != dof)
     throw UserError(
         Format("--joints: the model's robot has %d joints, got %zu values", dof, q.size()));
@@ -257,14 +259,13 @@ void RunInfer(const InferOptions& o) {
   if (!s.ok()) throw UserError(Format("%s [%s]", s.message(), hndp::StatusCodeName(s.code())));
 
   const std::string csv = TrajectoryCsv(*model, t);
-  s = hndp::WriteFileAtomic(o.out, csv.data(), csv.size());
-  if (!s.ok()) throw UserError(s.message());
+  hndp::io::WriteFileAtomic(o.out, csv);
   if (!o.plot.empty()) {
     std::vector<uint8_t> png;
     if (!cv::imencode(".png", PlotTrajectory(*model, t, q.data()), png))
       throw UserError(o.plot + ": cannot encode the plot");
-    s = hndp::WriteFileAtomic(o.plot, png.data(), png.size());
-    if (!s.ok()) throw UserError(s.message());
+    hndp::io::WriteFileAtomic(
+        o.plot, std::string_view(reinterpret_cast<const char*>(png.data()), png.size()));
   }
   const hndp::SafetyReport& r = policy->safety_report();
   const hndp::RobotModel& robot = model->robot();

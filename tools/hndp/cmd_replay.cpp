@@ -21,6 +21,7 @@
 
 #include "cli.h"
 #include "drive_session.h"
+#include "hndp/io/atomic_file.h"
 #include "hndp/model.h"
 #include "hndp/model_builder.h"
 #include "hndp/policy.h"
@@ -120,8 +121,7 @@ void WriteJunit(const std::string& path, const std::string& model,
     x += "    </testcase>\n";
   }
   x += "  </testsuite>\n</testsuites>\n";
-  const hndp::Status s = hndp::WriteFileAtomic(path, x.data(), x.size());
-  if (!s.ok()) throw UserError("--junit " + path + ": " + s.message());
+  hndp::io::WriteFileAtomic(path, x);
 }
 
 void Plot(const std::string& dir, const std::string& name, const hndp::RecordedRun& run,

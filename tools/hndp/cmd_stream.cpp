@@ -27,6 +27,7 @@
 #include "hndp/bridge/sim_bus.h"
 #include "hndp/bridge/socketcan.h"
 #include "hndp/bridge/streamer.h"
+#include "hndp/io/comma_list.h"
 #include "hndp/kinematics.h"
 #include "hndp/model.h"
 #include "hndp/policy.h"
@@ -277,7 +278,7 @@ void RunStream(const StreamCliOptions& o) {
   if (bus_spec.kind == hndp::deploy::BusSpec::Kind::kSim) {
     std::vector<double> q0(static_cast<size_t>(cfg.joints), 0.0);
     if (!o.sim_start.empty()) {
-      q0 = hndp::cli::ParseDoubleList(o.sim_start, "--sim-start");
+      q0 = hndp::io::ParseNumberList(o.sim_start, "--sim-start");
       if (static_cast<int>(q0.size()) != cfg.joints)
         throw UserError("--sim-start: expected " + std::to_string(cfg.joints) + " values, got " +
                         std::to_string(q0.size()));

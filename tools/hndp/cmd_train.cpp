@@ -12,6 +12,7 @@
 #include <string>
 
 #include "cli.h"
+#include "hndp/io/atomic_file.h"
 #include "hndp/model_builder.h"
 #include "hndp/trainer/comm.h"
 #include "hndp/trainer/dataset.h"
@@ -38,8 +39,8 @@ struct TrainOptions {
 };
 
 void WriteBytes(const std::string& path, const std::vector<uint8_t>& bytes) {
-  const hndp::Status s = hndp::WriteFileAtomic(path, bytes.data(), bytes.size());
-  if (!s.ok()) throw hndp::cli::UserError(path + ": " + s.message());
+  hndp::io::WriteFileAtomic(
+      path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 void RunTrain(const TrainOptions& o) {

@@ -27,11 +27,14 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? kExitOk : kExitUsage;
-  } catch (const UserError& e) {
+  } catch (const hndp::InputError& e) {  // UserError too
     std::fprintf(stderr, "hndp: error: %s\n", e.what());
     return kExitUsage;
   } catch (const ExitWith& e) {
     return e.code;
+  } catch (const hndp::Error& e) {
+    std::fprintf(stderr, "hndp: error: %s\n", e.what());
+    return kExitInternal;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hndp: internal error: %s\n", e.what());
     return kExitInternal;

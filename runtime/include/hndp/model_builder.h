@@ -139,10 +139,9 @@ void FillRandomWeights(ModelSpec* spec, uint64_t seed);
 
 // Serialises (content hash filled in). Does not validate.
 std::vector<uint8_t> BuildModel(const ModelSpec& spec);
-// BuildModel, verify with Model::LoadBytes, then write atomically (temp + fsync + rename).
+// BuildModel, verify with Model::LoadBytes, then write atomically
+// (hndp/io/atomic_file.h: mkstemp + fsync + rename + folder fsync).
 Status WriteModelFile(const ModelSpec& spec, const std::string& path);
-// Atomic write of arbitrary bytes (temp file in the same folder + rename).
-Status WriteFileAtomic(const std::string& path, const void* data, size_t size);
 
 }  // namespace hndp
 

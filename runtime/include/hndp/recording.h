@@ -134,9 +134,6 @@ RecordingError ReadRecording(const std::string& dir, Recording* out);
 // FNV-1a 64 of a byte string: the per-file hash stored in recording.json.
 uint64_t RecordingFileHash(const void* data, size_t size) noexcept;
 
-// "2026-12-12T22:05:00.123Z" for now (UTC, milliseconds).
-std::string UtcNowIso8601();
-
 }  // namespace hndp
 
 #endif  // HNDP_RECORDING_H_

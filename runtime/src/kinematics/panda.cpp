@@ -1,11 +1,9 @@
 // Franka Emika Panda: modified DH parameters from Franka's robot and
 // interface specifications, limits from libfranka's rate_limiting.h.
+#include "hndp/constants.h"
 #include "hndp/kinematics.h"
 
 namespace hndp {
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-}  // namespace
 
 RobotModel PandaRobot() noexcept {
   RobotModel r;

@@ -1,16 +1,14 @@
 // The one writer of .hndp files (see model_builder.h).
 #include "hndp/model_builder.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 
+#include "hndp/io/atomic_file.h"
 #include "hndp/kinematics.h"
+#include "hndp/splitmix64.h"
 #include "hndp_model_generated.h"
 
 namespace hndp {
@@ -226,16 +224,11 @@ ModelSpec StateModelSpec(const RobotSpec& robot, int state_size, int joint_posit
 
 namespace {
 
-// SplitMix64: fully specified, so the same seed gives the same bytes on every
-// platform (std:: distributions are implementation-defined).
+// SplitMix64 (hndp/splitmix64.h): the same seed gives the same bytes on
+// every platform.
 struct Rng {
   uint64_t state;
-  uint64_t Next() {
-    uint64_t z = (state += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return z ^ (z >> 31);
-  }
+  uint64_t Next() { return SplitMix64(state); }
   // Uniform in [-a, a].
   float Uniform(float a) { return float((double(Next() >> 11) * 0x1.0p-53 * 2 - 1) * a); }
 };
@@ -408,8 +401,8 @@ std::vector<uint8_t> BuildModel(const ModelSpec& spec) {
   auto name = fbb.CreateString(spec.name);
   // A non-zero placeholder so the hash field is stored; replaced below.
   auto root = fbs::CreateModel(fbb, spec.schema_version.value_or(RequiredSchemaVersion(spec)),
-                               /*content_hash=*/1, name, image, layer_vec,
-                               head_type, head, robot, provenance, state_input);
+                               /*content_hash=*/1, name, image, layer_vec, head_type, head, robot,
+                               provenance, state_input);
   fbs::FinishModelBuffer(fbb, root);
 
   std::vector<uint8_t> bytes(fbb.GetBufferPointer(), fbb.GetBufferPointer() + fbb.GetSize());
@@ -420,48 +413,16 @@ std::vector<uint8_t> BuildModel(const ModelSpec& spec) {
   return bytes;
 }
 
-Status WriteFileAtomic(const std::string& path, const void* data, size_t size) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0)
-    return Status::Error(StatusCode::kIoError, "%s: cannot create: %s", tmp.c_str(),
-                         std::strerror(errno));
-  const uint8_t* p = static_cast<const uint8_t*>(data);
-  size_t left = size;
-  while (left > 0) {
-    const ssize_t n = ::write(fd, p, left);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      const int err = errno;
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      return Status::Error(StatusCode::kIoError, "%s: write failed: %s", tmp.c_str(),
-                           std::strerror(err));
-    }
-    p += n;
-    left -= size_t(n);
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    return Status::Error(StatusCode::kIoError, "%s: %s", tmp.c_str(), std::strerror(err));
-  }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    return Status::Error(StatusCode::kIoError, "%s: rename failed: %s", path.c_str(),
-                         std::strerror(err));
-  }
-  return Status::Ok();
-}
-
 Status WriteModelFile(const ModelSpec& spec, const std::string& path) {
   const std::vector<uint8_t> bytes = BuildModel(spec);
   Model check;
   Status s = Model::LoadBytes(bytes.data(), bytes.size(), &check);
   if (!s.ok())
     return Status::Error(s.code(), "refusing to write %s: %s", path.c_str(), s.message());
-  return WriteFileAtomic(path, bytes.data(), bytes.size());
+  const std::string error = io::TryWriteFileAtomic(
+      path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+  if (!error.empty()) return Status::Error(StatusCode::kIoError, "%s", error.c_str());
+  return Status::Ok();
 }
 
 }  // namespace hndp

@@ -21,6 +21,8 @@
 #include <sstream>
 
 #include "hndp/fnv1a.h"
+#include "hndp/io/atomic_file.h"
+#include "hndp/io/utc_clock.h"
 #include "hndp/version.h"
 
 namespace hndp {
@@ -83,52 +85,10 @@ RecordingError ReadAll(const std::string& path, std::string* out) {
   return Ok();
 }
 
-void FsyncDir(const std::string& dir) {
-  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
-  }
-}
-
-// Writes `data` to `path` (no temp file: used inside a temp folder, or by
-// WriteAtomic below), flushed to disk.
-RecordingError WriteFileSynced(const std::string& path, const std::string& data) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) return Err(Code::kIoError, path + ": cannot create: " + std::strerror(errno));
-  size_t done = 0;
-  while (done < data.size()) {
-    const ssize_t n = ::write(fd, data.data() + done, data.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      const std::string why = std::strerror(errno);
-      ::close(fd);
-      return Err(Code::kIoError, path + ": write failed: " + why);
-    }
-    done += size_t(n);
-  }
-  if (::fsync(fd) != 0 || ::close(fd) != 0)
-    return Err(Code::kIoError, path + ": cannot flush: " + std::strerror(errno));
-  return Ok();
-}
-
-// Temp file in the same folder + rename: readers see the old or the new file.
-RecordingError WriteAtomic(const std::string& dir, const std::string& name,
-                           const std::string& data) {
-  const std::string final_path = dir + "/" + name;
-  const std::string tmp = dir + "/." + name + ".tmp-" + std::to_string(::getpid());
-  RecordingError e = WriteFileSynced(tmp, data);
-  if (!e.ok()) {
-    ::unlink(tmp.c_str());
-    return e;
-  }
-  if (::rename(tmp.c_str(), final_path.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    ::unlink(tmp.c_str());
-    return Err(Code::kIoError, final_path + ": cannot rename into place: " + why);
-  }
-  FsyncDir(dir);
-  return Ok();
+// Any failure is an io error naming the file (hndp/io/atomic_file.h).
+RecordingError WriteAtomic(const std::string& path, const std::string& data) {
+  const std::string why = io::TryWriteFileAtomic(path, data);
+  return why.empty() ? Ok() : Err(Code::kIoError, why);
 }
 
 void RemoveTree(const std::string& dir) {
@@ -518,11 +478,10 @@ RecordingError WriteRunFiles(const std::string& run_dir, const RecordingHeader& 
   const std::string image(png.begin(), png.end());
   const std::string traj = TrajectoryCsv(r, h.joint_names);
   const std::string stream = StreamCsv(r, h.joint_names);
-  RecordingError e = WriteFileSynced(run_dir + "/image.png", image);
-  if (e.ok()) e = WriteFileSynced(run_dir + "/trajectory.csv", traj);
-  if (e.ok()) e = WriteFileSynced(run_dir + "/stream.csv", stream);
+  RecordingError e = WriteAtomic(run_dir + "/image.png", image);
+  if (e.ok()) e = WriteAtomic(run_dir + "/trajectory.csv", traj);
+  if (e.ok()) e = WriteAtomic(run_dir + "/stream.csv", stream);
   if (!e.ok()) return e;
-  FsyncDir(run_dir);
   *entry = RunToJson(r, RecordingFileHash(image.data(), image.size()),
                      RecordingFileHash(traj.data(), traj.size()),
                      RecordingFileHash(stream.data(), stream.size()));
@@ -574,17 +533,6 @@ const char* RecordingErrorName(RecordingErrorCode code) noexcept {
 }
 
 uint64_t RecordingFileHash(const void* data, size_t size) noexcept { return Fnv1a64(data, size); }
-
-std::string UtcNowIso8601() {
-  timespec ts;
-  ::clock_gettime(CLOCK_REALTIME, &ts);
-  tm t;
-  ::gmtime_r(&ts.tv_sec, &t);
-  char buf[96];  // roomy: the compiler cannot bound the int fields
-  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", t.tm_year + 1900,
-                t.tm_mon + 1, t.tm_mday, t.tm_hour, t.tm_min, t.tm_sec, int(ts.tv_nsec / 1000000));
-  return buf;
-}
 
 std::string Recording::ImagePath(const RecordedRun& run) const {
   return dir + "/" + run.id + "/image.png";
@@ -678,11 +626,10 @@ RecordingError AppendRunImpl(const std::string& dir_in, const RecordingHeader& h
       e = Err(Code::kIoError, run_dir + ": cannot create: " + std::strerror(errno));
     if (e.ok()) e = WriteRunFiles(run_dir, header, run, image_png, &entry);
     Recording rec;
-    rec.created_utc = run.started_utc.empty() ? UtcNowIso8601() : run.started_utc;
+    rec.created_utc = run.started_utc.empty() ? io::UtcNowMilliseconds() : run.started_utc;
     rec.header = header;
-    if (e.ok()) e = WriteFileSynced(tmp + "/recording.json", RecordingJson(rec, {entry}));
+    if (e.ok()) e = WriteAtomic(tmp + "/recording.json", RecordingJson(rec, {entry}));
     if (e.ok()) {
-      FsyncDir(tmp);
       if (::rename(tmp.c_str(), dir.c_str()) != 0)
         e = Err(Code::kIoError,
                 dir + ": cannot rename the new recording into place: " + std::strerror(errno));
@@ -691,7 +638,7 @@ RecordingError AppendRunImpl(const std::string& dir_in, const RecordingHeader& h
       RemoveTree(tmp);
       return e;
     }
-    FsyncDir(ParentDir(dir));
+    io::SyncFolder(ParentDir(dir));
     if (assigned_id) *assigned_id = run.id;
     return Ok();
   }
@@ -739,7 +686,7 @@ RecordingError AppendRunImpl(const std::string& dir_in, const RecordingHeader& h
   std::vector<json> runs(old["runs"].begin(), old["runs"].end());
   runs.push_back(entry);
   rec.header.hndp_version = header.hndp_version;
-  e = WriteAtomic(dir, "recording.json", RecordingJson(rec, runs));
+  e = WriteAtomic(dir + "/recording.json", RecordingJson(rec, runs));
   if (!e.ok()) return e;
   if (assigned_id) *assigned_id = run.id;
   return Ok();

@@ -261,7 +261,7 @@ TEST_F(HndpRun, BadInputIsOneLineAndExitTwo) {
 
   r = RunTool("--model " + Path("m.hndp") + " --image " + Path("scene.png") + " --sim-start 1,2,x");
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(Contains(r.out, "--sim-start: 'x' is not a number")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "--sim-start: item 3 ('x') is not a finite number")) << r.out;
 
   r = RunTool("--model " + Path("m.hndp") + " --image " + Path("scene.png") + " --sim-start 1,2");
   EXPECT_EQ(r.code, 2);

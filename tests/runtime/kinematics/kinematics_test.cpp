@@ -5,11 +5,12 @@
 #include <limits>
 
 #include "alloc_counter.h"
+#include "hndp/constants.h"
 #include "hndp/kinematics.h"
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using hndp::kPi;
 
 // Independent oracle: the chain composed from Eigen's elementary transforms.
 Eigen::Isometry3d EigenChain(const hndp::RobotModel& r, const double* q) {

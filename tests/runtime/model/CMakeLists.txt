@@ -2,7 +2,7 @@
 # malformed-model error (runs in the runtime-only sanitizer build).
 hndp_add_gtest(NAME model_test
   SOURCES model_load_test.cpp model_bad_test.cpp state_model_test.cpp
-  LIBS hndp::runtime hndp_schema hndp_test_scratch_dir LABELS runtime)
+  LIBS hndp::runtime hndp::io hndp_schema hndp_test_scratch_dir LABELS runtime)
 # trainer/include for the header-only project RNG (hndp/trainer/rng.h) only.
 target_include_directories(model_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
                                               ${PROJECT_SOURCE_DIR}/trainer/include)

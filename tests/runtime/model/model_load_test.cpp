@@ -10,6 +10,7 @@
 #include <iterator>
 #include <string>
 
+#include "hndp/io/atomic_file.h"
 #include "hndp/kinematics.h"
 #include "hndp/model.h"
 #include "hndp/model_builder.h"
@@ -196,7 +197,9 @@ TEST(ModelLoad, FuzzCorpusSeedsBehave) {
   const std::filesystem::path dir = std::string(HNDP_TEST_DATA_DIR) + "/model/fuzz_corpus";
   if (std::getenv("HNDP_WRITE_TEST_DATA")) {
     auto put = [&](const std::string& name, std::vector<uint8_t> bytes) {
-      ASSERT_TRUE(WriteFileAtomic((dir / name).string(), bytes.data(), bytes.size()).ok());
+      hndp::io::WriteFileAtomic(
+          (dir / name).string(),
+          std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
     };
     put("valid_small_rgb.hndp", BuildModel(test::SmallSpec(1)));
     put("valid_small_gray.hndp", BuildModel(test::SmallSpec(2, 1)));

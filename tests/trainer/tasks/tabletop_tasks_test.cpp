@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "hndp/constants.h"
 #include "hndp/kinematics.h"
 #include "hndp/trainer/tabletop.h"
 #include "hndp/trainer/task.h"
@@ -13,6 +14,7 @@
 
 namespace {
 
+using hndp::kPi;
 using hndp::trainer::JointTrajectory;
 using hndp::trainer::Scene;
 using hndp::trainer::Split;
@@ -48,7 +50,6 @@ TEST_P(TabletopTask, ExpertSucceedsEverywhereWithinLimits) {
 
 TEST_P(TabletopTask, ExpertForAnObjectFiveCentimetresAwayFails) {
   const auto task = hndp::trainer::MakeTask(GetParam());
-  const double kPi = 3.14159265358979323846;
   int checked = 0;
   for (Split split : {Split::kTrain, Split::kTest}) {
     for (int r = 0; r < task->RegionCount(split); r += 3) {

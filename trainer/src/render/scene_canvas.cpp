@@ -2,12 +2,12 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "hndp/constants.h"
 #include "hndp/trainer/render.h"
 
 namespace hndp::trainer {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 cv::Scalar ToScalar(const Rgb& c, double shade = 1.0) {
   return cv::Scalar(std::clamp(c[0] * shade, 0.0, 1.0), std::clamp(c[1] * shade, 0.0, 1.0),

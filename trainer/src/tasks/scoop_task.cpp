@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "hndp/constants.h"
 #include "hndp/kinematics.h"
 #include "hndp/trainer/ik.h"
 #include "hndp/trainer/min_jerk.h"
@@ -15,7 +16,6 @@ namespace hndp::trainer {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 
 // Spoon: straight handle along the flange z axis, tip 0.24 m from the flange

@@ -5,23 +5,19 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "hndp/constants.h"
 #include "hndp/fnv1a.h"
 #include "hndp/kinematics.h"
+#include "hndp/splitmix64.h"
 #include "hndp/trainer/trajectory_check.h"
 
 namespace hndp::trainer {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 }  // namespace
 
-uint64_t SceneRng::Next() {
-  uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
+uint64_t SceneRng::Next() { return SplitMix64(state_); }
 
 double SceneRng::Uniform(double lo, double hi) {
   return lo + (hi - lo) * static_cast<double>(Next() >> 11) * 0x1.0p-53;

@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "hndp/constants.h"
 #include "hndp/kinematics.h"
 #include "hndp/trainer/rng.h"
 #include "hndp/trainer/tabletop.h"
@@ -40,7 +41,6 @@ constexpr double kMinScore = 0.35;
 constexpr double kMinMargin = 0.20;
 constexpr double kMaxNovelty = 3.0;
 constexpr double kMinArmClearance = 0.04;  // [m] arm above the table
-constexpr double kPi = 3.14159265358979323846;
 // StreamSeed(kTaskTest, i) for i < kTestWriters: the nominal held-out images.
 constexpr std::uint64_t kTestWriters = 10;
 

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "hndp/bridge/can_endpoint.h"
+#include "hndp/io/atomic_file.h"
 
 namespace hndp::bridge {
 
@@ -24,8 +25,9 @@ int FormatCandumpLine(const CanFrame& f, int64_t time_ns, const char* iface, cha
 bool ParseCandumpLine(const std::string& line, CanFrame* f, int64_t* time_ns, std::string* iface,
                       std::string* error);
 
-// Writes to `path`.tmp and renames on Close(): a crash never leaves a
-// truncated log under the final name.
+// Writes to a temp file beside `path` and puts it in place on Close()
+// (hndp/io/atomic_file.h): a crash never leaves a truncated log under the
+// final name.
 class CandumpWriter {
  public:
   CandumpWriter() = default;
@@ -38,8 +40,8 @@ class CandumpWriter {
   uint64_t lines() const { return lines_; }
 
  private:
-  std::FILE* file_ = nullptr;
-  std::string path_, tmp_, iface_;
+  io::AtomicFile file_;
+  std::string iface_;
   uint64_t lines_ = 0;
 };
 

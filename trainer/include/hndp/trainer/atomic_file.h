@@ -1,14 +1,19 @@
 // Atomic file writes: an interrupted run never leaves a truncated file under
-// the final name (docs/FORMATS.md).
+// the final name (docs/FORMATS.md). The writer is hndp::io's (deploy/io);
+// this name stays for the trainer's callers.
 #pragma once
 
 #include <string>
 
+#include "hndp/io/atomic_file.h"
+
 namespace hndp::trainer {
 
-// Writes `contents` to a temp file beside `path` (same directory, so rename is
-// atomic), fsyncs it and renames it over `path`. Throws std::runtime_error
-// naming the path on failure; the temp file is removed.
-void WriteFileAtomically(const std::string& path, const std::string& contents);
+// mkstemp beside `path`, write, fsync, rename, folder fsync. Throws
+// hndp::Error (a std::runtime_error) naming the path on failure; the temp
+// file is removed.
+inline void WriteFileAtomically(const std::string& path, const std::string& contents) {
+  io::WriteFileAtomic(path, contents);
+}
 
 }  // namespace hndp::trainer

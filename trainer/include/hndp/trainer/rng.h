@@ -9,14 +9,11 @@
 #include <cmath>
 #include <cstdint>
 
+#include "hndp/splitmix64.h"
+
 namespace hndp::trainer {
 
-inline std::uint64_t SplitMix64(std::uint64_t& state) {
-  std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
+using hndp::SplitMix64;  // hndp/splitmix64.h
 
 class Rng {
  public:

@@ -10,11 +10,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "hndp/constants.h"
+
 namespace hndp::trainer::writing {
 namespace {
 
 using Eigen::Vector2d;
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kSpacing = 0.005;  // resampling step [box units]
 
 // A stroke under construction: a dense polyline plus the indices where the
