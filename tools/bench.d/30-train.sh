@@ -79,6 +79,7 @@ for size in ("100x100x1", "224x224x3"):
         print(f"| {size} | (no result) | | |")
         continue
     name = next((x["peer"] for x in p if x), "pytorch (failed)")
+    print(f"| {size} GEMM kernel (measured at start-up) | {ok[0]['label'].split()[-1]} | | |")
     gflop = ok[0]["gflop_per_image"]
     for key, what in (("images_per_s", "images/s"), ("images_per_cpu_s", "images per CPU s")):
         mine = [x[key] for x in ok]

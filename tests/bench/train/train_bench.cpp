@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "hndp/kinematics.h"
+#include "hndp/trainer/nn/gemm.h"
 #include "hndp/trainer/nn/losses.h"
 #include "hndp/trainer/nn/minibatch.h"
 #include "hndp/trainer/nn/network.h"
@@ -77,7 +78,7 @@ void BM_TrainStep(benchmark::State& state) {
   state.counters["threads"] = threads;
   state.counters["gflop_per_image"] = flop * 1e-9;
   state.SetLabel(std::to_string(side) + "x" + std::to_string(side) + "x" +
-                 std::to_string(channels));
+                 std::to_string(channels) + " " + nn::GemmKernelName());
 }
 
 BENCHMARK(BM_TrainStep)

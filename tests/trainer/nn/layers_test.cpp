@@ -98,6 +98,65 @@ TEST(Gemm, FloatKernelMatchesReference) {
   EXPECT_FALSE(UseGemmKernel("neon"));
 }
 
+// The AVX-512 and AVX2 kernels give the same bits (each C element is summed
+// in k order within the same k blocks; only the register tile differs), so
+// which one start-up measurement picks does not change a trained model.
+TEST(Gemm, PackedKernelsGiveTheSameBits) {
+  if (!UseGemmKernel("avx512") || !UseGemmKernel("avx2")) {
+    UseGemmKernel("");
+    GTEST_SKIP() << "needs both AVX-512 and AVX2 (" << GemmKernelName() << ")";
+  }
+  std::mt19937_64 rng(12);
+  struct Shape {
+    int m, n, k;
+  };
+  for (const Shape sh : {Shape{13, 5, 7}, Shape{97, 64, 600}, Shape{200, 1030, 300},
+                         Shape{8, 33, 1}, Shape{163, 32, 1601}})
+    for (int t = 0; t < 4; ++t)
+      for (float beta : {0.0f, 1.0f, 0.5f}) {
+        const bool ta = t & 1, tb = t & 2;
+        const auto a = RandomVector(size_t(sh.m) * sh.k, rng);
+        const auto b = RandomVector(size_t(sh.k) * sh.n, rng);
+        const auto c0 = RandomVector(size_t(sh.m) * sh.n, rng);
+        const std::vector<float> af(a.begin(), a.end()), bf(b.begin(), b.end());
+        std::vector<float> c[2];
+        int i = 0;
+        for (const char* kernel : {"avx512", "avx2"}) {
+          UseGemmKernel(kernel);
+          c[i].assign(c0.begin(), c0.end());
+          Gemm<float>(ta ? Op::kTranspose : Op::kNone, tb ? Op::kTranspose : Op::kNone, sh.m, sh.n,
+                      sh.k, 0.75f, af.data(), ta ? sh.m : sh.k, bf.data(), tb ? sh.k : sh.n, beta,
+                      c[i].data(), sh.n);
+          ++i;
+        }
+        ASSERT_EQ(0, std::memcmp(c[0].data(), c[1].data(), sizeof(float) * c[0].size()))
+            << "m " << sh.m << " n " << sh.n << " k " << sh.k << " t " << t << " beta " << beta;
+      }
+  // And a convolution's forward and backward (patches read from the image,
+  // the weight gradient's operand written in each kernel's packed layout).
+  for (const Conv2dShape cs :
+       {Conv2dShape{41, 37, 3, 64, 7, 2, 0}, Conv2dShape{23, 21, 64, 32, 5, 1, 0}}) {
+    const auto p = RandomVector(cs.param_count(), rng), in = RandomVector(cs.in_size(), rng),
+               dout = RandomVector(cs.out_size(), rng);
+    const std::vector<float> pf(p.begin(), p.end()), inf(in.begin(), in.end()),
+        df(dout.begin(), dout.end());
+    std::vector<float> out[2], din[2], dp[2], scratch;
+    for (int i = 0; i < 2; ++i) {
+      UseGemmKernel(i == 0 ? "avx512" : "avx2");
+      out[i].resize(cs.out_size());
+      din[i].resize(cs.in_size());
+      dp[i].assign(cs.param_count(), 0.0f);
+      Conv2d<float>(cs).Forward(pf.data(), inf.data(), out[i].data(), scratch);
+      Conv2d<float>(cs).Backward(pf.data(), inf.data(), df.data(), din[i].data(), dp[i].data(),
+                                 scratch);
+    }
+    ASSERT_EQ(0, std::memcmp(out[0].data(), out[1].data(), sizeof(float) * out[0].size()));
+    ASSERT_EQ(0, std::memcmp(din[0].data(), din[1].data(), sizeof(float) * din[0].size()));
+    ASSERT_EQ(0, std::memcmp(dp[0].data(), dp[1].data(), sizeof(float) * dp[0].size()));
+  }
+  UseGemmKernel("");
+}
+
 // A left operand read from runs (an unpadded convolution's patches) gives the
 // bits of the same operand written out, on every packing kernel: runs shorter
 // and longer than a transpose (8) and than a k block (256), ragged row panels

@@ -1,11 +1,14 @@
 #include "hndp/trainer/nn/gemm.h"
 
+#include <time.h>
+
 #include <Eigen/Core>
 #include <algorithm>
 #include <cstdlib>
 #include <memory>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 namespace hndp::trainer::nn {
 
@@ -42,7 +45,8 @@ Kernel Detect() {
 }
 
 const Kernel kBest = Detect();
-Kernel g_kernel = kBest;
+bool g_forced = false;  // UseGemmKernel named one
+Kernel g_forced_kernel = kBest;
 
 template <typename S>
 using RowMap = Eigen::Map<const Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>,
@@ -90,9 +94,9 @@ struct PackBuffers {
 
 #if defined(HNDP_TRAINER_SGEMM_X86)
 // The packed kernel on op(a) or `a_runs`, and op(b) or `packed_b` already in its layout.
-void PackedSgemm(bool ta, bool tb, int m, int n, int k, float alpha, const float* a, int lda,
-                 const GemmRunRowsA* a_runs, const float* b, int ldb, const float* packed_b,
-                 float beta, float* c, int ldc) {
+void PackedSgemm(Kernel kernel, bool ta, bool tb, int m, int n, int k, float alpha, const float* a,
+                 int lda, const GemmRunRowsA* a_runs, const float* b, int ldb,
+                 const float* packed_b, float beta, float* c, int ldc) {
   // beta 0: the kernel stores its first k block instead of zeroing C first.
   const bool overwrite = beta == 0.0f;
   if (!overwrite && beta != 1.0f) {
@@ -100,7 +104,7 @@ void PackedSgemm(bool ta, bool tb, int m, int n, int k, float alpha, const float
     cm *= beta;
   }
   const GemmRunRowsA runs = a_runs ? *a_runs : GemmRunRowsA{};  // rows null: a is plain
-  if (g_kernel == Kernel::kAvx512) {
+  if (kernel == Kernel::kAvx512) {
     thread_local PackBuffers buf(avx512::PackASize(), avx512::PackBSize());
     avx512::Sgemm(ta, tb, m, n, k, alpha, a, lda, runs.rows, runs.run, runs.run_stride, b, ldb,
                   packed_b, overwrite, c, ldc, buf.a.get(), buf.b.get());
@@ -112,10 +116,57 @@ void PackedSgemm(bool ta, bool tb, int m, int n, int k, float alpha, const float
 }
 #endif
 
+#if defined(HNDP_TRAINER_SGEMM_X86)
+double ThreadSeconds() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+// Thread CPU seconds of the fastest of 5 products of one cache block
+// (96 x 256 rows of A against 256 x 512 of B) with `kernel`.
+double TimeKernel(Kernel kernel, const float* a, const float* b, float* c) {
+  double best = 1e9;
+  for (int i = 0; i < 6; ++i) {
+    const double t0 = ThreadSeconds();
+    PackedSgemm(kernel, false, false, 96, 512, 256, 1.0f, a, 256, nullptr, b, 512, nullptr, 0.0f, c,
+                512);
+    const double t = ThreadSeconds() - t0;
+    if (i > 0 && t < best) best = t;  // the first one warms caches and buffers
+  }
+  return best;
+}
+#endif
+
+// AVX-512 unless the AVX2 kernel is measured faster on this CPU: some CPUs
+// split 512-bit operations in two or lower their clock for them. Both give
+// the same bits (Gemm.PackedKernelsGiveTheSameBits), so the choice changes the
+// speed, never a trained model. A few ms, once, at the first float product.
+Kernel Measured() {
+#if defined(HNDP_TRAINER_SGEMM_X86)
+  if (kBest != Kernel::kAvx512) return kBest;
+  std::vector<float> a(96 * 256), b(256 * 512), c(96 * 512);
+  for (size_t i = 0; i < a.size(); ++i) a[i] = float(i % 7) * 0.25f - 0.5f;
+  for (size_t i = 0; i < b.size(); ++i) b[i] = float(i % 5) * 0.25f - 0.5f;
+  const double wide = TimeKernel(Kernel::kAvx512, a.data(), b.data(), c.data());
+  const double narrow = TimeKernel(Kernel::kAvx2, a.data(), b.data(), c.data());
+  return narrow < 0.95 * wide ? Kernel::kAvx2 : Kernel::kAvx512;
+#else
+  return kBest;
+#endif
+}
+
+// The kernel in use: the one UseGemmKernel named, else the measured one.
+Kernel Current() {
+  if (g_forced) return g_forced_kernel;
+  static const Kernel measured = Measured();
+  return measured;
+}
+
 }  // namespace
 
 const char* GemmKernelName() {
-  switch (g_kernel) {
+  switch (Current()) {
     case Kernel::kAvx512:
       return "avx512";
     case Kernel::kAvx2:
@@ -140,7 +191,8 @@ bool UseGemmKernel(const char* name) {
   } else if (!n.empty()) {
     return false;
   }
-  g_kernel = k;
+  g_forced = !n.empty();
+  g_forced_kernel = k;
   return true;
 }
 
@@ -148,7 +200,7 @@ template <typename S>
 void Gemm(Op op_a, Op op_b, int m, int n, int k, S alpha, const S* a, int lda, const S* b, int ldb,
           S beta, S* c, int ldc) {
   if (m <= 0 || n <= 0) return;
-  if (k <= 0 || alpha == S(0) || std::is_same_v<S, double> || g_kernel == Kernel::kEigen) {
+  if (k <= 0 || alpha == S(0) || std::is_same_v<S, double> || Current() == Kernel::kEigen) {
     if (k <= 0) {
       RowMapMut<S> cm(c, m, n, Eigen::OuterStride<>(ldc));
       if (beta == S(0))
@@ -162,8 +214,8 @@ void Gemm(Op op_a, Op op_b, int m, int n, int k, S alpha, const S* a, int lda, c
   }
 #if defined(HNDP_TRAINER_SGEMM_X86)
   if constexpr (std::is_same_v<S, float>) {
-    PackedSgemm(op_a == Op::kTranspose, op_b == Op::kTranspose, m, n, k, alpha, a, lda, nullptr, b,
-                ldb, nullptr, beta, c, ldc);
+    PackedSgemm(Current(), op_a == Op::kTranspose, op_b == Op::kTranspose, m, n, k, alpha, a, lda,
+                nullptr, b, ldb, nullptr, beta, c, ldc);
   }
 #endif
 }
@@ -171,8 +223,9 @@ void Gemm(Op op_a, Op op_b, int m, int n, int k, S alpha, const S* a, int lda, c
 GemmPackedBLayout PackedBLayout() {
   GemmPackedBLayout l;
 #if defined(HNDP_TRAINER_SGEMM_X86)
-  if (g_kernel == Kernel::kAvx512) avx512::PackedBBlocks(&l.kc, &l.nc, &l.nr);
-  if (g_kernel == Kernel::kAvx2) avx2::PackedBBlocks(&l.kc, &l.nc, &l.nr);
+  const Kernel k = Current();
+  if (k == Kernel::kAvx512) avx512::PackedBBlocks(&l.kc, &l.nc, &l.nr);
+  if (k == Kernel::kAvx2) avx2::PackedBBlocks(&l.kc, &l.nc, &l.nr);
 #endif
   return l;
 }
@@ -194,8 +247,8 @@ void GemmPackedB(Op op_a, int m, int n, int k, float alpha, const float* a, int 
   if (m <= 0 || n <= 0 || k <= 0)
     return Gemm<float>(op_a, Op::kNone, m, n, 0, alpha, a, lda, packed_b, n, beta, c, ldc);
 #if defined(HNDP_TRAINER_SGEMM_X86)
-  PackedSgemm(op_a == Op::kTranspose, false, m, n, k, alpha, a, lda, nullptr, nullptr, 0, packed_b,
-              beta, c, ldc);
+  PackedSgemm(Current(), op_a == Op::kTranspose, false, m, n, k, alpha, a, lda, nullptr, nullptr, 0,
+              packed_b, beta, c, ldc);
 #else
   (void)op_a, (void)alpha, (void)lda, (void)packed_b, (void)beta, (void)ldc;
 #endif
@@ -206,8 +259,8 @@ void GemmRunRows(const GemmRunRowsA& a, Op op_b, int m, int n, int k, float alph
   if (m <= 0 || n <= 0 || k <= 0)
     return Gemm<float>(Op::kNone, op_b, m, n, 0, alpha, nullptr, k, b, ldb, beta, c, ldc);
 #if defined(HNDP_TRAINER_SGEMM_X86)
-  PackedSgemm(false, op_b == Op::kTranspose, m, n, k, alpha, nullptr, 0, &a, b, ldb, nullptr, beta,
-              c, ldc);
+  PackedSgemm(Current(), false, op_b == Op::kTranspose, m, n, k, alpha, nullptr, 0, &a, b, ldb,
+              nullptr, beta, c, ldc);
 #else
   (void)a, (void)op_b, (void)alpha, (void)b, (void)ldb, (void)beta, (void)ldc;
 #endif

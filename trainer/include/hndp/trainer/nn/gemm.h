@@ -53,10 +53,12 @@ struct GemmRunRowsA {
 void GemmRunRows(const GemmRunRowsA& a, Op op_b, int m, int n, int k, float alpha, const float* b,
                  int ldb, float beta, float* c, int ldc);
 
-// "avx512", "avx2" or "eigen": what Gemm<float> uses.
+// "avx512", "avx2" or "eigen": what Gemm<float> uses. On a CPU with both
+// packed kernels, the faster one in a short measurement at the first float
+// product (they give the same bits, so only the speed depends on it).
 const char* GemmKernelName();
 // Tests and benches: run Gemm<float> on kernel `name` ("avx512", "avx2",
-// "eigen"; "" = the best this CPU has). Returns false, changing nothing, for
+// "eigen"; "" = the measured choice above). Returns false, changing nothing, for
 // a kernel this CPU or build cannot run. Not thread-safe; call before
 // training starts.
 bool UseGemmKernel(const char* name);
