@@ -8,8 +8,9 @@
 # - p50 as the median over rounds of each round's p50 [lowest - highest round],
 #   p99, p99.9 and max pooled over all runs; wall clock and thread CPU time
 #   (the CPU time excludes the time other processes had the core);
-# - the share of runs switched out (context switch during the inference) and
-#   the page faults per inference;
+# - the share of runs switched out (context switch during the inference), the
+#   CPU-time p99/p50 of the runs that were not (what is left of the tail is
+#   ours, not the machine's), and the page faults per inference;
 # - GFLOP/s = the net's direct-convolution FLOPs / p50 CPU, as a fraction of the
 #   FMA peak; for ours also the FLOPs actually executed (Winograd layers do fewer);
 # - ratio = peer p50 / ours p50 (> 1: we are faster), median of the rounds'
@@ -79,6 +80,9 @@ def summary(rs):
                   "p99": float(np.percentile(pooled, 99)), "p999": float(np.percentile(pooled, 99.9)),
                   "max": float(pooled.max()), "p50_pooled": float(np.median(pooled))}
     s["switched"] = float(np.mean(np.concatenate([d["switches"] for d in ok]) > 0))
+    # The CPU-time tail of the runs nobody else interrupted: what is left is ours.
+    calm = np.concatenate([np.array(d["cpu_ms"])[np.array(d["switches"]) == 0] for d in ok])
+    s["calm"] = (len(calm), float(np.percentile(calm, 99) / np.median(calm)) if len(calm) >= 20 else None)
     s["faults"] = float(np.mean(np.concatenate([d["faults"] for d in ok])))
     s["runs"] = sum(len(d["wall_ms"]) for d in ok)
     s["rounds"] = len(ok)
@@ -120,6 +124,9 @@ for net in ("224x224x3", "100x100x1"):
                   f"{p[key]['p99'] / p[key]['p50_pooled']:.2f}, {p[key]['p999'] / p[key]['p50_pooled']:.2f} | |")
         print(f"| {net} runs switched out, faults per run vs {name} | {o['switched']:.0%}, {o['faults']:.2f} | "
               f"{p['switched']:.0%}, {p['faults']:.2f} | |")
+        calm = lambda c: f"{c[1]:.2f} ({c[0]} runs)" if c[1] else f"({c[0]} runs)"
+        print(f"| {net} CPU p99/p50 of the runs not switched out vs {name} | {calm(o['calm'])} | "
+              f"{calm(p['calm'])} | |")
         print(f"| {net} GFLOP/s direct, share of peak vs {name} | {o['gflop'] / cpu50 * 1e3:.0f}, "
               f"{o['gflop'] / cpu50 * 1e3 / best_peak:.0%} | {p['gflop'] / p['cpu_ms']['p50'] * 1e3:.0f}, "
               f"{p['gflop'] / p['cpu_ms']['p50'] * 1e3 / best_peak:.0%} | |")
