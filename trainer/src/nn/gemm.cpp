@@ -156,11 +156,20 @@ Kernel Measured() {
 #endif
 }
 
-// The kernel in use: the one UseGemmKernel named, else the measured one.
+// The kernel in use: the one UseGemmKernel named, else HNDP_GEMM_KERNEL
+// (avx512, avx2, eigen; for benchmarks and reproducing a CPU's choice), else
+// the measured one.
 Kernel Current() {
   if (g_forced) return g_forced_kernel;
-  static const Kernel measured = Measured();
-  return measured;
+  static const Kernel chosen = [] {
+    const char* env = std::getenv("HNDP_GEMM_KERNEL");
+    const std::string name = env ? env : "";
+    if (name == "eigen") return Kernel::kEigen;
+    if (name == "avx2" && kBest != Kernel::kEigen) return Kernel::kAvx2;
+    if (name == "avx512" && kBest == Kernel::kAvx512) return Kernel::kAvx512;
+    return Measured();
+  }();
+  return chosen;
 }
 
 }  // namespace
