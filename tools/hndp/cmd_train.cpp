@@ -81,10 +81,8 @@ void RunTrain(const TrainOptions& o) {
       inputs = InputsFromDataset(*dataset, cfg, o.seed);
       size_t observations = 0;
       for (const auto& r : dataset->regions) observations += r.observations.size();
-      try {
-        task = MakeTask(dataset->task_name);  // a simulated dataset: the simulator judges
-      } catch (const std::invalid_argument&) {
-      }
+      // A simulated dataset: the simulator judges.
+      if (HasTask(dataset->task_name)) task = MakeTask(dataset->task_name);
       if (lead)
         std::printf("%s: %s %s, %zu regions, %zu observations, robot %s (%d joints)%s\n",
                     o.data.c_str(), dataset->task_name.c_str(), dataset->split.c_str(),
@@ -121,9 +119,9 @@ void RunTrain(const TrainOptions& o) {
     throw hndp::cli::UserError(e.what());
   }
   const TrainingState& st = trainer->state();
-  if (robot_round && (st.phase != "judge" || st.round != o.round))
+  if (robot_round && (st.phase != driver::TrainingPhase::kJudge || st.round != o.round))
     throw hndp::cli::UserError(ckpt + ": the run is at round " + std::to_string(st.round) +
-                               " (phase " + st.phase + "); --round must be " +
+                               " (phase " + driver::PhaseName(st.phase) + "); --round must be " +
                                std::to_string(st.round) + " after model " +
                                std::to_string(st.round) + " ran on the robot");
 
@@ -172,9 +170,9 @@ void RunTrain(const TrainOptions& o) {
         t.fit, t.pretrain, t.distill, t.judge, (long long)t.steps, comm.size(),
         trainer->network().parameter_count());
   }
-  if (!finished && trainer->state().phase != "judge") {
+  if (!finished && trainer->state().phase != driver::TrainingPhase::kJudge) {
     std::printf("stopped after %d epochs at round %d (%s epoch %d); continue with --resume\n",
-                o.max_epochs, trainer->state().round, trainer->state().phase.c_str(),
+                o.max_epochs, trainer->state().round, driver::PhaseName(trainer->state().phase),
                 trainer->state().epoch);
     return;
   }

@@ -6,6 +6,8 @@
 namespace hndp::trainer::driver {
 namespace {
 
+const TaskKind kWrite{"write", true}, kPour{"pour", false};
+
 std::string Error(const std::string& text) {
   try {
     ParseTrainConfig(nlohmann::json::parse(text), "cfg.json");
@@ -21,22 +23,23 @@ TEST(TrainConfig, PresetThenFields) {
   EXPECT_EQ(c.budget, "tiny");
   EXPECT_EQ(c.rounds, 4);
   EXPECT_EQ(c.image, BudgetPreset("tiny").image);
-  EXPECT_DOUBLE_EQ(EffectiveAlpha(c, /*digits=*/false), 1.0);
+  EXPECT_DOUBLE_EQ(EffectiveAlpha(c), 1.0);
   ASSERT_EQ(c.convs.size(), 1u);
   EXPECT_EQ(c.convs[0].out_channels, 8);
   // The paper's alpha per task when not given, and beta = 0.1.
   const TrainConfig d = ParseTrainConfig(nlohmann::json::object(), "c");
-  EXPECT_DOUBLE_EQ(EffectiveAlpha(d, /*digits=*/true), 1.0);
-  EXPECT_DOUBLE_EQ(EffectiveAlpha(d, /*digits=*/false), 0.5);
+  EXPECT_DOUBLE_EQ(EffectiveAlpha(ConfigForTask(d, kWrite)), 1.0);
+  EXPECT_DOUBLE_EQ(EffectiveAlpha(ConfigForTask(d, kPour)), 0.5);
+  EXPECT_DOUBLE_EQ(EffectiveAlpha(ConfigForTask(c, kWrite)), 1.0);  // given: 1 for every task
   EXPECT_DOUBLE_EQ(d.beta, 0.1);
   // Round trip.
   EXPECT_EQ(TrainConfigToJson(ParseTrainConfig(TrainConfigToJson(c), "c")), TrainConfigToJson(c));
   // As each task trains with it: writing at its own rate, the others without writer digits.
-  const nlohmann::json write = TrainConfigForTaskJson(d, /*digits=*/true),
-                       pour = TrainConfigForTaskJson(d, /*digits=*/false);
-  EXPECT_DOUBLE_EQ(write.at("lr").get<double>(), BudgetPreset("small").lr_write);
+  const nlohmann::json write = TrainConfigForTaskJson(d, kWrite),
+                       pour = TrainConfigForTaskJson(d, kPour);
+  EXPECT_DOUBLE_EQ(write.at("lr").get<double>(), 3e-5);
   EXPECT_DOUBLE_EQ(pour.at("lr").get<double>(), BudgetPreset("small").lr);
-  EXPECT_EQ(write.at("writer_obs"), BudgetPreset("small").writer_obs);
+  EXPECT_EQ(write.at("writer_obs"), 60);
   EXPECT_FALSE(pour.contains("writer_obs"));
   EXPECT_EQ(write.at("pretrain_digits"), nlohmann::json::array({"mnist"}));
   EXPECT_DOUBLE_EQ(write.at("real_digits").get<double>(), 0.75);
@@ -101,28 +104,35 @@ TEST(TrainConfig, DistillLearningRateIsACosinePerRound) {
 
 TEST(TrainConfig, WritingHasItsOwnRatesUnlessGiven) {
   const TrainConfig small = BudgetPreset("small");
-  EXPECT_DOUBLE_EQ(EffectiveLearningRate(small, /*digits=*/false), 3e-4);
-  EXPECT_DOUBLE_EQ(EffectiveLearningRate(small, /*digits=*/true), 3e-5);
-  EXPECT_EQ(small.writer_obs, 60);
+  EXPECT_DOUBLE_EQ(ConfigForTask(small, kPour).lr, 3e-4);
+  EXPECT_DOUBLE_EQ(ConfigForTask(small, kWrite).lr, 3e-5);
+  EXPECT_EQ(ConfigForTask(small, kWrite).writer_obs, 60);
   // Writing's later rounds keep its round-0 rate; the tabletop tasks fine-tune.
+  const double write_lr[] = {5e-5, 3e-5, 1.5e-5};
+  int b = 0;
   for (const char* budget : {"tiny", "small", "paper"}) {
     const TrainConfig p = BudgetPreset(budget);
-    EXPECT_DOUBLE_EQ(ConfigForTask(p, /*digits=*/true).refine_lr, 1.0) << budget;
-    EXPECT_DOUBLE_EQ(ConfigForTask(p, /*digits=*/false).refine_lr, 0.25) << budget;
-    EXPECT_DOUBLE_EQ(ConfigForTask(p, /*digits=*/true).lr, p.lr_write) << budget;
-    EXPECT_DOUBLE_EQ(DistillLearningRate(ConfigForTask(p, /*digits=*/true), 1, 0), p.lr_write)
-        << budget;
+    EXPECT_DOUBLE_EQ(ConfigForTask(p, kWrite).refine_lr, 1.0) << budget;
+    EXPECT_DOUBLE_EQ(ConfigForTask(p, kPour).refine_lr, 0.25) << budget;
+    EXPECT_DOUBLE_EQ(ConfigForTask(p, kWrite).lr, write_lr[b]) << budget;
+    EXPECT_DOUBLE_EQ(DistillLearningRate(ConfigForTask(p, kWrite), 1, 0), write_lr[b]) << budget;
+    ++b;
   }
+  // A dataset whose labels are digits trains as writing whatever its name.
+  EXPECT_DOUBLE_EQ(ConfigForTask(small, {"board_digits", true}).lr, 3e-5);
+  EXPECT_DOUBLE_EQ(ConfigForTask(small, {"board_digits", false}).lr, 3e-4);
   const TrainConfig given =
-      ParseTrainConfig(nlohmann::json::parse(R"({"lr":1e-4,"refine_lr":0.5})"), "c");
-  EXPECT_DOUBLE_EQ(EffectiveLearningRate(given, /*digits=*/true), 1e-4);
-  EXPECT_DOUBLE_EQ(EffectiveLearningRate(given, /*digits=*/false), 1e-4);
-  EXPECT_DOUBLE_EQ(ConfigForTask(given, /*digits=*/true).refine_lr, 0.5);
-  EXPECT_DOUBLE_EQ(ConfigForTask(given, /*digits=*/false).refine_lr, 0.5);
-  EXPECT_DOUBLE_EQ(TrainConfigForTaskJson(small, /*digits=*/true).at("refine_lr").get<double>(),
-                   1.0);
-  EXPECT_DOUBLE_EQ(TrainConfigForTaskJson(small, /*digits=*/false).at("refine_lr").get<double>(),
-                   0.25);
+      ParseTrainConfig(nlohmann::json::parse(R"({"lr":1e-4,"refine_lr":0.5,"writer_obs":7})"), "c");
+  EXPECT_DOUBLE_EQ(ConfigForTask(given, kWrite).lr, 1e-4);
+  EXPECT_DOUBLE_EQ(ConfigForTask(given, kPour).lr, 1e-4);
+  EXPECT_DOUBLE_EQ(ConfigForTask(given, kWrite).refine_lr, 0.5);
+  EXPECT_DOUBLE_EQ(ConfigForTask(given, kPour).refine_lr, 0.5);
+  EXPECT_EQ(ConfigForTask(given, kWrite).writer_obs, 7);
+  EXPECT_DOUBLE_EQ(TrainConfigForTaskJson(small, kWrite).at("refine_lr").get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(TrainConfigForTaskJson(small, kPour).at("refine_lr").get<double>(), 0.25);
+  // Resolving twice (a resumed run's saved config) changes nothing.
+  EXPECT_EQ(TrainConfigToJson(ConfigForTask(ConfigForTask(small, kWrite), kWrite)),
+            TrainConfigToJson(ConfigForTask(small, kWrite)));
   EXPECT_EQ(Error(R"({"writer_obs":-1})"),
             "cfg.json: field 'writer_obs': must be in [0, 10000], got -1");
   EXPECT_EQ(Error(R"({"real_digits":1.5})"),
@@ -149,7 +159,7 @@ TEST(Table1, MethodsKeepTheBudget) {
     EXPECT_EQ(c.convs.size(), base.convs.size());
   }
   EXPECT_EQ(MethodConfig(methods.back(), base).rounds, base.rounds);
-  EXPECT_EQ(MethodConfig(methods.back(), base).head, "ndp");
+  EXPECT_EQ(MethodConfig(methods.back(), base).head, nn::HeadType::kNdp);
 }
 
 }  // namespace

@@ -115,7 +115,7 @@ TEST(HndpLoop, ResumeAfterInterruptionsGivesTheUninterruptedBytes) {
   // Writing's own settings are not read by scooping: its run continues.
   other = c;
   other.writer_obs += 3;
-  other.lr_write *= 2;
+  other.pretrain_digits = {"digits/"};
   EXPECT_NO_THROW(f.Resume(o.checkpoint_path, other, 3));
   fs::remove_all(dir);
 }
@@ -136,7 +136,7 @@ TEST(HndpLoop, KeptPretrainingGivesThePretrainedBytes) {
   o.pretrained_dir = dir;
   o.log = [&](const std::string& l) { log.push_back(l); };
   TrainConfig vanilla = c;  // another head, one round
-  vanilla.head = "vanilla";
+  vanilla.head = nn::HeadType::kVanilla;
   vanilla.rounds = 1;
   ASSERT_TRUE(f.Fresh(vanilla, 3)->Run(f.Sim(), o));
   auto files = [&] {
@@ -242,7 +242,7 @@ TEST(HndpLoop, RobotRoundFromRecordingsAndLabels) {
   c.obs_per_region = 1;
   auto t = f.Fresh(c, 11);
   EXPECT_FALSE(t->Run([](int) -> RoundExecutor* { return nullptr; }, {}));
-  ASSERT_EQ(t->state().phase, "judge");
+  ASSERT_EQ(t->state().phase, TrainingPhase::kJudge);
   ASSERT_EQ(t->state().round, 0);
   const std::vector<uint8_t> model0 = t->ModelBytes();
   RuntimePolicy policy(model0);
@@ -325,7 +325,7 @@ TEST(HndpLoop, RobotRoundFromRecordingsAndLabels) {
   EXPECT_FALSE(t->Run([&](int r) -> RoundExecutor* { return r == 0 ? &ex : nullptr; }, {}));
   const TrainingState& s = t->state();
   EXPECT_EQ(s.round, 1);
-  EXPECT_EQ(s.phase, "judge");
+  EXPECT_EQ(s.phase, TrainingPhase::kJudge);
   EXPECT_EQ(s.history[0].judged, 3);
   EXPECT_EQ(s.history[0].successes, 1);
   EXPECT_EQ(s.experts[0].a, 1.0);

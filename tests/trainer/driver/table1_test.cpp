@@ -283,9 +283,8 @@ TEST(Table1, KeptCellsAreReusedAndCellsNotRunPrintAsDash) {
   std::string error = Table1ErrorOf(o);
   EXPECT_NE(error.find("(config.lr 0.003, this run 0.006)"), std::string::npos) << error;
   // Fields that scooping does not read are no part of its cells.
-  other = BudgetPreset("tiny");
-  other.writer_obs += 5;
-  other.lr_write *= 2;
+  other = ParseTrainConfig(nlohmann::json::parse(R"({"budget":"tiny","writer_obs":7})"), "c");
+  other.real_digits = 0.5;
   log.clear();
   EXPECT_TRUE(RunTable1(o).Cell(0, 0)->reused);
   ASSERT_EQ(log.size(), 1u);
@@ -306,11 +305,10 @@ TEST(Table1, KeptWritingCellKnowsTheWritingRateAndWriterDigits) {
   TrainConfig other = BudgetPreset("tiny");
   o.config = &other;
   EXPECT_TRUE(RunTable1(o).Cell(0, 0)->reused);
-  other.lr_write *= 2;
+  other = ParseTrainConfig(nlohmann::json::parse(R"({"budget":"tiny","lr":1e-4})"), "c");
   std::string error = Table1ErrorOf(o);
   EXPECT_NE(error.find("(config.lr 5e-05, this run 0.0001)"), std::string::npos) << error;
-  other = BudgetPreset("tiny");
-  other.writer_obs += 1;
+  other = ParseTrainConfig(nlohmann::json::parse(R"({"budget":"tiny","writer_obs":3})"), "c");
   error = Table1ErrorOf(o);
   EXPECT_NE(error.find("(config.writer_obs 2, this run 3)"), std::string::npos) << error;
 

@@ -163,8 +163,8 @@ TEST(WritingInputs, DatasetWithDigitLabelsTrainsAsWritingWhateverItsName) {
   ASSERT_EQ(in.pretrain.size(), n);
   // Writing's rates and alpha = 1, as for --task write (the tiny preset's
   // tabletop ones differ: 3e-3 / 0.25 / 0.5).
-  EXPECT_DOUBLE_EQ(in.state.config.lr, c.lr_write);
-  EXPECT_DOUBLE_EQ(in.state.config.refine_lr, c.refine_lr_write);
+  EXPECT_DOUBLE_EQ(in.state.config.lr, 5e-5);
+  EXPECT_DOUBLE_EQ(in.state.config.refine_lr, 1.0);
   EXPECT_DOUBLE_EQ(in.state.alpha, 1.0);
   const FileImageSource images;
   HndpTrainer t(in, &images);

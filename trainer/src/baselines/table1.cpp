@@ -28,14 +28,14 @@ std::vector<Table1Method> Table1Methods() {
                     b = "No local-to-global structure with 5x Demos",
                     c = "Local-to-global but no iterative refinement",
                     d = "Both local-to-global and iterative refinement";
-  return {{"ndp-1x", a, "NDP", "ndp", false, 1, false},
-          {"vanilla-1x", a, "Vanilla NN", "vanilla", false, 1, false},
-          {"ndp-5x", b, "NDP", "ndp", false, 5, false},
-          {"vanilla-5x", b, "Vanilla NN", "vanilla", false, 5, false},
-          {"gps-5x", c, "GPS", "vanilla", true, 5, false},
-          {"hndp-5x", c, "H-NDP (ours)", "ndp", true, 5, false},
-          {"gps-1x-k", d, "GPS", "vanilla", true, 1, true},
-          {"hndp-1x-k", "", "H-NDP (ours)", "ndp", true, 1, true}};
+  return {{"ndp-1x", a, "NDP", nn::HeadType::kNdp, false, 1, false},
+          {"vanilla-1x", a, "Vanilla NN", nn::HeadType::kVanilla, false, 1, false},
+          {"ndp-5x", b, "NDP", nn::HeadType::kNdp, false, 5, false},
+          {"vanilla-5x", b, "Vanilla NN", nn::HeadType::kVanilla, false, 5, false},
+          {"gps-5x", c, "GPS", nn::HeadType::kVanilla, true, 5, false},
+          {"hndp-5x", c, "H-NDP (ours)", nn::HeadType::kNdp, true, 5, false},
+          {"gps-1x-k", d, "GPS", nn::HeadType::kVanilla, true, 1, true},
+          {"hndp-1x-k", "", "H-NDP (ours)", nn::HeadType::kNdp, true, 1, true}};
 }
 
 TrainConfig MethodConfig(const Table1Method& m, const TrainConfig& base) {
@@ -100,11 +100,11 @@ std::vector<uint8_t> ReadBytes(const std::string& path) {
 
 // What makes a kept cell the same experiment as the one asked for (the
 // budget is the config's "budget" field).
-nlohmann::json CellSignature(const Table1Options& o, const TrainConfig& cfg, bool digits) {
+nlohmann::json CellSignature(const Table1Options& o, const TrainConfig& cfg, const TaskKind& task) {
   return {{"seed", o.seed},
           {"trials", o.trials},
           {"trainer", HNDP_VERSION_STRING},
-          {"config", TrainConfigForTaskJson(cfg, digits)}};
+          {"config", TrainConfigForTaskJson(cfg, task)}};
 }
 
 // First field where `kept` and `want` differ, as "trials 3, this run 4"
@@ -219,8 +219,8 @@ Table1Cell TrainCell(const Table1Method& m, const std::string& tn, const TrainCo
     std::ifstream(work + "/seconds") >> seconds_before;
     if (o.log)
       o.log("continuing " + m.key + " " + tn + " from " + ckpt + " (round " +
-            std::to_string(tr->state().round + 1) + ", " + tr->state().phase + " epoch " +
-            std::to_string(tr->state().epoch) + ")");
+            std::to_string(tr->state().round + 1) + ", " + PhaseName(tr->state().phase) +
+            " epoch " + std::to_string(tr->state().epoch) + ")");
   } else {
     if (!work.empty()) fs::create_directories(work);
     tr = std::make_unique<HndpTrainer>(std::move(in), &images);
@@ -300,7 +300,7 @@ void TrainCellsOnRanks(
       const Table1Method& m = *cells[k].first;
       const std::string& tn = cells[k].second;
       const std::string stem = stem_of(m, tn);
-      const bool ours = m.iterative && m.head == "ndp";
+      const bool ours = m.iterative && m.head == nn::HeadType::kNdp;
       const Table1Cell cell =
           TrainCell(m, tn, base, mine, stem, ours ? o.out_dir + "/fig4_" + tn + "_joints.png" : "");
       WriteFileAtomically(stem + ".json", CellToJson(cell, signature(m, tn)).dump(1) + "\n");
@@ -389,15 +389,15 @@ Table1Result RunTable1(const Table1Options& o) {
   res.tasks = TableTasks(o, cells_dir, res.methods);
   res.test_scenes = SceneSeedsText(o.test_seeds);
   res.complete = true;
-  std::vector<bool> digits;  // per task: writing presets (WritesDigits)
-  for (const std::string& tn : res.tasks) digits.push_back(WritesDigits(*MakeTask(tn)));
+  std::vector<TaskKind> kinds;  // per task: its own training defaults
+  for (const std::string& tn : res.tasks) kinds.push_back({tn, WritesDigits(*MakeTask(tn))});
   Comm& comm = TrainingComm();
   if (comm.size() > 1 && o.train && !cells_dir.empty() && o.max_epochs == 0) {
     auto task_index = [&](const std::string& tn) {
       return size_t(std::find(res.tasks.begin(), res.tasks.end(), tn) - res.tasks.begin());
     };
     auto signature = [&](const Table1Method& m, const std::string& tn) {
-      return CellSignature(o, MethodConfig(m, base), digits[task_index(tn)]);
+      return CellSignature(o, MethodConfig(m, base), kinds[task_index(tn)]);
     };
     auto stem_of = [&](const Table1Method& m, const std::string& tn) {
       return cells_dir + "/" + tn + "-" + m.key;
@@ -422,7 +422,7 @@ Table1Result RunTable1(const Table1Options& o) {
       const bool wanted = method_wanted && std::find(o.tasks.begin(), o.tasks.end(), tn) !=
                                                o.tasks.end();  // not a task only shown
       const std::string stem = cells_dir.empty() ? "" : cells_dir + "/" + tn + "-" + m.key;
-      const nlohmann::json signature = CellSignature(o, MethodConfig(m, base), digits[t]);
+      const nlohmann::json signature = CellSignature(o, MethodConfig(m, base), kinds[t]);
       Table1Cell cell;
       if (!stem.empty()) cell = LoadCell(stem + ".json", signature);
       if (cell.done) {
@@ -430,7 +430,7 @@ Table1Result RunTable1(const Table1Options& o) {
         if (fs::exists(stem + ".hndp"))
           MeasureTest(*MakeTask(tn), ReadBytes(stem + ".hndp"), o, &cell);
       } else if (wanted) {
-        const bool ours = m.iterative && m.head == "ndp";
+        const bool ours = m.iterative && m.head == nn::HeadType::kNdp;
         const std::string fig4 =
             ours && !o.out_dir.empty() ? o.out_dir + "/fig4_" + tn + "_joints.png" : "";
         if (!res.stopped) cell = TrainCell(m, tn, base, o, stem, fig4);
@@ -539,7 +539,7 @@ std::string FormatTable1(const Table1Result& r, int trials) {
         for (size_t i = 0; i < r.tasks.size(); ++i) out += " |";
         out += "\n";
       }
-      const bool ours = m.iterative && m.head == "ndp";
+      const bool ours = m.iterative && m.head == nn::HeadType::kNdp;
       out += std::string("| ") + (ours ? "**" + m.name + "**" : m.name) + " | " +
              (m.demos == 1 ? "1x" : "5x") + " | " + (m.iterative ? "K" : "1") + " |";
       for (size_t ti = 0; ti < r.tasks.size(); ++ti) {

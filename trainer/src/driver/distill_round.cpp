@@ -39,7 +39,7 @@ nn::NetworkSpec HndpTrainer::PolicySpec() const {
     spec.weight_scale[d] = float(w);
     spec.traj_scale[d] = float(t);
   }
-  if (c.head == "vanilla") {
+  if (c.head == nn::HeadType::kVanilla) {
     spec.head = nn::HeadType::kVanilla;
     spec.vanilla_knots = c.vanilla_knots;
   }
@@ -167,7 +167,7 @@ void HndpTrainer::Distill(const RunOptions& o, int* budget, bool last) {
   adam_steps_ = 0;
   adam_m_.clear();
   adam_v_.clear();
-  s.phase = "judge";
+  s.phase = TrainingPhase::kJudge;
   s.epoch = 0;
   // Before the checkpoint: a run killed in between redoes the last epoch and
   // hands the model out again; after it, the model would be lost.

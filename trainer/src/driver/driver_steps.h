@@ -28,6 +28,15 @@ inline uint64_t Mix(uint64_t a, uint64_t b, uint64_t c = 0, uint64_t d = 0) {
 
 inline std::vector<float> ToFloat(const std::vector<double>& v) { return {v.begin(), v.end()}; }
 
+// What observation `o` records of a simulated scene: the start joints, the
+// object's position, the label.
+inline void SeeScene(const Scene& scene, int dof, Observation* o) {
+  o->q.assign(scene.start_q.begin(), scene.start_q.begin() + dof);
+  o->has_object = true;
+  o->object[0] = scene.object.x, o->object[1] = scene.object.y, o->object[2] = scene.object.z;
+  o->label = scene.label;
+}
+
 // The DMP settings of the local and global policies.
 DmpSettings Settings(const TrainConfig& c, int dof, int points);
 

@@ -34,7 +34,7 @@ HndpTrainer::HndpTrainer(TrainingInputs inputs, const ImageSource* images)
   const auto t0 = std::chrono::steady_clock::now();
   FitExperts(nullptr);
   times_.fit = Seconds(t0);
-  s.phase = "pretrain";
+  s.phase = TrainingPhase::kPretrain;
   s.round = 0;
   s.epoch = 0;
 }
@@ -46,8 +46,8 @@ std::unique_ptr<HndpTrainer> HndpTrainer::Resume(const std::string& path, Traini
   TrainingState saved = StateFromJson(ck.meta.at("state"));
   const TrainingState& fresh = t->inputs_.state;
   if (saved.seed != fresh.seed || saved.task != fresh.task ||
-      TrainConfigForTaskJson(saved.config, WritesDigits(saved)) !=
-          TrainConfigForTaskJson(fresh.config, WritesDigits(fresh)) ||
+      TrainConfigForTaskJson(saved.config, {saved.task, WritesDigits(saved)}) !=
+          TrainConfigForTaskJson(fresh.config, {fresh.task, WritesDigits(fresh)}) ||
       saved.region_names != fresh.region_names)
     throw std::runtime_error(path + ": checkpoint was made with another task, seed or config");
   t->inputs_.state = std::move(saved);
@@ -83,7 +83,7 @@ std::vector<uint8_t> HndpTrainer::ModelBytes() const {
 
 void HndpTrainer::RefineRound(const std::vector<RegionRun>& runs) {
   TrainingState& s = inputs_.state;
-  if (s.phase != "judge")
+  if (s.phase != TrainingPhase::kJudge)
     throw std::logic_error("RefineRound: round " + std::to_string(s.round) + " is not finished");
   const size_t n = s.experts.size();
   const int regions = int(s.region_names.size());
@@ -123,7 +123,7 @@ void HndpTrainer::RefineRound(const std::vector<RegionRun>& runs) {
     s.observations.push_back(std::move(x));
   }
   s.round += 1;
-  s.phase = "distill";
+  s.phase = TrainingPhase::kDistill;
   s.epoch = 0;
 }
 
@@ -134,22 +134,22 @@ bool HndpTrainer::Run(const std::function<RoundExecutor*(int)>& executor, const 
     if (o.log) o.log(line);
   };
   for (;;) {
-    if (s.phase == "done") return true;
-    if (o.max_epochs > 0 && budget <= 0 && s.phase != "judge") {
+    if (s.phase == TrainingPhase::kDone) return true;
+    if (o.max_epochs > 0 && budget <= 0 && s.phase != TrainingPhase::kJudge) {
       Save(o);
       return false;
     }
     const auto t0 = std::chrono::steady_clock::now();
-    if (s.phase == "pretrain") {
+    if (s.phase == TrainingPhase::kPretrain) {
       Pretrain(o, &budget);
       times_.pretrain += Seconds(t0);
-    } else if (s.phase == "distill") {
+    } else if (s.phase == TrainingPhase::kDistill) {
       if (!net_) throw std::logic_error("distill without a network");
       // The round after this one is distilled here only if this one's model
       // is judged here (a robot round ends at the recordings).
       Distill(o, &budget, !executor || !executor(s.round));
       times_.distill += Seconds(t0);
-    } else if (s.phase == "judge") {
+    } else {  // TrainingPhase::kJudge
       RoundExecutor* ex = executor ? executor(s.round) : nullptr;
       if (!ex) {
         Save(o);
@@ -185,12 +185,10 @@ bool HndpTrainer::Run(const std::function<RoundExecutor*(int)>& executor, const 
       if (s.round + 1 < s.config.rounds) {
         RefineRound(runs);
       } else {
-        s.phase = "done";
+        s.phase = TrainingPhase::kDone;
       }
       times_.judge += Seconds(t0);
       Save(o);
-    } else {
-      throw std::logic_error("unknown phase '" + s.phase + "'");
     }
   }
 }

@@ -43,7 +43,7 @@ void HndpTrainer::FitExperts(const std::vector<std::vector<double>>* couple) {
     fo.bounds.q_min.push_back(inputs_.robot.limits[j].q_min);
     fo.bounds.q_max.push_back(inputs_.robot.limits[j].q_max);
   }
-  const bool vanilla = c.head == "vanilla";
+  const bool vanilla = c.head == nn::HeadType::kVanilla;
   // The fits are shared among the ranks (comm.h), each on all its threads.
   auto fit = [&](int i) {
     Expert e = s.experts[i];

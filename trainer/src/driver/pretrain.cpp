@@ -63,7 +63,7 @@ void HndpTrainer::Pretrain(const RunOptions& o, int* budget) {
     net_ = std::make_unique<nn::Network<float>>(policy);
     net_->Initialize(Mix(s.seed, 0x1417));
     StartHeadAtMeanExpert(*net_, s);
-    s.phase = "distill";
+    s.phase = TrainingPhase::kDistill;
     s.epoch = 0;
     return;
   }
@@ -91,7 +91,7 @@ void HndpTrainer::Pretrain(const RunOptions& o, int* budget) {
   adam_steps_ = 0;
   adam_m_.clear();
   adam_v_.clear();
-  s.phase = "distill";
+  s.phase = TrainingPhase::kDistill;
   s.epoch = 0;
   Save(o);
 }

@@ -31,10 +31,7 @@ std::vector<RegionRun> SimExecutor::Execute(const TrainingState& state,
       o.round = round + 1;
       o.seed = Mix(state.seed, uint64_t(round + 1), i, k);
       const Scene scene = task_.SampleScene(Split::kTrain, i, o.round, o.seed);
-      o.q.assign(scene.start_q.begin(), scene.start_q.begin() + dof);
-      o.has_object = true;
-      o.object[0] = scene.object.x, o.object[1] = scene.object.y, o.object[2] = scene.object.z;
-      o.label = scene.label;
+      SeeScene(scene, dof, &o);
       if (k == 0) {  // the execution that is judged
         const JointTrajectory t = policy.Run(task_.RenderObservation(scene), o.q.data());
         const Verdict v = task_.Judge(scene, t);

@@ -54,6 +54,27 @@ Observation ObservationFromJson(const json& o) {
 std::vector<uint8_t> ToBytes(const json& j) { return json::to_cbor(j); }
 json FromBytes(const std::vector<uint8_t>& b) { return json::from_cbor(b); }
 
+const char* PhaseName(TrainingPhase phase) {
+  switch (phase) {
+    case TrainingPhase::kPretrain:
+      return "pretrain";
+    case TrainingPhase::kDistill:
+      return "distill";
+    case TrainingPhase::kJudge:
+      return "judge";
+    case TrainingPhase::kDone:
+      return "done";
+  }
+  return "?";
+}
+
+TrainingPhase ParsePhase(const std::string& text) {
+  for (TrainingPhase p : {TrainingPhase::kPretrain, TrainingPhase::kDistill, TrainingPhase::kJudge,
+                          TrainingPhase::kDone})
+    if (text == PhaseName(p)) return p;
+  throw std::runtime_error("phase '" + text + "' is not one of pretrain, distill, judge, done");
+}
+
 json StateToJson(const TrainingState& s) {
   json experts = json::array(), obs = json::array(), hist = json::array();
   for (const auto& e : s.experts) experts.push_back(ExpertToJson(e));
@@ -78,7 +99,7 @@ json StateToJson(const TrainingState& s) {
           {"experts", experts},
           {"observations", obs},
           {"history", hist},
-          {"phase", s.phase},
+          {"phase", PhaseName(s.phase)},
           {"round", s.round},
           {"epoch", s.epoch},
           {"alpha", s.alpha}};
@@ -108,7 +129,7 @@ TrainingState StateFromJson(const json& j) {
     r.seconds = h.at("seconds");
     s.history.push_back(r);
   }
-  s.phase = j.at("phase");
+  s.phase = ParsePhase(j.at("phase").get<std::string>());
   s.round = j.at("round");
   s.epoch = j.at("epoch");
   s.alpha = j.at("alpha");

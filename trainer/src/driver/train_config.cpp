@@ -10,6 +10,7 @@
 #include "hndp/trainer/dmp_fit.h"
 #include "hndp/trainer/input_range.h"
 #include "hndp/trainer/json_file.h"
+#include "hndp/trainer/task.h"
 
 namespace hndp::trainer::driver {
 
@@ -23,9 +24,7 @@ TrainConfig BudgetPreset(const std::string& budget) {
     c.epochs = 3;
     c.batch = 8;
     c.lr = 3e-3;
-    c.lr_write = 5e-5;
     c.obs_per_region = 1;
-    c.writer_obs = 2;
     c.regions = 6;
     c.image = 32;
     c.n_basis = 20;
@@ -35,7 +34,6 @@ TrainConfig BudgetPreset(const std::string& budget) {
     c.pretrain_epochs = 3;
     c.pretrain_lr = 3e-3;
     c.refine_lr = 0.25;
-    c.refine_lr_write = 1.0;
     c.velocity_weight = 0.05;
     c.rest_weight = 1;
   } else if (budget == "small") {  // ./tools/demo: ~3 minutes for 5 scooping rounds on 2 cores
@@ -43,11 +41,8 @@ TrainConfig BudgetPreset(const std::string& budget) {
     c.epochs = 60;
     c.batch = 16;
     c.lr = 3e-4;
-    c.lr_write = 3e-5;
     c.refine_lr = 0.25;
-    c.refine_lr_write = 1.0;  // 0.25: 29/40 held-out writers, 201/320 font photos; 1: 31, 233
     c.obs_per_region = 4;
-    c.writer_obs = 60;  // 20: 36/50 held-out writers, 60: 40-43/50 (docs/HNDP.md)
     c.regions = 0;
     c.image = 64;
     c.n_basis = 30;
@@ -62,11 +57,8 @@ TrainConfig BudgetPreset(const std::string& budget) {
     c.epochs = 100;
     c.batch = 32;
     c.lr = 1.5e-4;  // the small budget's rates halved, not tuned at this budget
-    c.lr_write = 1.5e-5;
     c.refine_lr = 0.25;
-    c.refine_lr_write = 1.0;
     c.obs_per_region = 5;
-    c.writer_obs = 60;  // as small: fewer generalised worse there
     c.regions = 0;
     c.image = 0;
     c.n_basis = 30;
@@ -140,21 +132,12 @@ struct Reader {
   }
 };
 
-}  // namespace
-
-TrainConfig ParseTrainConfig(const json& j, const std::string& source) {
-  if (!j.is_object()) throw ConfigError(source + ": expected a JSON object");
-  std::string budget = "small";
-  Reader r{j, source, {}};
-  r.Str("budget", &budget, {"tiny", "small", "paper"});
-  TrainConfig c = BudgetPreset(budget);
+// Every field but the budget, those `r.j` has, onto `c`.
+void ReadFields(Reader& r, TrainConfig& c) {
   r.Int("rounds", &c.rounds, 1, kMaxRounds);
   r.Int("epochs", &c.epochs, 0, kMaxEpochs);
   r.Int("batch", &c.batch, 1, 4096);
-  if (r.Get("lr")) {
-    r.Num("lr", &c.lr, 0, true, 1);
-    c.lr_write = c.lr;  // one rate for every task when given
-  }
+  r.Num("lr", &c.lr, 0, true, 1);
   if (r.Get("alpha")) r.Num("alpha", &c.alpha, 0, false, 1e6);
   r.Num("beta", &c.beta, 0, false, 1e6);
   r.Int("obs_per_region", &c.obs_per_region, 1, kMaxObservationsPerRegion);
@@ -173,7 +156,9 @@ TrainConfig ParseTrainConfig(const json& j, const std::string& source) {
   r.Int("regions", &c.regions, 0, kMaxDatasetRegions);
   r.Int("demos_per_region", &c.demos_per_region, 1, 100);
   r.Bool("local_to_global", &c.local_to_global);
-  r.Str("head", &c.head, {"ndp", "vanilla"});
+  std::string head = nn::HeadTypeName(c.head);
+  r.Str("head", &head, {"ndp", "vanilla"});
+  c.head = head == "vanilla" ? nn::HeadType::kVanilla : nn::HeadType::kNdp;
   r.Int("image", &c.image, 0, kMaxConfigImage);
   if (c.image != 0 && c.image < 16)
     r.Fail("image", "must be 0 (native) or in [16, " + std::to_string(kMaxConfigImage) + "], got " +
@@ -218,7 +203,6 @@ TrainConfig ParseTrainConfig(const json& j, const std::string& source) {
   r.Num("velocity_weight", &c.velocity_weight, 0, false, 1e6);
   r.Num("rest_weight", &c.rest_weight, 0, false, 1e6);
   r.Num("refine_lr", &c.refine_lr, 0, true, 1e3);
-  if (r.Get("refine_lr")) c.refine_lr_write = c.refine_lr;  // every task's when given
   r.Str("lr_schedule", &c.lr_schedule, {"cosine", "constant"});
   r.Num("max_grad_norm", &c.max_grad_norm, 0, false, 1e6);
   r.Int("threads", &c.threads, 0, 1024);
@@ -228,9 +212,22 @@ TrainConfig ParseTrainConfig(const json& j, const std::string& source) {
   } catch (const std::invalid_argument& e) {
     r.Fail("robust_loss", e.what());
   }
-  for (auto it = j.begin(); it != j.end(); ++it)
+}
+
+}  // namespace
+
+TrainConfig ParseTrainConfig(const json& j, const std::string& source) {
+  if (!j.is_object()) throw ConfigError(source + ": expected a JSON object");
+  std::string budget = "small";
+  Reader r{j, source, {}};
+  r.Str("budget", &budget, {"tiny", "small", "paper"});
+  TrainConfig c = BudgetPreset(budget);
+  ReadFields(r, c);
+  for (auto it = j.begin(); it != j.end(); ++it) {
     if (!r.seen.count(it.key()))
       throw ConfigError(source + ": unknown field '" + it.key() + "' (see docs/HNDP.md)");
+    if (it.key() != "budget") c.given.insert(it.key());
+  }
   return c;
 }
 
@@ -261,7 +258,7 @@ json TrainConfigToJson(const TrainConfig& c) {
             {"regions", c.regions},
             {"demos_per_region", c.demos_per_region},
             {"local_to_global", c.local_to_global},
-            {"head", c.head},
+            {"head", nn::HeadTypeName(c.head)},
             {"image", c.image},
             {"n_basis", c.n_basis},
             {"forcing", c.forcing},
@@ -282,16 +279,26 @@ json TrainConfigToJson(const TrainConfig& c) {
   return j;
 }
 
-TrainConfig ConfigForTask(const TrainConfig& c, bool digits) {
+TrainConfig ConfigForTask(const TrainConfig& c, const TaskKind& task) {
+  json defaults = TaskTrainingDefaults(task.name, task.digits, c.budget);
+  // Only fields still at the preset's value, and not given in the JSON.
+  const json mine = TrainConfigToJson(c), preset = TrainConfigToJson(BudgetPreset(c.budget));
+  for (auto it = defaults.begin(); it != defaults.end();) {
+    const std::string& f = it.key();
+    if (c.given.count(f) || mine.value(f, json()) != preset.value(f, json()))
+      it = defaults.erase(it);
+    else
+      ++it;
+  }
   TrainConfig as_trained = c;
-  as_trained.lr = EffectiveLearningRate(c, digits);
-  if (digits) as_trained.refine_lr = c.refine_lr_write;
+  Reader r{defaults, task.name + " training defaults", {}};
+  ReadFields(r, as_trained);
   return as_trained;
 }
 
-json TrainConfigForTaskJson(const TrainConfig& c, bool digits) {
-  json j = TrainConfigToJson(ConfigForTask(c, digits));
-  if (!digits)
+json TrainConfigForTaskJson(const TrainConfig& c, const TaskKind& task) {
+  json j = TrainConfigToJson(ConfigForTask(c, task));
+  if (!task.digits)
     for (const char* k : {"writer_obs", "pretrain_digits", "real_digits"}) j.erase(k);
   return j;
 }
@@ -310,12 +317,6 @@ double DistillImagesLeft(const TrainConfig& c, int round, int epoch, int observa
   for (int r = round + 1; r < end; ++r)
     left += double(c.epochs) * (observations + (r - round) * added);
   return left;
-}
-
-double DefaultAlpha(bool digits) { return digits ? 1.0 : 0.5; }
-
-double EffectiveLearningRate(const TrainConfig& c, bool digits) {
-  return digits ? c.lr_write : c.lr;
 }
 
 }  // namespace hndp::trainer::driver

@@ -66,17 +66,18 @@ void ChooseDigitSource(const RealDigits& r, double real_digits, Observation* o) 
 
 bool WritesDigits(const Task& task) { return task.GetRegion(Split::kTrain, 0).label >= 0; }
 
-TrainingInputs InputsFromTask(const Task& task, const TrainConfig& config, uint64_t seed) {
+TrainingInputs InputsFromTask(const Task& task, const TrainConfig& given, uint64_t seed) {
   TrainingInputs in;
   TrainingState& s = in.state;
   // Digit-labelled regions (writing): writing presets, digit pretraining.
   const bool digits = WritesDigits(task);
+  s.config = ConfigForTask(given, {task.Name(), digits});
+  const TrainConfig& config = s.config;
   const RealDigits real = digits ? OpenRealDigits(config) : RealDigits{};
-  s.config = ConfigForTask(config, digits);
   s.seed = seed;
   s.task = task.Name();
   s.points = kDemoPoints;
-  s.alpha = EffectiveAlpha(config, digits);
+  s.alpha = EffectiveAlpha(config);
   in.robot = task.Robot();
   in.robot_name = task.RobotName();
   const ImageSpec im = task.Image();
@@ -95,10 +96,7 @@ TrainingInputs InputsFromTask(const Task& task, const TrainConfig& config, uint6
     o.seed = obs_seed;
     const Scene scene = task.SampleScene(Split::kTrain, i, round, obs_seed);
     o.expert = expert;
-    o.q.assign(scene.start_q.begin(), scene.start_q.begin() + dof);
-    o.has_object = true;
-    o.object[0] = scene.object.x, o.object[1] = scene.object.y, o.object[2] = scene.object.z;
-    o.label = scene.label;
+    SeeScene(scene, dof, &o);
     s.observations.push_back(std::move(o));
   };
   for (int i = 0; i < m; ++i) {
@@ -137,12 +135,11 @@ TrainingInputs InputsFromTask(const Task& task, const TrainConfig& config, uint6
     o.round = kPretrainRound;
     o.seed = Mix(seed, 0x9E7, k);
     Scene scene = task.SampleScene(Split::kTrain, o.region, o.round, o.seed);
-    o.has_object = true;
-    o.object[0] = digits ? scene.object.x : uniform(lo[0] - 0.03, hi[0] + 0.03);
-    o.object[1] = digits ? scene.object.y : uniform(lo[1] - 0.03, hi[1] + 0.03);
-    o.object[2] = scene.object.z;
-    o.label = scene.label;
-    o.q.assign(scene.start_q.begin(), scene.start_q.begin() + dof);
+    SeeScene(scene, dof, &o);
+    if (!digits) {
+      o.object[0] = uniform(lo[0] - 0.03, hi[0] + 0.03);
+      o.object[1] = uniform(lo[1] - 0.03, hi[1] + 0.03);
+    }
     if (digits && k < config.pretrain_scenes) ChooseDigitSource(real, config.real_digits, &o);
     // Writing scores the trunk on real digits no training reads: the held-out
     // MNIST digits (kMnistHeldOut per digit) instead of these.
@@ -155,10 +152,7 @@ TrainingInputs InputsFromTask(const Task& task, const TrainConfig& config, uint6
     o.round = kHeldOutDigitRound;
     o.seed = uint64_t(k / m);  // the held-out index
     const Scene scene = task.SampleScene(Split::kTrain, o.region, o.round, o.seed);
-    o.has_object = true;
-    o.object[0] = scene.object.x, o.object[1] = scene.object.y, o.object[2] = scene.object.z;
-    o.label = scene.label;
-    o.q.assign(scene.start_q.begin(), scene.start_q.begin() + dof);
+    SeeScene(scene, dof, &o);
     in.pretrain_check.push_back(std::move(o));
   }
   return in;
@@ -211,9 +205,9 @@ TrainingInputs InputsFromDataset(const Dataset& ds, const TrainConfig& config, u
   }
   // Digit labels mean writing, whatever the dataset's task is called.
   const bool digits = WritesDigits(s);
-  s.config = ConfigForTask(config, digits);
+  s.config = ConfigForTask(config, {ds.task_name, digits});
   s.config.demos_per_region = 1;
-  s.alpha = EffectiveAlpha(config, digits);
+  s.alpha = EffectiveAlpha(s.config);
   return in;
 }
 

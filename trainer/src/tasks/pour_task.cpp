@@ -220,6 +220,6 @@ class PourTask final : public TabletopTask {
 
 }  // namespace
 
-std::unique_ptr<Task> MakePourTask() { return std::make_unique<PourTask>(); }
+HNDP_REGISTER_TASK(pour, {"pour", [] { return std::unique_ptr<Task>(new PourTask); }, nullptr});
 
 }  // namespace hndp::trainer

@@ -265,6 +265,6 @@ class ScoopTask final : public TabletopTask {
 
 }  // namespace
 
-std::unique_ptr<Task> MakeScoopTask() { return std::make_unique<ScoopTask>(); }
+HNDP_REGISTER_TASK(scoop, {"scoop", [] { return std::unique_ptr<Task>(new ScoopTask); }, nullptr});
 
 }  // namespace hndp::trainer

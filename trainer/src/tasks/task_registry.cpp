@@ -1,5 +1,6 @@
-// Task factory by name. A task whose <name>_task.cpp is not in the tree yet
-// is reported as unknown instead of breaking the link (see module.cmake).
+// The task registry: each <name>_task.cpp adds itself (HNDP_REGISTER_TASK).
+#include <algorithm>
+#include <map>
 #include <stdexcept>
 #include <string>
 
@@ -15,33 +16,46 @@ Split ParseSplit(std::string_view text) {
   throw std::invalid_argument("split '" + std::string(text) + "' is not one of: train, test");
 }
 
+namespace {
+
+// By name, so TaskNames() is sorted whatever order the files registered in.
+std::map<std::string, TaskRegistration, std::less<>>& Registry() {
+  static std::map<std::string, TaskRegistration, std::less<>> tasks;
+  return tasks;
+}
+
+}  // namespace
+
+TaskRegistrar::TaskRegistrar(const TaskRegistration& task) { Registry().emplace(task.name, task); }
+
 std::vector<std::string> TaskNames() {
   std::vector<std::string> names;
-#ifdef HNDP_HAVE_POUR_TASK
-  names.push_back("pour");
-#endif
-#ifdef HNDP_HAVE_SCOOP_TASK
-  names.push_back("scoop");
-#endif
-#ifdef HNDP_HAVE_WRITE_TASK
-  names.push_back("write");
-#endif
+  for (const auto& [name, task] : Registry()) names.push_back(name);
   return names;
 }
 
+bool HasTask(std::string_view name) { return Registry().count(name) > 0; }
+
 std::unique_ptr<Task> MakeTask(std::string_view name) {
-#ifdef HNDP_HAVE_POUR_TASK
-  if (name == "pour") return MakePourTask();
-#endif
-#ifdef HNDP_HAVE_SCOOP_TASK
-  if (name == "scoop") return MakeScoopTask();
-#endif
-#ifdef HNDP_HAVE_WRITE_TASK
-  if (name == "write") return MakeWriteTask();
-#endif
+  const auto it = Registry().find(name);
+  if (it != Registry().end()) return it->second.make();
   std::string known;
   for (const auto& n : TaskNames()) known += (known.empty() ? "" : ", ") + n;
   throw std::invalid_argument("unknown task '" + std::string(name) + "' (known: " + known + ")");
+}
+
+nlohmann::json TaskTrainingDefaults(const std::string& name, bool digit_labels,
+                                    const std::string& budget) {
+  const TaskRegistration* task = nullptr;
+  if (const auto it = Registry().find(name);
+      it != Registry().end() && it->second.digit_labels == digit_labels) {
+    task = &it->second;
+  } else if (digit_labels) {
+    for (const auto& [n, t] : Registry())
+      if (t.digit_labels) task = &t;
+  }
+  if (!task || !task->training_defaults) return nlohmann::json::object();
+  return task->training_defaults(budget);
 }
 
 }  // namespace hndp::trainer

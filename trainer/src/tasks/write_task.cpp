@@ -388,8 +388,24 @@ class WriteTask final : public Task {
   WritingBoard board_;
 };
 
+// Writing's own training defaults (docs/HNDP.md). Its trunk is pretrained to
+// classify handwriting: at the tabletop rates fine-tuning on the
+// demonstrator's 10 digits forgets the other writers, so it distils at a
+// lower rate, and its later rounds, which must keep learning other people's
+// hands, at the full rate (small budget: refine_lr 0.25 wrote 29/40 held-out
+// writers and 201/320 font photos, 1 wrote 31 and 233). writer_obs: images
+// of each digit in other writers' hands learning its expert from round 0
+// (small: 20 wrote 36/50 held-out writers, 60 wrote 40-43/50). alpha 1: L_g
+// weighs as much as L_BC.
+nlohmann::json WriteTrainingDefaults(const std::string& budget) {
+  const double lr = budget == "tiny" ? 5e-5 : budget == "small" ? 3e-5 : 1.5e-5;
+  return {
+      {"lr", lr}, {"refine_lr", 1.0}, {"writer_obs", budget == "tiny" ? 2 : 60}, {"alpha", 1.0}};
+}
+
 }  // namespace
 
-std::unique_ptr<Task> MakeWriteTask() { return std::make_unique<WriteTask>(); }
+HNDP_REGISTER_TASK(write, {"write", [] { return std::unique_ptr<Task>(new WriteTask); },
+                           WriteTrainingDefaults, /*digit_labels=*/true});
 
 }  // namespace hndp::trainer

@@ -200,11 +200,42 @@ class Task {
 // "scoop" | "pour" | "write" → a new task; throws std::invalid_argument
 // listing the known names.
 std::unique_ptr<Task> MakeTask(std::string_view name);
-std::vector<std::string> TaskNames();
+std::vector<std::string> TaskNames();  // sorted
+bool HasTask(std::string_view name);   // MakeTask(name) would make one
 
-// One factory per task, each in its own trainer/src/tasks/<name>_task.cpp.
-std::unique_ptr<Task> MakeScoopTask();
-std::unique_ptr<Task> MakePourTask();
-std::unique_ptr<Task> MakeWriteTask();
+// What a task trains with unless the config says otherwise (docs/HNDP.md,
+// "Per-task defaults"): config fields, by their names in the config JSON,
+// that the task sets on top of the budget preset `budget` ("tiny", "small",
+// "paper"); the config's own fields still win. {} = the preset as it is.
+using TrainingDefaultsFn = nlohmann::json (*)(const std::string& budget);
+
+// A task's entry in the registry.
+struct TaskRegistration {
+  const char* name;                      // "scoop", ...
+  std::unique_ptr<Task> (*make)();       // a new task
+  TrainingDefaultsFn training_defaults;  // may be null: the presets as they are
+  bool digit_labels = false;             // its regions' labels are digits (writing)
+};
+
+// Every task registers itself from its own trainer/src/tasks/<name>_task.cpp,
+// like the CLI's command groups, so adding a task touches no other file:
+//
+//   HNDP_REGISTER_TASK(scoop, {"scoop", [] { ... }, nullptr});
+//
+// (trainer/src/tasks/module.cmake keeps each registering file in a static
+// link: the linker is told the symbol hndp_task_<name>.)
+struct TaskRegistrar {
+  explicit TaskRegistrar(const TaskRegistration& task);
+};
+#define HNDP_REGISTER_TASK(id, ...) \
+  extern "C" const ::hndp::trainer::TaskRegistrar hndp_task_##id { __VA_ARGS__ }
+
+// The config fields task `name` sets in preset `budget` (TrainingDefaultsFn)
+// for a run whose labels are digits or not (`digit_labels`). The labels
+// decide when they disagree with the name (a dataset's): digit labels get
+// the defaults of the task whose labels are digits (writing) whatever the
+// dataset's task is called, and a "write" dataset without them gets {}.
+nlohmann::json TaskTrainingDefaults(const std::string& name, bool digit_labels,
+                                    const std::string& budget);
 
 }  // namespace hndp::trainer

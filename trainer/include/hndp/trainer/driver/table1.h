@@ -39,7 +39,7 @@ struct Table1Method {
   std::string key;    // "hndp-1x-k", "ndp-5x", ... (`--methods`)
   std::string group;  // the paper's section row, e.g. "No local-to-global structure"
   std::string name;   // "NDP", "Vanilla NN", "GPS", "H-NDP"
-  std::string head;   // "ndp" | "vanilla"
+  nn::HeadType head = nn::HeadType::kNdp;  // kNdp | kVanilla
   bool local_to_global = false;
   int demos = 1;           // demos per region (1x / 5x)
   bool iterative = false;  // K rounds (else 1)

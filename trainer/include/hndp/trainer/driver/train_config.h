@@ -5,6 +5,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -33,20 +34,16 @@ inline constexpr int kMaxHiddenWidth = 4096;
 struct TrainConfig {
   std::string budget = "small";
   // Algorithm 1
-  int rounds = 5;    // K: distillations (round 0 from the demos, then K-1 refinements)
-  int epochs = 5;    // distillation epochs per round
-  int batch = 16;    // minibatch size
-  double lr = 1e-3;  // Adam learning rate (distillation)
-  // The preset's rate for writing, whose trunk is pretrained to classify
-  // handwriting: at the tabletop rate fine-tuning on the demonstrator's 10
-  // digits forgets the other writers (docs/HNDP.md). "lr" in the JSON sets
-  // both. Resolved into `lr` by the inputs of a run.
-  double lr_write = 1e-3;
-  double alpha = -1;       // weight of L_g; < 0: task default (1 writing, 0.5 otherwise)
+  int rounds = 5;          // K: distillations (round 0 from the demos, then K-1 refinements)
+  int epochs = 5;          // distillation epochs per round
+  int batch = 16;          // minibatch size
+  double lr = 1e-3;        // Adam learning rate (distillation)
+  double alpha = -1;       // weight of L_g; < 0: kDefaultAlpha (a task may set its own)
   double beta = 0.1;       // coupling weight of the local fits (a_i * beta)
   int obs_per_region = 2;  // new observations rendered / recorded per region and round
   // Writing: images of each digit in other people's handwriting (the
-  // pretraining stream) that learn its region's expert from round 0.
+  // pretraining stream) that learn its region's expert from round 0 (the
+  // writing task's defaults set it per budget).
   int writer_obs = 0;
   // Writing: where the pretraining digits and writer_obs come from. Each entry
   // is "mnist" (the real MNIST digits tools/bootstrap caches) or a folder of
@@ -60,7 +57,7 @@ struct TrainConfig {
   bool local_to_global =
       true;  // false: the global policy learns the demos directly (NDP, vanilla NN)
   // Network
-  std::string head = "ndp";          // "ndp" | "vanilla"
+  nn::HeadType head = nn::HeadType::kNdp;  // kNdp | kVanilla ("ndp" | "vanilla" in the JSON)
   int image = 48;                    // network input side in pixels (0 = the task's native size)
   int n_basis = 30;                  // DMP basis functions per joint
   std::string forcing = "unscaled";  // DMP forcing mode of local and global policies
@@ -72,17 +69,18 @@ struct TrainConfig {
   int pretrain_epochs = 4;
   double pretrain_lr = 1e-3;
   // Optimiser details
-  double velocity_weight = 0;  // finite-difference velocity term in both losses
-  double rest_weight = 0;      // velocity term over the last 0.5 s: end at rest
-  double refine_lr = 1.0;      // rounds >= 1 start at lr * refine_lr (fine-tuning)
-  // The preset's refine_lr for writing, whose later rounds must keep learning
-  // other people's hands: fine-tuning at a quarter of its rate fitted the
-  // demonstrator's digits (docs/HNDP.md). "refine_lr" in the JSON sets both.
-  double refine_lr_write = 1.0;
+  double velocity_weight = 0;          // finite-difference velocity term in both losses
+  double rest_weight = 0;              // velocity term over the last 0.5 s: end at rest
+  double refine_lr = 1.0;              // rounds >= 1 start at lr * refine_lr (fine-tuning)
   std::string lr_schedule = "cosine";  // per round: "cosine" (to lr/20) | "constant"
   double max_grad_norm = 1.0;          // 0 = no clipping
   int threads = 0;                     // 0 = all cores (results do not depend on it)
   std::string robust_loss = "none";    // local fits: "none" | "huber:0.05" | "cauchy:0.02"
+
+  // The fields the config JSON gave (ParseTrainConfig): a task's own
+  // defaults (ConfigForTask) never override them, nor a field set in code to
+  // another value than the preset's.
+  std::set<std::string> given;
 };
 
 // The presets. Throws ConfigError for an unknown name.
@@ -92,15 +90,21 @@ TrainConfig BudgetPreset(const std::string& budget);
 TrainConfig ParseTrainConfig(const nlohmann::json& j, const std::string& source);
 TrainConfig ReadTrainConfig(const std::string& path);
 nlohmann::json TrainConfigToJson(const TrainConfig& c);
-// `digits`: the task writes digits (its regions or observations carry digit
-// labels, WritesDigits in hndp_driver.h), whatever it is called; the writing
-// presets below follow it. A config as such a task trains with it: its lr and
-// refine_lr are lr_write and refine_lr_write. What a run's state and model
-// record.
-TrainConfig ConfigForTask(const TrainConfig& c, bool digits);
-// Its JSON, what decides whether two runs are the same experiment (writer_obs
-// is left out for tasks without digits, which never read it).
-nlohmann::json TrainConfigForTaskJson(const TrainConfig& c, bool digits);
+// The task a config is resolved for: its name (a built-in task's or a
+// dataset's) and whether its labels are digits (WritesDigits, training_state.h).
+struct TaskKind {
+  std::string name;
+  bool digits = false;
+};
+// The config as `task` trains with it: the task's own defaults for the
+// budget (TaskTrainingDefaults, task.h; writing's rates, alpha and
+// writer_obs) on every field the config JSON did not give. What a run's
+// state and model record.
+TrainConfig ConfigForTask(const TrainConfig& c, const TaskKind& task);
+// Its JSON, what decides whether two runs are the same experiment (the
+// writing-only fields are left out for tasks without digits, which never
+// read them).
+nlohmann::json TrainConfigForTaskJson(const TrainConfig& c, const TaskKind& task);
 
 // Adam's rate in distillation epoch `epoch` of round `round`: cosine from the
 // round's peak (lr in round 0, lr * refine_lr after: later rounds fine-tune)
@@ -117,11 +121,10 @@ double DistillLearningRate(const TrainConfig& c, int round, int epoch);
 double DistillImagesLeft(const TrainConfig& c, int round, int epoch, int observations, int regions,
                          int end);
 
-double DefaultAlpha(bool digits);  // 1 writing digits, 0.5 otherwise
-// lr_write writing digits, lr otherwise.
-double EffectiveLearningRate(const TrainConfig& c, bool digits);
-inline double EffectiveAlpha(const TrainConfig& c, bool digits) {
-  return c.alpha >= 0 ? c.alpha : DefaultAlpha(digits);
+// The weight of L_g when neither the config nor the task gives one.
+inline constexpr double kDefaultAlpha = 0.5;
+inline double EffectiveAlpha(const TrainConfig& c) {
+  return c.alpha >= 0 ? c.alpha : kDefaultAlpha;
 }
 
 }  // namespace hndp::trainer::driver

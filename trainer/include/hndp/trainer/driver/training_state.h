@@ -46,6 +46,14 @@ struct RoundSummary {
   double seconds = 0;
 };
 
+// Where Algorithm 1 stands: the trunk's pretraining, a round's
+// distillation, its model waiting to be run and judged, or finished.
+enum class TrainingPhase { kPretrain, kDistill, kJudge, kDone };
+// "pretrain" | "distill" | "judge" | "done": the checkpoint's and the CLI's word.
+const char* PhaseName(TrainingPhase phase);
+// The inverse; throws std::runtime_error naming `text` for any other word.
+TrainingPhase ParsePhase(const std::string& text);
+
 // Everything needed to continue a run (saved in the checkpoint's metadata).
 struct TrainingState {
   TrainConfig config;
@@ -57,9 +65,9 @@ struct TrainingState {
   std::vector<Expert> experts;
   std::vector<Observation> observations;
   std::vector<RoundSummary> history;
-  std::string phase = "pretrain";  // "pretrain" | "distill" | "judge" | "done"
-  int round = 0;                   // the model being trained / judged
-  int epoch = 0;                   // next epoch of the phase
+  TrainingPhase phase = TrainingPhase::kPretrain;
+  int round = 0;  // the model being trained / judged
+  int epoch = 0;  // next epoch of the phase
   double alpha = 0.5;
 };
 nlohmann::json StateToJson(const TrainingState& s);
