@@ -1,7 +1,6 @@
 // hndp dmp rollout | fit | example-demo — the DMP layer from the command line.
 #include <cmath>
 #include <cstdio>
-#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -12,6 +11,7 @@
 #include "hndp/trainer/demo_csv.h"
 #include "hndp/trainer/dmp_fit.h"
 #include "hndp/trainer/dmp_params_json.h"
+#include "hndp/trainer/example_demo.h"
 #include "hndp/trainer/input_range.h"
 #include "hndp/trainer/plot.h"
 
@@ -180,47 +180,20 @@ void RunFit(const FitArgs& a) {
   std::printf("wrote %s%s%s\n", a.out.c_str(), a.plot.empty() ? "" : " and ", a.plot.c_str());
 }
 
-struct ExampleArgs {
-  std::string out;
-  double rate = 100, duration = 7;
-  int spikes = 0;
-  unsigned seed = 1;
-};
-
-// A smooth 7-DoF Panda reach-and-return motion from the home pose, as a
-// kinesthetic demo would look: j3 and j5 go out and come back to their start
-// angle (what `scaled` forcing cannot represent), the others move to a new goal
-// through a via shape. Optional spikes mimic encoder glitches.
-void RunExample(const ExampleArgs& a) {
-  if (!(a.rate > 0) || !(a.duration > 0) || a.rate * a.duration < 3) {
-    throw UserError("example-demo: --rate and --duration must give at least 3 samples");
-  }
-  if (const std::string bad = OutOfRange(a.rate * a.duration, 3, 1e6); !bad.empty())
-    throw UserError("example-demo: --rate x --duration (samples) " + bad);
-  const double home[7] = {0, -M_PI / 4, 0, -3 * M_PI / 4, 0, M_PI / 2, M_PI / 4};
-  const double move[7] = {0.6, 0.35, 0.0, 0.5, 0.0, -0.3, 0.4};  // net change
-  const double bump[7] = {0.15, -0.2, 0.45, 0.25, -0.35, 0.2, 0.0};
-  const int rows = static_cast<int>(std::lround(a.rate * a.duration)) + 1;
-  std::vector<double> t(rows), q(static_cast<size_t>(rows) * 7);
-  for (int i = 0; i < rows; ++i) {
-    t[i] = i / a.rate;
-    const double u = t[i] / a.duration;
-    const double mj = u * u * u * (10 - 15 * u + 6 * u * u);  // minimum jerk 0 -> 1
-    const double b = std::pow(std::sin(M_PI * u), 2) * std::sin(M_PI * u * 1.5 + 0.3);
-    for (int d = 0; d < 7; ++d) q[i * 7 + d] = home[d] + move[d] * mj + bump[d] * b;
-  }
-  std::mt19937 rng(a.seed);
-  std::uniform_int_distribution<int> row(1, rows - 2), joint(0, 6);
-  for (int k = 0; k < a.spikes; ++k) {
-    q[static_cast<size_t>(row(rng)) * 7 + joint(rng)] += (k % 2 ? -0.3 : 0.3);
+void RunExample(const ExampleDemoOptions& a, const std::string& out) {
+  Demo demo;
+  try {
+    demo = ExampleDemo(a);
+  } catch (const std::invalid_argument& e) {
+    throw UserError(std::string("example-demo: ") + e.what());
   }
   try {
-    WriteDemoCsv(a.out, {"j1", "j2", "j3", "j4", "j5", "j6", "j7"}, t, q);
+    WriteDemoCsv(out, demo.joints, demo.t, demo.q);
   } catch (const std::runtime_error& e) {
     throw UserError(e.what());
   }
-  std::printf("example demo: %d rows, 7 joints, %.0f Hz, %.2f s, %d spikes -> %s\n", rows, a.rate,
-              a.duration, a.spikes, a.out.c_str());
+  std::printf("example demo: %d rows, 7 joints, %.0f Hz, %.2f s, %d spikes -> %s\n", demo.rows(),
+              a.rate, a.duration, a.spikes, out.c_str());
 }
 
 const Registrar reg("dmp", [](CLI::App& app) {
@@ -273,15 +246,16 @@ const Registrar reg("dmp", [](CLI::App& app) {
     RunFit(*fa);
   });
 
-  auto ea = std::make_shared<ExampleArgs>();
+  auto ea = std::make_shared<ExampleDemoOptions>();
+  auto eout = std::make_shared<std::string>();
   CLI::App* ex = dmp->add_subcommand(
       "example-demo", "Write a synthetic 7-DoF Panda demo CSV (for trying `dmp fit`)");
-  ex->add_option("--out", ea->out, "output demo CSV")->required();
+  ex->add_option("--out", *eout, "output demo CSV")->required();
   ex->add_option("--rate", ea->rate, "samples per second")->capture_default_str();
   ex->add_option("--duration", ea->duration, "seconds")->capture_default_str();
   ex->add_option("--spikes", ea->spikes, "isolated 0.3 rad glitches to add")->capture_default_str();
   ex->add_option("--seed", ea->seed, "spike positions")->capture_default_str();
-  ex->callback([ea] { RunExample(*ea); });
+  ex->callback([ea, eout] { RunExample(*ea, *eout); });
 });
 
 }  // namespace

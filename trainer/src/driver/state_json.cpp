@@ -54,19 +54,12 @@ Observation ObservationFromJson(const json& o) {
 std::vector<uint8_t> ToBytes(const json& j) { return json::to_cbor(j); }
 json FromBytes(const std::vector<uint8_t>& b) { return json::from_cbor(b); }
 
-const char* PhaseName(TrainingPhase phase) {
-  switch (phase) {
-    case TrainingPhase::kPretrain:
-      return "pretrain";
-    case TrainingPhase::kDistill:
-      return "distill";
-    case TrainingPhase::kJudge:
-      return "judge";
-    case TrainingPhase::kDone:
-      return "done";
-  }
-  return "?";
-}
+namespace {
+// By TrainingPhase's value.
+constexpr const char* kPhaseNames[] = {"pretrain", "distill", "judge", "done"};
+}  // namespace
+
+const char* PhaseName(TrainingPhase phase) { return kPhaseNames[static_cast<int>(phase)]; }
 
 TrainingPhase ParsePhase(const std::string& text) {
   for (TrainingPhase p : {TrainingPhase::kPretrain, TrainingPhase::kDistill, TrainingPhase::kJudge,

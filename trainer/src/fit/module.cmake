@@ -1,2 +1,3 @@
-# Ceres local DMP fits (docs/DMP.md, "Fitting").
-target_sources(hndp_trainer PRIVATE ${CMAKE_CURRENT_LIST_DIR}/dmp_fit.cpp)
+# Ceres local DMP fits (docs/DMP.md, "Fitting") and the example demo to try them on.
+target_sources(hndp_trainer PRIVATE ${CMAKE_CURRENT_LIST_DIR}/dmp_fit.cpp
+                                    ${CMAKE_CURRENT_LIST_DIR}/example_demo.cpp)
