@@ -16,6 +16,5 @@ if(HNDP_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   hndp_add_module_dirs(${CMAKE_CURRENT_SOURCE_DIR}/bench)
 endif()
-if(HNDP_FUZZ)
-  hndp_add_module_dirs(${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
-endif()
+# Fuzz targets: libFuzzer binaries with HNDP_FUZZ, seed-corpus replay tests otherwise.
+add_subdirectory(fuzz)

@@ -246,6 +246,29 @@ const Case kSecurity[] = {
        return "replay --model " + Of(h).S("m.hndp") + " --recording " + rec;
      },
      2, "runs[0].stream.file: '../x.csv' must be a path inside the recording folder"},
+    {"PretrainDigitsSymlinkOutside",
+     [](H h) {
+       fs::create_directories(Of(h).D("digits/3"));
+       cv::Mat digit = cv::Mat::zeros(28, 28, CV_8UC1);
+       cv::rectangle(digit, {12, 4}, {15, 23}, 255, cv::FILLED);
+       cv::imwrite(Of(h).D("outside.png"), digit);
+       fs::create_symlink("../../outside.png", Of(h).D("digits/3/a.png"));
+       return "train --task write --config " + Of(h).S("tiny.json") + " --pretrain-digits " +
+              Of(h).D("digits") + " --out " + Of(h).D("x.hndp");
+     },
+     2, "digits/3/a.png: '3/a.png' must be a path inside the digit folder", "",
+     [](H h) { EXPECT_FALSE(fs::exists(Of(h).D("x.hndp"))); }},
+    {"ConfigPretrainDigitsOutsideItsFolder",
+     [](H h) {
+       fs::create_directories(Of(h).D("cfg"));
+       WriteText(Of(h).D("cfg/c.json"),
+                 R"({"budget": "tiny", "pretrain_digits": ["mnist", "../../digits"]})");
+       return "train --task write --config " + Of(h).D("cfg/c.json") + " --out " +
+              Of(h).D("x.hndp");
+     },
+     2,
+     "c.json: field 'pretrain_digits[1]': '../../digits' must be a folder inside the config's "
+     "folder"},
 };
 INSTANTIATE_TEST_SUITE_P(Security, HostileCase, ::testing::ValuesIn(kSecurity),
                          [](const auto& i) { return std::string(i.param.name); });
@@ -390,6 +413,23 @@ const Case kBounds[] = {
               Of(h).D("p.json");
      },
      2, "--max-iterations: must be in [1, 100000], got -1", "Invalid configuration"},
+    {"ConfigRegionsAboveTheTask",
+     [](H h) { return Of(h).TrainConfig(R"({"budget": "tiny", "regions": 1000})"); }, 2,
+     "config field 'regions': 1000, but scoop has 18 training regions"},
+    {"ConfigRegionsAboveTheDataset",
+     [](H h) {
+       WriteText(Of(h).D("c.json"), R"({"budget": "tiny", "regions": 19})");
+       return "train --data " + Of(h).Dataset() + " --config " + Of(h).D("c.json") + " --out " +
+              Of(h).D("x.hndp");
+     },
+     2, "config field 'regions': 19, but ", "",
+     [](H h) { EXPECT_FALSE(fs::exists(Of(h).D("x.hndp"))); }},
+    {"ConfigPretrainDigitsTooMany",
+     [](H h) {
+       json c = {{"pretrain_digits", std::vector<std::string>(17, "mnist")}};
+       return Of(h).TrainConfig(c.dump());
+     },
+     2, "field 'pretrain_digits': expected 1..16 entries"},
 };
 INSTANTIATE_TEST_SUITE_P(Bounds, HostileCase, ::testing::ValuesIn(kBounds),
                          [](const auto& i) { return std::string(i.param.name); });
@@ -590,6 +630,33 @@ const Case kSilent[] = {
        return "eval --task scoop --model " + Of(h).D("s.hndp") + " --split test --trials 1";
      },
      1, "scoop test: 0/10 succeeded"},
+    {"InferTiffRefused",
+     [](H h) {
+       cv::imwrite(Of(h).D("scene.tiff"), cv::imread(Of(h).S("scene.png")));
+       return "infer --model " + Of(h).S("m.hndp") + " --image " + Of(h).D("scene.tiff") +
+              " --joints 0,-0.785,0,-2.356,0,1.571,0.785 --out " + Of(h).D("o.csv");
+     },
+     2,
+     "scene.tiff: TIFF images are not read (nothing checks them before decoding); convert to PNG",
+     "", [](H h) { EXPECT_FALSE(fs::exists(Of(h).D("o.csv"))); }},
+    {"DatasetWebpRefused",
+     [](H h) {
+       const std::string ds = Of(h).Dataset();
+       std::vector<uint8_t> webp;
+       cv::imencode(".webp", cv::imread(Of(h).FirstImage(ds)), webp);
+       WriteText(Of(h).FirstImage(ds), std::string(webp.begin(), webp.end()));
+       return Of(h).TrainData(ds);
+     },
+     2, "r00_round0_000.png: WebP images are not read"},
+    {"EvalImagesWebpRefusedBeforeWork",
+     [](H h) {
+       fs::create_directories(Of(h).D("digits/3"));
+       cv::imwrite(Of(h).D("digits/3/a.webp"), cv::Mat(28, 28, CV_8UC1, cv::Scalar(0)));
+       hndp::test::RunCommand(std::string(HNDP_EXE) + " model init --task write --seed 3 --out " +
+                              Of(h).D("w.hndp"));
+       return "eval --task write --model " + Of(h).D("w.hndp") + " --images " + Of(h).D("digits");
+     },
+     2, "digits/3/a.webp: TIFF and WebP images are not read"},
 };
 INSTANTIATE_TEST_SUITE_P(Silent, HostileCase, ::testing::ValuesIn(kSilent),
                          [](const auto& i) { return std::string(i.param.name); });

@@ -139,7 +139,7 @@ TEST(TrainConfig, WritingHasItsOwnRatesUnlessGiven) {
             "cfg.json: field 'real_digits': must be in [0, 1], got 1.5");
   EXPECT_EQ(
       Error(R"({"pretrain_digits":[]})"),
-      "cfg.json: field 'pretrain_digits': expected a non-empty array of \"mnist\" or folders");
+      "cfg.json: field 'pretrain_digits': expected 1..16 entries, \"mnist\" or folders");
   EXPECT_EQ(Error(R"({"pretrain_digits":["mnist", 3]})"),
             "cfg.json: field 'pretrain_digits': expected \"mnist\" or a folder, got 3");
   EXPECT_EQ(ParseTrainConfig(nlohmann::json::parse(R"({"pretrain_digits":["mnist","mine/"]})"), "c")

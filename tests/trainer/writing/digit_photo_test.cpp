@@ -120,7 +120,7 @@ TEST(DigitPhoto, BlankOrTinyImageIsAnErrorSayingWhy) {
     LoadDigitObservation(path);
     ADD_FAILURE();
   } catch (const std::runtime_error& e) {
-    EXPECT_EQ(std::string(e.what()), path + ": not a PNG, JPEG, BMP, PGM/PPM, TIFF or WebP image");
+    EXPECT_EQ(std::string(e.what()), path + ": not a PNG, JPEG, BMP or PGM/PPM image");
   }
 }
 

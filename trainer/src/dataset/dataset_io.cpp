@@ -310,9 +310,8 @@ Dataset LoadDataset(const std::string& dir) {
       if (!fs::exists(image_path)) Fail(file, wo + ".image", "file '" + o.image + "' not found");
       try {
         const ImageFileHeader h = CheckImageFile(image_path);
-        const bool known = h.width > 0;  // TIFF/WebP: checked when decoded (LoadImage)
-        if (known && (h.width != d.image.width || h.height != d.image.height ||
-                      h.channels != d.image.channels))
+        if (h.width != d.image.width || h.height != d.image.height ||
+            h.channels != d.image.channels)
           Fail(file, wo + ".image",
                o.image + " is " + std::to_string(h.width) + "x" + std::to_string(h.height) + "x" +
                    std::to_string(h.channels) + ", task.image says " +

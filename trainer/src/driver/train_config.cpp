@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -10,6 +11,7 @@
 #include "hndp/trainer/dmp_fit.h"
 #include "hndp/trainer/input_range.h"
 #include "hndp/trainer/json_file.h"
+#include "hndp/trainer/path_inside.h"
 #include "hndp/trainer/task.h"
 
 namespace hndp::trainer::driver {
@@ -143,8 +145,9 @@ void ReadFields(Reader& r, TrainConfig& c) {
   r.Int("obs_per_region", &c.obs_per_region, 1, kMaxObservationsPerRegion);
   r.Int("writer_obs", &c.writer_obs, 0, kMaxObservationsPerRegion);
   if (const json* v = r.Get("pretrain_digits")) {
-    if (!v->is_array() || v->empty())
-      r.Fail("pretrain_digits", "expected a non-empty array of \"mnist\" or folders");
+    if (!v->is_array() || v->empty() || v->size() > size_t(kMaxPretrainDigitSources))
+      r.Fail("pretrain_digits", "expected 1.." + std::to_string(kMaxPretrainDigitSources) +
+                                    " entries, \"mnist\" or folders");
     c.pretrain_digits.clear();
     for (const json& e : *v) {
       if (!e.is_string() || e.get<std::string>().empty())
@@ -238,7 +241,20 @@ TrainConfig ReadTrainConfig(const std::string& path) {
   } catch (const JsonFileError& e) {
     throw ConfigError(e.what());
   }
-  return ParseTrainConfig(j, path);
+  TrainConfig c = ParseTrainConfig(j, path);
+  // A folder named in the file is relative to the file's folder and stays
+  // inside it (docs/FORMATS.md, "Paths"), as every path written in a file.
+  const std::string folder = std::filesystem::path(path).parent_path().string();
+  for (size_t i = 0; i < c.pretrain_digits.size(); ++i) {
+    std::string& e = c.pretrain_digits[i];
+    if (e == "mnist") continue;
+    const std::string inside = ResolveInsideFolder(folder, e);
+    if (inside.empty())
+      throw ConfigError(path + ": field 'pretrain_digits[" + std::to_string(i) + "]': '" + e +
+                        "' must be a folder inside the config's folder");
+    e = inside;
+  }
+  return c;
 }
 
 json TrainConfigToJson(const TrainConfig& c) {
@@ -317,6 +333,13 @@ double DistillImagesLeft(const TrainConfig& c, int round, int epoch, int observa
   for (int r = round + 1; r < end; ++r)
     left += double(c.epochs) * (observations + (r - round) * added);
   return left;
+}
+
+int RegionsToTrain(const TrainConfig& c, int available, const std::string& of) {
+  if (c.regions > available)
+    throw ConfigError("config field 'regions': " + std::to_string(c.regions) + ", but " + of +
+                      " has " + std::to_string(available) + " training regions (0 = all)");
+  return c.regions > 0 ? c.regions : available;
 }
 
 }  // namespace hndp::trainer::driver

@@ -84,8 +84,7 @@ TrainingInputs InputsFromTask(const Task& task, const TrainConfig& given, uint64
   in.native_width = im.width, in.native_height = im.height, in.channels = im.channels;
   const int dof = in.robot.dof;
   for (int j = 0; j < dof; ++j) s.joint_names.push_back("j" + std::to_string(j + 1));
-  int m = task.RegionCount(Split::kTrain);
-  if (config.regions > 0) m = std::min(m, config.regions);
+  const int m = RegionsToTrain(config, task.RegionCount(Split::kTrain), task.Name());
   const int d = config.demos_per_region;
   double lo[2] = {1e9, 1e9}, hi[2] = {-1e9, -1e9};
   // An observation of region i in the scene (round, seed), learning `expert`.
@@ -173,8 +172,7 @@ TrainingInputs InputsFromDataset(const Dataset& ds, const TrainConfig& config, u
   in.native_width = ds.image.width, in.native_height = ds.image.height;
   in.channels = ds.image.channels;
   const int dof = ds.robot.dof;
-  int m = int(ds.regions.size());
-  if (config.regions > 0) m = std::min(m, config.regions);
+  const int m = RegionsToTrain(config, int(ds.regions.size()), ds.dir);
   for (int i = 0; i < m; ++i) {
     const DatasetRegion& r = ds.regions[i];
     s.region_names.push_back(r.name);

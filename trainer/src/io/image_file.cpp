@@ -197,12 +197,12 @@ ImageFileHeader CheckImageFile(const std::string& path) {
     size = CheckBmp(path, b);
   else if (b.size() >= 4 && ((b[0] == 'I' && b[1] == 'I' && b[2] == 42 && b[3] == 0) ||
                              (b[0] == 'M' && b[1] == 'M' && b[2] == 0 && b[3] == 42)))
-    return {};  // TIFF: the file-size ceiling and OpenCV's own limits only
+    Fail(path, "TIFF images are not read (nothing checks them before decoding); convert to PNG");
   else if (b.size() >= 12 && std::equal(b.begin(), b.begin() + 4, "RIFF") &&
            std::equal(b.begin() + 8, b.begin() + 12, "WEBP"))
-    return {};  // WebP: likewise
+    Fail(path, "WebP images are not read (nothing checks them before decoding); convert to PNG");
   else
-    Fail(path, "not a PNG, JPEG, BMP, PGM/PPM, TIFF or WebP image");
+    Fail(path, "not a PNG, JPEG, BMP or PGM/PPM image");
   if (size.width < 1 || size.height < 1 || size.width > kMaxImageFileSide ||
       size.height > kMaxImageFileSide ||
       static_cast<long long>(size.width) * size.height > kMaxImagePixels)

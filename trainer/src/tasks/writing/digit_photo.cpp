@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "hndp/trainer/image_file.h"
+#include "hndp/trainer/path_inside.h"
 
 namespace hndp::trainer::writing {
 namespace {
@@ -142,12 +143,24 @@ cv::Mat LoadDigitObservation(const std::string& path, int size) {
 
 namespace {
 
-bool IsImageFile(const std::filesystem::path& p) {
+std::string LowerExtension(const std::filesystem::path& p) {
   std::string e = p.extension().string();
   for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
-  for (const char* k : {".png", ".jpg", ".jpeg", ".bmp", ".pgm", ".ppm", ".tif", ".tiff", ".webp"})
+  return e;
+}
+
+bool IsImageFile(const std::filesystem::path& p) {
+  const std::string e = LowerExtension(p);
+  for (const char* k : {".png", ".jpg", ".jpeg", ".bmp", ".pgm", ".ppm"})
     if (e == k) return true;
   return false;
+}
+
+// Formats ReadImageFile refuses (nothing checks them before decoding):
+// named here, so that such a folder fails before any work, not mid-run.
+bool IsRefusedImageFile(const std::filesystem::path& p) {
+  const std::string e = LowerExtension(p);
+  return e == ".tif" || e == ".tiff" || e == ".webp";
 }
 
 // The digit a name starts with ("3", "3_a", "3-a", "3.png"), or -1.
@@ -165,9 +178,26 @@ std::vector<DigitImageFile> ListDigitImages(const std::string& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw std::runtime_error(dir + ": not a folder");
   std::vector<DigitImageFile> out;
+  long long entries = 0;
   for (const fs::directory_entry& e : fs::recursive_directory_iterator(dir, ec)) {
-    if (!e.is_regular_file() || !IsImageFile(e.path())) continue;
-    const fs::path rel = fs::relative(e.path(), dir);
+    if (++entries > kMaxDigitFolderEntries)
+      throw std::runtime_error(dir + ": more than " + std::to_string(kMaxDigitFolderEntries) +
+                               " files and folders; a digit folder may have at most that many");
+    if (!e.is_regular_file()) continue;
+    if (IsRefusedImageFile(e.path()))
+      throw std::runtime_error(e.path().string() +
+                               ": TIFF and WebP images are not read (nothing checks them before "
+                               "decoding); convert to PNG");
+    if (!IsImageFile(e.path())) continue;
+    // Lexically: fs::relative would resolve a symlink first and name its target.
+    const fs::path rel = e.path().lexically_relative(dir);
+    // A symlink may not lead the trainer out of the folder (docs/FORMATS.md, "Paths").
+    if (ResolveInsideFolder(dir, rel.string()).empty())
+      throw std::runtime_error(e.path().string() + ": '" + rel.string() +
+                               "' must be a path inside the digit folder " + dir);
+    if (out.size() >= size_t(kMaxDigitImages))
+      throw std::runtime_error(dir + ": more than " + std::to_string(kMaxDigitImages) +
+                               " digit images; a digit folder may have at most that many");
     int digit = -1;
     if (rel.has_parent_path()) {
       const fs::path parent = rel.parent_path();

@@ -30,6 +30,7 @@ inline constexpr int kMaxConvChannels = 1024;
 inline constexpr int kMaxConvKernel = 31;
 inline constexpr int kMaxConvStride = 8;
 inline constexpr int kMaxHiddenWidth = 4096;
+inline constexpr int kMaxPretrainDigitSources = 16;
 
 struct TrainConfig {
   std::string budget = "small";
@@ -88,6 +89,8 @@ TrainConfig BudgetPreset(const std::string& budget);
 // A preset (j["budget"], default "small"), then every field given. Unknown
 // fields are errors (a typo must not silently train with defaults).
 TrainConfig ParseTrainConfig(const nlohmann::json& j, const std::string& source);
+// ParseTrainConfig of the file; a pretrain_digits folder in it is relative to
+// the file's folder and must stay inside it (returned resolved).
 TrainConfig ReadTrainConfig(const std::string& path);
 nlohmann::json TrainConfigToJson(const TrainConfig& c);
 // The task a config is resolved for: its name (a built-in task's or a
@@ -120,6 +123,11 @@ double DistillLearningRate(const TrainConfig& c, int round, int epoch);
 // be ~3x short in round 1 of 5.
 double DistillImagesLeft(const TrainConfig& c, int round, int epoch, int observations, int regions,
                          int end);
+
+// How many training regions a run uses: `available` (the task's or the
+// dataset's, named by `of` in the message), or the first c.regions of them.
+// Throws ConfigError naming the field when c.regions asks for more.
+int RegionsToTrain(const TrainConfig& c, int available, const std::string& of);
 
 // The weight of L_g when neither the config nor the task gives one.
 inline constexpr double kDefaultAlpha = 0.5;
