@@ -430,6 +430,27 @@ const Case kBounds[] = {
        return Of(h).TrainConfig(c.dump());
      },
      2, "field 'pretrain_digits': expected 1..16 entries"},
+    {"ConfigNestedDeepIsNoStackOverflow",
+     [](H h) {
+       return Of(h).TrainConfig(R"({"rounds": )" + std::string(100000, '[') +
+                                std::string(100000, ']') + "}");
+     },
+     2, "c.json: arrays and objects nested more than 64 deep"},
+    {"DatasetNestedDeepIsNoStackOverflow",
+     [](H h) {
+       const std::string ds = Of(h).Dataset();
+       WriteText(ds + "/dataset.json", R"({"schema_version": )" + std::string(100000, '[') +
+                                           std::string(100000, ']') + "}");
+       return Of(h).TrainData(ds);
+     },
+     2, "dataset.json: arrays and objects nested more than 64 deep"},
+    {"DmpParamsNestedDeepIsNoStackOverflow",
+     [](H h) {
+       WriteText(Of(h).D("p.json"),
+                 R"({"dof": )" + std::string(100000, '[') + std::string(100000, ']') + "}");
+       return "dmp rollout --params " + Of(h).D("p.json") + " --out " + Of(h).D("o.csv");
+     },
+     2, "p.json: arrays and objects nested more than 64 deep"},
 };
 INSTANTIATE_TEST_SUITE_P(Bounds, HostileCase, ::testing::ValuesIn(kBounds),
                          [](const auto& i) { return std::string(i.param.name); });

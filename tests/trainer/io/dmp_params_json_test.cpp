@@ -89,7 +89,17 @@ TEST(DmpParamsJson, ErrorsNameFileAndField) {
     ParseDmpParamsJson("{\"dof\": 2,", "P.json");
     FAIL();
   } catch (const FileFormatError& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("P.json: invalid JSON: ", 0), 0u) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("P.json:1:", 0), 0u) << e.what();
+    EXPECT_NE(std::string(e.what()).find(": invalid JSON"), std::string::npos) << e.what();
+  }
+  // 10^5 nested arrays: dump() in the message recursed once per level and
+  // overflowed the stack; now refused while parsing.
+  try {
+    ParseDmpParamsJson("{\"tau\": " + std::string(100000, '[') + std::string(100000, ']') + "}",
+                       "P.json");
+    FAIL();
+  } catch (const FileFormatError& e) {
+    EXPECT_EQ(std::string(e.what()), "P.json: arrays and objects nested more than 64 deep");
   }
 }
 

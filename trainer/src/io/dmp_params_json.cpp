@@ -64,12 +64,9 @@ const char* ForcingModeName(ForcingMode m) {
 DmpParams ParseDmpParamsJson(const std::string& text, const std::string& source) {
   json j;
   try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    std::string msg = e.what();
-    const size_t cut = msg.find("] ");  // drop "[json.exception.parse_error.101] "
-    if (cut != std::string::npos) msg = msg.substr(cut + 2);
-    throw FileFormatError(source + ": invalid JSON: " + msg);
+    j = ParseJsonText(text, source);  // also refuses duplicate keys and deep nesting
+  } catch (const JsonFileError& e) {
+    throw FileFormatError(e.what());
   }
   if (!j.is_object()) throw FileFormatError(source + ": expected a JSON object");
   const Reader r{j, source};

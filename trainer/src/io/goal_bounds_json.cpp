@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "hndp/trainer/dmp_fit.h"
+#include "hndp/trainer/json_file.h"
 
 namespace hndp::trainer {
 
@@ -14,12 +15,9 @@ GoalBounds ReadGoalBoundsJson(const std::string& path, int dof) {
   ss << in.rdbuf();
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(ss.str());
-  } catch (const nlohmann::json::parse_error& e) {
-    std::string msg = e.what();
-    const size_t cut = msg.find("] ");
-    if (cut != std::string::npos) msg = msg.substr(cut + 2);
-    throw FileFormatError(path + ": invalid JSON: " + msg);
+    j = ParseJsonText(ss.str(), path);
+  } catch (const JsonFileError& e) {
+    throw FileFormatError(e.what());
   }
   if (!j.is_object()) throw FileFormatError(path + ": expected a JSON object with q_min, q_max");
   GoalBounds b;

@@ -27,13 +27,18 @@ std::string LineColumn(const std::string& s, size_t byte) {
 struct DuplicateKey {
   std::string key;
 };
+struct TooDeep {};
 
 }  // namespace
 
 json ParseJsonText(const std::string& text, const std::string& name) {
   // One set of keys per open object; the callback sees every key as parsed.
+  // `depth` is the nesting ceiling: nlohmann's dump() (our error messages
+  // quote the value found) recurses once per level, so 10^5 nested arrays
+  // overflowed the stack.
   std::vector<std::set<std::string>> open;
-  const json::parser_callback_t cb = [&open](int, json::parse_event_t event, json& parsed) {
+  const json::parser_callback_t cb = [&open](int depth, json::parse_event_t event, json& parsed) {
+    if (depth > kMaxJsonDepth) throw TooDeep{};
     if (event == json::parse_event_t::object_start) open.emplace_back();
     if (event == json::parse_event_t::object_end && !open.empty()) open.pop_back();
     if (event == json::parse_event_t::key && !open.empty() &&
@@ -47,6 +52,9 @@ json ParseJsonText(const std::string& text, const std::string& name) {
     throw JsonFileError(name + ":" + LineColumn(text, e.byte) + ": invalid JSON");
   } catch (const DuplicateKey& d) {
     throw JsonFileError(name + ": key '" + d.key + "' given twice in one object");
+  } catch (const TooDeep&) {
+    throw JsonFileError(name + ": arrays and objects nested more than " +
+                        std::to_string(kMaxJsonDepth) + " deep");
   }
 }
 

@@ -1,7 +1,8 @@
 // Reading a JSON file a user hands us (dataset.json, training configs,
 // recordings' sidecars): one error line naming the file and line:column,
-// a folder or an oversized file refused before reading, and a key given
-// twice in one object refused (nlohmann would keep the last silently).
+// a folder or an oversized file refused before reading, a key given twice
+// in one object refused (nlohmann would keep the last silently), and so is
+// nesting deeper than kMaxJsonDepth.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -15,9 +16,11 @@ struct JsonFileError : std::runtime_error {
 };
 
 inline constexpr long long kMaxJsonFileBytes = 256LL << 20;
+inline constexpr int kMaxJsonDepth = 64;  // arrays/objects inside each other
 
 // Throws JsonFileError: "p: cannot open", "p: is a folder, expected a JSON
-// file", "p:3:13: invalid JSON", "p:4:3: key 'epochs' given twice".
+// file", "p:3:13: invalid JSON", "p: key 'epochs' given twice in one object",
+// "p: arrays and objects nested more than 64 deep".
 nlohmann::json ReadJsonFile(const std::string& path);
 
 // The same checks on text already read; `name` prefixes the messages.
