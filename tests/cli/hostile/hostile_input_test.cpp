@@ -250,7 +250,7 @@ const Case kSecurity[] = {
      [](H h) {
        fs::create_directories(Of(h).D("digits/3"));
        cv::Mat digit = cv::Mat::zeros(28, 28, CV_8UC1);
-       cv::rectangle(digit, {12, 4}, {15, 23}, 255, cv::FILLED);
+       digit(cv::Rect(12, 4, 4, 20)).setTo(255);  // a "1"
        cv::imwrite(Of(h).D("outside.png"), digit);
        fs::create_symlink("../../outside.png", Of(h).D("digits/3/a.png"));
        return "train --task write --config " + Of(h).S("tiny.json") + " --pretrain-digits " +

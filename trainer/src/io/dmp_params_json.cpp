@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "hndp/trainer/atomic_file.h"
+#include "hndp/trainer/json_file.h"
 
 namespace hndp::trainer {
 namespace {
