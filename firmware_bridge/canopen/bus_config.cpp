@@ -55,6 +55,11 @@ bool ParseBusConfig(const std::string& text, const std::string& source, BusConfi
   } catch (const nlohmann::json::parse_error& e) {
     *error = source + ": not valid JSON (" + e.what() + ")";
     return false;
+  } catch (const nlohmann::json::out_of_range& e) {  // 1e400: nlohmann's 406, not a parse_error
+    const std::string what = e.what();
+    const size_t cut = what.find("] ");
+    *error = source + ": " + (cut == std::string::npos ? what : what.substr(cut + 2));
+    return false;
   }
   try {
     if (!j.is_object()) throw Bad{"top level must be an object"};

@@ -65,5 +65,12 @@ TEST(BusConfig, ErrorsNameTheFileAndField) {
   ExpectError(R"({"bitrate": "fast", "joints": []})", "bus.json: bitrate: must be a number");
 }
 
+// Found by tests/fuzz/bus_config: a number past double's range is nlohmann's
+// out_of_range (406), not a parse_error, and escaped as std::terminate.
+TEST(BusConfig, NumberPastDoubleRangeIsAnError) {
+  ExpectError(R"({"bitrate": 1e400, "joints": []})",
+              "bus.json: number overflow parsing '1e400'");
+}
+
 }  // namespace
 }  // namespace hndp::bridge

@@ -451,6 +451,16 @@ const Case kBounds[] = {
        return "dmp rollout --params " + Of(h).D("p.json") + " --out " + Of(h).D("o.csv");
      },
      2, "p.json: arrays and objects nested more than 64 deep"},
+    {"ConfigNumberPastDoubleRange",
+     [](H h) { return Of(h).TrainConfig(R"({"budget": "tiny", "epochs": 1e400})"); }, 2,
+     "c.json: number overflow parsing '1e400'"},
+    {"BusConfigNumberPastDoubleRange",
+     [](H h) {
+       WriteText(Of(h).D("bus.json"), R"({"bitrate": 1e400, "joints": []})");
+       return std::string("!") + HNDP_RUN_EXE + " --model " + Of(h).S("m.hndp") + " --image " +
+              Of(h).S("scene.png") + " --bus sim --bus-config " + Of(h).D("bus.json");
+     },
+     2, "bus.json: number overflow parsing '1e400'", "terminate"},
 };
 INSTANTIATE_TEST_SUITE_P(Bounds, HostileCase, ::testing::ValuesIn(kBounds),
                          [](const auto& i) { return std::string(i.param.name); });

@@ -1,6 +1,7 @@
 // libFuzzer target: the CAN bus layout (`hndp-run --bus-config bus.json`,
-// `hndp stream`) read by LoadBusConfig from a file. A bad file must return
-// false with a one-line error naming the file; a layout accepted has
+// `hndp stream`) parsed by ParseBusConfig (what LoadBusConfig calls on the
+// file's bytes). A bad file must return false with a one-line error naming
+// the file; a layout accepted has
 // 1..kMaxNodes joints with distinct node ids in 1..127, NUL-terminated names,
 // positive counts_per_rad and a direction of +-1.
 #include <cstddef>
@@ -9,16 +10,15 @@
 #include <cstring>
 #include <string>
 
-#include "fuzz_scratch.h"
 #include "hndp/bridge/bus_config.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   namespace b = hndp::bridge;
-  static const hndp::fuzz::ScratchFolder scratch("bus_config");
-  const std::string path = scratch.Write("bus.json", data, size);
+  const std::string path = "bus.json";
   b::BusConfig c;
   std::string error;
-  if (!b::LoadBusConfig(path, &c, &error)) {
+  if (!b::ParseBusConfig(std::string(reinterpret_cast<const char*>(data), size), path, &c,
+                         &error)) {
     if (error.rfind(path, 0) != 0 || error.find('\n') != std::string::npos) std::abort();
     return 0;
   }

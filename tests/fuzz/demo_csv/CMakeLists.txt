@@ -1,4 +1,4 @@
-# ReadDemoCsv, ReadTrajectoryCsv (trainer). Seeds: tests/data/fuzz/demo_csv.
+# ParseDemoCsv, ReadTrajectoryCsv (trainer). Seeds: tests/data/fuzz/demo_csv.
 if(HNDP_RUNTIME_ONLY)
   return()
 endif()

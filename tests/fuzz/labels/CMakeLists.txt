@@ -1,4 +1,4 @@
-# ReadLabelsCsv (trainer). Seeds: tests/data/fuzz/labels.
+# ParseLabelsCsv (trainer). Seeds: tests/data/fuzz/labels.
 if(HNDP_RUNTIME_ONLY)
   return()
 endif()

@@ -50,6 +50,11 @@ json ParseJsonText(const std::string& text, const std::string& name) {
     return json::parse(text, cb);
   } catch (const json::parse_error& e) {
     throw JsonFileError(name + ":" + LineColumn(text, e.byte) + ": invalid JSON");
+  } catch (const json::out_of_range& e) {
+    // A number past double's range (1e400): nlohmann's 406, not a parse_error.
+    const std::string what = e.what();
+    const size_t cut = what.find("] ");  // drop "[json.exception.out_of_range.406] "
+    throw JsonFileError(name + ": " + (cut == std::string::npos ? what : what.substr(cut + 2)));
   } catch (const DuplicateKey& d) {
     throw JsonFileError(name + ": key '" + d.key + "' given twice in one object");
   } catch (const TooDeep&) {
