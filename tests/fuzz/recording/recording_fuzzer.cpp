@@ -30,10 +30,20 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const size_t next = input.find(mark, name_end);
     const std::string body = input.substr(
         name_end + 5, next == std::string::npos ? std::string::npos : next - name_end - 5);
-    // Only plain relative names: the target itself never writes outside its folder.
-    if (!name.empty() && name[0] != '/' && name.find("..") == std::string::npos &&
-        name.find('\0') == std::string::npos)
-      scratch.Write("rec/" + name, body);
+    // Only short plain relative names: the target itself never writes outside
+    // its folder. A name it cannot create (a file where a folder is wanted) is
+    // skipped: that is the harness, not the reader.
+    const bool plain = !name.empty() && name.size() <= 64 && name[0] != '/' &&
+                       name.find("..") == std::string::npos &&
+                       name.find_first_not_of(
+                           "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                           "0123456789._-/") == std::string::npos;
+    if (plain) {
+      try {
+        scratch.Write("rec/" + name, body);
+      } catch (const std::filesystem::filesystem_error&) {
+      }
+    }
     at = next;
   }
   hndp::Recording r;

@@ -38,7 +38,8 @@ class ScratchFolder {
   const std::string& path() const { return path_; }
   std::string operator/(const std::string& name) const { return path_ + "/" + name; }
 
-  // Writes `name` (folders made as needed), replacing what was there.
+  // Writes `name` (folders made as needed), replacing what was there. Throws
+  // std::filesystem::filesystem_error if a folder cannot be made.
   std::string Write(const std::string& name, const void* data, size_t size) const {
     const std::string p = *this / name;
     std::filesystem::create_directories(std::filesystem::path(p).parent_path());
