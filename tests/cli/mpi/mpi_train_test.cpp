@@ -27,10 +27,12 @@ using hndp::test::Contains;
 using hndp::test::ReadFile;
 using hndp::test::RunCommand;
 
-// Open MPI refuses root without these; tests run as root in CI containers.
+// Open MPI refuses root without these; tests run as root in CI containers. The kill
+// timeout only turns a hung rank into a failure: it stays under ctest's 600 s, and well
+// above the slowest test's ~110 s on 2 loaded cores (a 120 s cap killed healthy runs).
 const std::string kMpirun =
     "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 "
-    "timeout -s KILL 120 mpirun --allow-run-as-root --oversubscribe ";
+    "timeout -s KILL 450 mpirun --allow-run-as-root --oversubscribe ";
 
 bool HaveMpirun() { return RunCommand("command -v mpirun").code == 0; }
 
