@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "hndp/splitmix64.h"
 #include "hndp/trainer/dmp_fit.h"
 #include "hndp/trainer/driver/hndp_driver.h"
 #include "hndp/trainer/nn/network.h"
@@ -18,10 +19,8 @@ namespace hndp::trainer::driver {
 inline uint64_t Mix(uint64_t a, uint64_t b, uint64_t c = 0, uint64_t d = 0) {
   uint64_t x = a;
   for (uint64_t v : {b, c, d}) {
-    x += 0x9E3779B97F4A7C15ull + v;
-    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-    x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-    x ^= x >> 31;
+    uint64_t state = x + v;
+    x = SplitMix64(state);
   }
   return x;
 }
