@@ -145,7 +145,8 @@ void RunInspect(const std::string& path) {
   std::printf("robot:      %s, %d joints (modified DH), tool offset %.4f %.4f %.4f m\n",
               m->robot_name(), r.dof, r.tool.position[0], r.tool.position[1], r.tool.position[2]);
   std::printf("  %-6s %9s %9s %9s %9s %9s %9s %9s\n", "joint", "q_min", "q_max", "v_max", "a_max",
-              "j_max", "goal_sc", h.kind == hndp::HeadKind::kNdp ? "w_scale" : "");
+              "j_max", h.kind == hndp::HeadKind::kNdp ? "goal_sc" : "traj_sc",
+              h.kind == hndp::HeadKind::kNdp ? "w_scale" : "");
   for (int j = 0; j < r.dof; ++j) {
     const hndp::JointLimits& l = r.limits[j];
     const double gs = h.kind == hndp::HeadKind::kNdp ? h.goal_scale[j] : h.traj_scale[j];

@@ -116,6 +116,14 @@ TEST_F(ModelCli, InspectShowsAStateInputModel) {
   EXPECT_TRUE(Contains(r.out, "30           100")) << r.out;
   EXPECT_TRUE(Contains(r.out, "100          42")) << r.out;
   EXPECT_FALSE(Contains(r.out, "image:")) << r.out;
+  EXPECT_TRUE(Contains(r.out, "goal_sc   w_scale")) << r.out;
+  // A vanilla-head state model (PPO's per-step actions) scales its plan by traj_scale.
+  const Result v =
+      Hndp("inspect " + std::string(HNDP_TEST_DATA_DIR) + "/model/v3_state_action.hndp");
+  ASSERT_EQ(v.code, 0) << v.out;
+  EXPECT_TRUE(Contains(v.out, "head:       vanilla")) << v.out;
+  EXPECT_TRUE(Contains(v.out, "j_max   traj_sc")) << v.out;
+  EXPECT_FALSE(Contains(v.out, "goal_sc")) << v.out;
   // An image infer on it is a named error, exit 2.
   const Result i = Hndp("infer --model " + P("state.hndp") + " --image " + P("scene.png") +
                         " --joints " + kHome + " --out " + P("state.csv"));
