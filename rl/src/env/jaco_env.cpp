@@ -8,6 +8,7 @@
 #include <string>
 
 #include "hndp/rl/assets.h"
+#include "scene_model.h"
 
 namespace hndp::rl {
 namespace {
@@ -32,7 +33,7 @@ JacoEnv::JacoEnv(EnvSpec spec, const std::string& scene_file,
     : spec_(std::move(spec)), rng_(seed), home_(home), home_noise_(home_noise) {
   scene_file_ = SceneFile(scene_file);
   char error[1024] = "";
-  model_ = mj_loadXML(scene_file_.c_str(), nullptr, error, sizeof error);
+  model_ = CopySceneModel(scene_file_, error, sizeof error);
   if (!model_) throw EnvError("rl: cannot load " + scene_file_ + ": " + error);
   data_ = mj_makeData(model_);
   if (!data_) {
