@@ -5,13 +5,20 @@
 // backward, Adam) — for PPO and NDP-PPO on each task, to compare with raw
 // mj_step on the same model (rl_env_bench's BM_RawMjStep, the limit). One
 // benchmark iteration is one update: 10 envs x 50 steps collected, then learned.
+// BM_HndpIteration: one H-NDP iteration as a 200k-step throw run has it (4
+// regions, 10 PPO updates per local, the L_BC fit, 10 global updates with
+// L_BC): 25 000 env steps; with L_BC's minibatch capped at 64 (the default) or
+// not (the loop before the cap).
 #include <benchmark/benchmark.h>
 
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "hndp/rl/episode_seeding.h"
+#include "hndp/rl/local_global.h"
 #include "hndp/rl/ppo_agent.h"
+#include "hndp/rl/regions.h"
 #include "hndp/rl/rl_method.h"
 #include "hndp/rl/rollout.h"
 
@@ -41,11 +48,45 @@ void BM_TrainLoop(benchmark::State& state, const char* task, RlMethod method) {
                          benchmark::Counter::kIsRate);
 }
 
+void BM_HndpIteration(benchmark::State& state, const char* task, int bc_minibatch) {
+  ContextSeededEnv probe(task, 0);
+  const EnvSpec spec = probe.spec();
+  const PolicySpec policy = MethodPolicySpec(RlMethod::kHndp, spec);
+  PpoOptions options;
+  options.minibatches = 6;
+  LocalGlobalOptions lg;
+  lg.local_updates = 10;
+  lg.global_updates = 10;
+  lg.total_iterations = 8;
+  lg.bc_minibatch = bc_minibatch;
+  auto regions = std::make_shared<const Regions>(Regions::Fit(spec, 4, 1));
+  std::vector<ContextSampler> samplers;
+  for (int r = 0; r < 4; ++r)
+    samplers.push_back([regions, r](hndp::trainer::Rng& rng, std::span<double> context) {
+      regions->Sample(r, rng, context);
+    });
+  LocalGlobalTrainer trainer(
+      policy, options, lg,
+      [task](uint64_t seed) { return std::make_unique<ContextSeededEnv>(task, seed); },
+      std::move(samplers), UniformContexts(spec), 1);
+  int64_t steps = 0;
+  for (auto _ : state) steps += trainer.Iterate().env_steps;
+  state.counters["env_steps_per_s"] =
+      benchmark::Counter(double(steps), benchmark::Counter::kIsRate);
+}
+
 BENCHMARK_CAPTURE(BM_TrainLoop, throw_ppo, "throw", RlMethod::kPpo)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_TrainLoop, throw_ndp, "throw", RlMethod::kNdp)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_TrainLoop, pick_ppo, "pick", RlMethod::kPpo)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_TrainLoop, pick_ndp, "pick", RlMethod::kNdp)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_TrainLoop, catch_ppo, "catch", RlMethod::kPpo)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_TrainLoop, catch_ndp, "catch", RlMethod::kNdp)->Unit(benchmark::kMillisecond);
+// bc_minibatch 0: every L_BC state in every epoch, as the loop was before 2026-12-22's cap.
+BENCHMARK_CAPTURE(BM_HndpIteration, throw_hndp_bc_all, "throw", 0)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(2);
+BENCHMARK_CAPTURE(BM_HndpIteration, throw_hndp, "throw", 64)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(2);
 
 }  // namespace

@@ -78,6 +78,7 @@ void CheckReplay(const std::string& task, RlMethod method) {
   ModelController controller(model, env.spec());
   const auto contexts = EvaluationContexts(env.spec(), kEpisodes, kContextSeed);
   double spread = 0, largest = 0;
+  int differing = 0, compared = 0;
   for (int e = 0; e < kEpisodes; ++e) {
     // Decision by decision against the trainer's mean plan at the same states.
     const EnvSpec& spec = env.spec();
@@ -93,6 +94,8 @@ void CheckReplay(const std::string& task, RlMethod method) {
       const float* want = mean.data() + size_t(t % agent.decision_steps()) * spec.action_size;
       for (int d = 0; d < spec.action_size; ++d) {
         worst = std::max(worst, std::abs(action[size_t(d)] - double(want[d])));
+        differing += action[size_t(d)] != double(want[d]);
+        ++compared;
         largest = std::max(largest, std::abs(action[size_t(d)]));
       }
       ret += env.Step(action, obs).reward;
@@ -112,6 +115,8 @@ void CheckReplay(const std::string& task, RlMethod method) {
     EXPECT_EQ(via.success, trainer_eps[size_t(e)].success);
     spread += std::abs(trainer_eps[size_t(e)].return_sum - trainer_eps[0].return_sum);
   }
+  std::printf("%s: %d of %d actions differ from the trainer's\n", task.c_str(), differing,
+              compared);
   // The checks compare something that varies: large actions, and (throw,
   // catch) returns that differ between episodes; an unlifted cube earns pick
   // nothing.

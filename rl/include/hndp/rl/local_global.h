@@ -37,6 +37,9 @@ struct LocalGlobalOptions {
   double kl_alpha = 1e-3;   // alpha of KL(pi_i || pi_g); the paper: "0 or a very low value"
   int global_updates = 50;  // H-NDP: PPO updates of the global per iteration
   double bc_coef = 1.0;     // H-NDP: weight of L_BC in the global's loss
+  // H-NDP: L_BC states per minibatch of the global's PPO updates (0: the
+  // whole dataset spread over each epoch's minibatches: ~670 beside PPO's 16).
+  int bc_minibatch = 64;
   // H-NDP: the locals restart from the global at every iteration's start
   // (policy and observation statistics; each keeps its value net and Adam).
   bool warm_start_locals = true;

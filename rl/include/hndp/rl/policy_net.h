@@ -96,22 +96,26 @@ class PolicyNet {
     std::vector<S> out, dout;  // MLP outputs / their gradients [batch][mlp out]
     std::vector<typename trainer::nn::NdpHead<S>::Workspace> head;  // one (NDP only)
     std::vector<S> y, dy;                                           // [T][dof]
+    std::vector<S> y0;                                              // [dof]
   };
   Workspace MakeWorkspace() const;
 
   // mean [batch][decision_size] from the normalised observations (the MLP's
-  // input) and the raw ones (the NDP head's y0, dy0).
-  void Forward(const S* params, const S* obs_norm, const S* obs_raw, int batch, Workspace& ws,
+  // input) and the raw ones in double, as the env gives them (the NDP head's
+  // y0, dy0 and goal, rounded to S as the runtime's Policy::InferState does:
+  // y0 = S(q), dy0 = S(dq / k), g = S(q + goal_scale o), so an exported
+  // policy plans the same bits from the same state).
+  void Forward(const S* params, const S* obs_norm, const double* obs_raw, int batch, Workspace& ws,
                S* mean) const;
   // Adds dL/dparams given dL/dmean of the last Forward.
-  void Backward(const S* params, const S* obs_norm, const S* obs_raw, int batch, const S* dmean,
-                Workspace& ws, S* dparams) const;
+  void Backward(const S* params, const S* obs_norm, const double* obs_raw, int batch,
+                const S* dmean, Workspace& ws, S* dparams) const;
 
   void Initialize(trainer::Rng& rng, S* params) const;
 
  private:
-  // Sample b's DMP plan (from the MLP outputs in ws.out) into ws.y; returns its y0.
-  const S* RollOut(int b, const S* obs_raw, Workspace& ws) const;
+  // Sample b's DMP plan (from the MLP outputs in ws.out) into ws.y, its y0 into ws.y0.
+  void RollOut(int b, const double* obs_raw, Workspace& ws) const;
 
   PolicySpec spec_;
   Mlp<S> mlp_;

@@ -65,9 +65,12 @@ struct UpdateTargets {
   const std::vector<float>* kl_mean = nullptr;
   std::vector<float> kl_log_std;  // pi_g's log_std [D]
   double kl_alpha = 0;
-  // Global policy: + bc_coef * L_BC on these states (the locals').
+  // Global policy: + bc_coef * L_BC on these states (the locals'). Each
+  // epoch draws a fresh shuffle of them; a minibatch takes the next
+  // bc.size() / minibatches of it, at most bc_minibatch (0: no cap).
   const PolicyDataset* bc = nullptr;
   double bc_coef = 1;
+  int bc_minibatch = 0;
 };
 
 struct UpdateStats {
@@ -169,8 +172,9 @@ class PpoAgent {
   int64_t updates_ = 0;
   PpoModel<float>::Workspace ws_;
   // Minibatch buffers.
-  std::vector<float> mb_obs_norm_, mb_obs_raw_, mb_decision_, mb_old_log_prob_, mb_adv_,
-      mb_old_value_, mb_ret_, mb_kl_mean_, mb_target_log_std_, bc_obs_norm_, bc_obs_raw_, bc_mean_;
+  std::vector<float> mb_obs_norm_, mb_decision_, mb_old_log_prob_, mb_adv_, mb_old_value_, mb_ret_,
+      mb_kl_mean_, mb_target_log_std_, bc_obs_norm_, bc_mean_;
+  std::vector<double> mb_obs_raw_, bc_obs_raw_;
 };
 
 }  // namespace hndp::rl

@@ -21,9 +21,9 @@ namespace hndp::rl {
 template <typename S>
 struct PpoBatch {
   int count = 0;
-  const S* obs_norm = nullptr;  // normalised observation at the decision (the nets' input)
-  const S* obs_raw = nullptr;   // the raw one (an NDP plan's y0, dy0)
-  const S* decision = nullptr;  // the sampled decision [count][decision_size]
+  const S* obs_norm = nullptr;      // normalised observation at the decision (the nets' input)
+  const double* obs_raw = nullptr;  // the raw one (an NDP plan's y0, dy0, goal offset)
+  const S* decision = nullptr;      // the sampled decision [count][decision_size]
   const S* old_log_prob = nullptr;
   const S* advantage = nullptr;  // normalised over the whole rollout
   const S* old_value = nullptr;
@@ -41,7 +41,7 @@ struct PpoExtras {
   // Global policy: + bc_coef * L_BC on other states (a local's), their target means.
   int bc_count = 0;
   const S* bc_obs_norm = nullptr;
-  const S* bc_obs_raw = nullptr;
+  const double* bc_obs_raw = nullptr;
   const S* bc_target_mean = nullptr;
   double bc_coef = 0;
 };
@@ -71,8 +71,8 @@ class PpoModel {
   Workspace MakeWorkspace() const;
 
   // Decision means [n][decision_size] and values [n] (either may be null).
-  void Evaluate(const S* params, const S* obs_norm, const S* obs_raw, int n, Workspace& ws, S* mean,
-                S* value) const;
+  void Evaluate(const S* params, const S* obs_norm, const double* obs_raw, int n, Workspace& ws,
+                S* mean, S* value) const;
 
   // The minibatch loss and its gradient w.r.t. every parameter (grad is
   // overwritten, param_count() values). Gradient clipping is the caller's.

@@ -26,6 +26,7 @@ LocalGlobalTrainer::LocalGlobalTrainer(const PolicySpec& policy, const PpoOption
     throw std::invalid_argument("local/global: global_updates must be >= 1");
   if (lg.states_per_local < 0) throw std::invalid_argument("local/global: states_per_local < 0");
   if (!(lg.kl_alpha >= 0)) throw std::invalid_argument("local/global: kl_alpha must be >= 0");
+  if (lg.bc_minibatch < 0) throw std::invalid_argument("local/global: bc_minibatch must be >= 0");
   if (lg.bc_distill_epochs < 0)
     throw std::invalid_argument("local/global: bc_distill_epochs must be >= 0");
   // One seed per learner, drawn in a fixed order: the global, then region 0, 1, ...
@@ -68,6 +69,7 @@ UpdateStats LocalGlobalTrainer::TrainOnce(Learner& l, PpoAgent* kl_to, const Pol
   if (bc) {
     targets.bc = bc;
     targets.bc_coef = lg_.bc_coef;
+    targets.bc_minibatch = lg_.bc_minibatch;
   }
   if (states) states->insert(states->end(), rollout_.obs_raw.begin(), rollout_.obs_raw.end());
   return l.agent->Update(rollout_, total_updates,

@@ -92,21 +92,35 @@ typename PolicyNet<S>::Workspace PolicyNet<S>::MakeWorkspace() const {
     ws.head.push_back(head_->MakeWorkspace());
     ws.y.resize(size_t(spec_.dmp.points) * spec_.action_size);
     ws.dy.resize(ws.y.size());
+    ws.y0.resize(size_t(spec_.action_size));
   }
   return ws;
 }
 
 template <typename S>
-const S* PolicyNet<S>::RollOut(int b, const S* obs_raw, Workspace& ws) const {
-  const S* raw = obs_raw + size_t(b) * spec_.observation_size;
-  const S* q = raw + spec_.joint_position_offset;
-  head_->Forward(ws.out.data() + size_t(b) * mlp_.output_size(), q,
-                 raw + spec_.joint_velocity_offset, ws.head[0], ws.y.data(), nullptr, nullptr);
-  return q;
+void PolicyNet<S>::RollOut(int b, const double* obs_raw, Workspace& ws) const {
+  // NdpHead::Forward's decoding, with the goal offset from the double q (the
+  // runtime's rounding) rather than from S(q).
+  const double* raw = obs_raw + size_t(b) * spec_.observation_size;
+  const double* q = raw + spec_.joint_position_offset;
+  const double* dq = raw + spec_.joint_velocity_offset;
+  const S* o = ws.out.data() + size_t(b) * mlp_.output_size();
+  typename trainer::nn::NdpHead<S>::Workspace& h = ws.head[0];
+  const int n = spec_.dmp.n_basis;
+  const double k = head_->time_scale();
+  for (int d = 0; d < spec_.action_size; ++d) {
+    const S* od = o + d * (n + 1);
+    ws.y0[d] = S(q[d]);
+    h.dy0[d] = S(dq[d] / k);
+    h.goal[d] = S(q[d] + double(head_->goal_scale()[d]) * double(od[0]));
+    for (int i = 0; i < n; ++i) h.weights[d * n + i] = head_->weight_scale()[d] * od[1 + i];
+  }
+  h.map.Rollout(h.weights.data(), h.goal.data(), ws.y0.data(), h.dy0.data(), ws.y.data(), nullptr,
+                nullptr);
 }
 
 template <typename S>
-void PolicyNet<S>::Forward(const S* params, const S* obs_norm, const S* obs_raw, int batch,
+void PolicyNet<S>::Forward(const S* params, const S* obs_norm, const double* obs_raw, int batch,
                            Workspace& ws, S* mean) const {
   if (!head_) {
     mlp_.Forward(params, obs_norm, batch, ws.mlp, mean);
@@ -118,14 +132,15 @@ void PolicyNet<S>::Forward(const S* params, const S* obs_norm, const S* obs_raw,
   mlp_.Forward(params, obs_norm, batch, ws.mlp, ws.out.data());
   const S inv_scale = S(1 / spec_.action_scale);
   for (int b = 0; b < batch; ++b) {
-    const S* q = RollOut(b, obs_raw, ws);
+    RollOut(b, obs_raw, ws);
+    const S* q = ws.y0.data();
     S* m = mean + size_t(b) * traj;
     for (int i = 0; i < traj; ++i) m[i] = (ws.y[i] - (i < dof ? q[i] : ws.y[i - dof])) * inv_scale;
   }
 }
 
 template <typename S>
-void PolicyNet<S>::Backward(const S* params, const S* obs_norm, const S* obs_raw, int batch,
+void PolicyNet<S>::Backward(const S* params, const S* obs_norm, const double* obs_raw, int batch,
                             const S* dmean, Workspace& ws, S* dparams) const {
   if (!head_) {
     mlp_.Backward(params, obs_norm, batch, dmean, ws.mlp, dparams, nullptr);
@@ -137,12 +152,12 @@ void PolicyNet<S>::Backward(const S* params, const S* obs_norm, const S* obs_raw
   const S inv_scale = S(1 / spec_.action_scale);
   for (int b = 0; b < batch; ++b) {
     // The head's Backward reads the goal and weights its Forward decoded.
-    const S* q = RollOut(b, obs_raw, ws);
+    RollOut(b, obs_raw, ws);
     // a_k = (y_k - y_{k-1}) / scale: dL/dy_k = (dL/da_k - dL/da_{k+1}) / scale.
     const S* dm = dmean + size_t(b) * traj;
     for (int i = 0; i < traj; ++i)
       ws.dy[i] = (dm[i] - (i + dof < traj ? dm[i + dof] : S(0))) * inv_scale;
-    head_->Backward(ws.dy.data(), nullptr, nullptr, q, ws.head[0],
+    head_->Backward(ws.dy.data(), nullptr, nullptr, ws.y0.data(), ws.head[0],
                     ws.dout.data() + size_t(b) * n_out);
   }
   mlp_.Backward(params, obs_norm, batch, ws.dout.data(), ws.mlp, dparams, nullptr);

@@ -107,11 +107,9 @@ void PpoAgent::SampleDecision(const float* mean, float* decision) {
 
 void PpoAgent::Act(const float* obs_norm, const double* obs_raw, int n, bool deterministic,
                    float* decision, float* log_prob, float* value) {
-  const int dim = decision_size(), obs = policy_spec().observation_size;
-  mb_obs_raw_.resize(size_t(n) * obs);
-  for (size_t i = 0; i < mb_obs_raw_.size(); ++i) mb_obs_raw_[i] = float(obs_raw[i]);
+  const int dim = decision_size();
   mb_decision_.resize(size_t(n) * dim);
-  model_.Evaluate(params_.data(), obs_norm, mb_obs_raw_.data(), n, ws_, mb_decision_.data(), value);
+  model_.Evaluate(params_.data(), obs_norm, obs_raw, n, ws_, mb_decision_.data(), value);
   for (int i = 0; i < n; ++i) {
     const float* mean = mb_decision_.data() + size_t(i) * dim;
     float* x = decision + size_t(i) * dim;
@@ -124,19 +122,14 @@ void PpoAgent::Act(const float* obs_norm, const double* obs_raw, int n, bool det
 }
 
 void PpoAgent::Values(const float* obs_norm, const double* obs_raw, int n, float* value) {
-  const int obs = policy_spec().observation_size;
-  mb_obs_raw_.resize(size_t(n) * obs);
-  for (size_t i = 0; i < mb_obs_raw_.size(); ++i) mb_obs_raw_[i] = float(obs_raw[i]);
-  model_.Evaluate(params_.data(), obs_norm, mb_obs_raw_.data(), n, ws_, nullptr, value);
+  model_.Evaluate(params_.data(), obs_norm, obs_raw, n, ws_, nullptr, value);
 }
 
 void PpoAgent::MeanDecisions(const double* obs_raw, int n, float* mean) {
   const int obs = policy_spec().observation_size;
   mb_obs_norm_.resize(size_t(n) * obs);
   NormalizeObservations(obs_raw, n, mb_obs_norm_.data());
-  mb_obs_raw_.resize(size_t(n) * obs);
-  for (size_t i = 0; i < mb_obs_raw_.size(); ++i) mb_obs_raw_[i] = float(obs_raw[i]);
-  model_.Evaluate(params_.data(), mb_obs_norm_.data(), mb_obs_raw_.data(), n, ws_, mean, nullptr);
+  model_.Evaluate(params_.data(), mb_obs_norm_.data(), obs_raw, n, ws_, mean, nullptr);
 }
 
 void PpoAgent::Label(PolicyDataset* data) {
@@ -178,7 +171,7 @@ void PpoAgent::GatherMinibatch(const Rollout& r, const int* rows, int count,
   for (int i = 0; i < count; ++i) {
     const size_t j = size_t(rows[i]);
     std::copy_n(r.obs_norm.begin() + j * obs, obs, mb_obs_norm_.begin() + size_t(i) * obs);
-    for (int k = 0; k < obs; ++k) mb_obs_raw_[size_t(i) * obs + k] = float(r.obs_raw[j * obs + k]);
+    std::copy_n(r.obs_raw.begin() + j * obs, obs, mb_obs_raw_.begin() + size_t(i) * obs);
     std::copy_n(r.decision.begin() + j * dim, dim, mb_decision_.begin() + size_t(i) * dim);
     mb_old_log_prob_[i] = r.log_prob[j];
     mb_adv_[i] = advantage[j];
@@ -222,7 +215,8 @@ UpdateStats PpoAgent::Update(const Rollout& r, int64_t total_updates,
   const PolicyDataset* bc = targets ? targets->bc : nullptr;
   const int bc_n = bc ? bc->size() : 0;
   const int count = n / minibatch_size;
-  const int bc_size = bc_n / count;
+  int bc_size = bc_n / count;
+  if (bc && targets->bc_minibatch > 0) bc_size = std::min(bc_size, targets->bc_minibatch);
   if (bc && bc_size < 1)
     throw std::invalid_argument("ppo update: the L_BC dataset has fewer states than minibatches");
   if (bc && bc->mean.size() != size_t(bc_n) * dim)
@@ -259,15 +253,13 @@ UpdateStats PpoAgent::Update(const Rollout& r, int64_t total_updates,
         bc_obs_raw_.resize(size_t(bc_size) * obs);
         bc_obs_norm_.resize(size_t(bc_size) * obs);
         bc_mean_.resize(size_t(bc_size) * dim);
-        std::vector<double> raw(size_t(bc_size) * obs);
         for (int i = 0; i < bc_size; ++i) {
           std::copy_n(bc->obs_raw.begin() + size_t(bc_rows[i]) * obs, obs,
-                      raw.begin() + size_t(i) * obs);
+                      bc_obs_raw_.begin() + size_t(i) * obs);
           std::copy_n(bc->mean.begin() + size_t(bc_rows[i]) * dim, dim,
                       bc_mean_.begin() + size_t(i) * dim);
         }
-        for (size_t i = 0; i < raw.size(); ++i) bc_obs_raw_[i] = float(raw[i]);
-        NormalizeObservations(raw.data(), bc_size, bc_obs_norm_.data());
+        NormalizeObservations(bc_obs_raw_.data(), bc_size, bc_obs_norm_.data());
         extras.bc_count = bc_size;
         extras.bc_obs_norm = bc_obs_norm_.data();
         extras.bc_obs_raw = bc_obs_raw_.data();
@@ -332,13 +324,11 @@ DistillStats PpoAgent::Distill(const PolicyDataset& data, const DistillOptions& 
                       mb_target_log_std_.begin() + size_t(i) * dim);
       }
       bc_obs_norm_.resize(raw.size());
-      bc_obs_raw_.resize(raw.size());
       NormalizeObservations(raw.data(), size, bc_obs_norm_.data());
-      for (size_t i = 0; i < raw.size(); ++i) bc_obs_raw_[i] = float(raw[i]);
       std::fill(grad_.begin(), grad_.end(), 0.0f);
       ws_.mean.resize(size_t(size) * dim);
-      model_.policy().Forward(params_.data(), bc_obs_norm_.data(), bc_obs_raw_.data(), size,
-                              ws_.policy, ws_.mean.data());
+      model_.policy().Forward(params_.data(), bc_obs_norm_.data(), raw.data(), size, ws_.policy,
+                              ws_.mean.data());
       ws_.dmean.assign(size_t(size) * dim, 0.0f);
       const GaussianTargets<float> q{size, dim, bc_mean_.data(), mb_target_log_std_.data(), dim};
       const double loss =
@@ -346,7 +336,7 @@ DistillStats PpoAgent::Distill(const PolicyDataset& data, const DistillOptions& 
               ? KlFromTargets(q, ws_.mean.data(), ls, 1.0, ws_.dmean.data(),
                               grad_.data() + model_.log_std_offset())
               : BehaviourCloningLoss(q, decision_steps(), ws_.mean.data(), 1.0, ws_.dmean.data());
-      model_.policy().Backward(params_.data(), bc_obs_norm_.data(), bc_obs_raw_.data(), size,
+      model_.policy().Backward(params_.data(), bc_obs_norm_.data(), raw.data(), size,
                                ws_.dmean.data(), ws_.policy, grad_.data());
       ClipGradNorm(grad_, o.max_grad_norm);
       adam.Step(params_.data(), grad_.data());

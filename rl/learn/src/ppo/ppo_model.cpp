@@ -29,7 +29,7 @@ typename PpoModel<S>::Workspace PpoModel<S>::MakeWorkspace() const {
 }
 
 template <typename S>
-void PpoModel<S>::Evaluate(const S* params, const S* obs_norm, const S* obs_raw, int n,
+void PpoModel<S>::Evaluate(const S* params, const S* obs_norm, const double* obs_raw, int n,
                            Workspace& ws, S* mean, S* value) const {
   if (mean) policy_.Forward(params, obs_norm, obs_raw, n, ws.policy, mean);
   if (value) value_.Forward(params + value_offset_, obs_norm, n, ws.value, value);
