@@ -163,7 +163,7 @@ void RunInspect(const std::string& path) {
 // ---------------------------------------------------------------- infer
 
 struct InferOptions {
-  std::string model, image, joints, out, plot;
+  std::string model, image, joints, state, out, plot;
 };
 
 cv::Mat ReadImage(const std::string& path, int channels) {
@@ -232,19 +232,38 @@ cv::Mat PlotTrajectory(const hndp::Model& m, const hndp::TrajectoryView& t, cons
 void RunInfer(const InferOptions& o) {
   hndp::cli::CheckOutputPath(o.out, "--out");
   if (!o.plot.empty()) hndp::cli::CheckOutputPath(o.plot, "--plot");
+  if (o.state.empty() == o.image.empty())
+    throw UserError("infer: give --image and --joints (image models) or --state (state models)");
   auto model = hndp::cli::LoadModel(o.model);
   const int dof = model->dof();
-  const std::vector<double> q = hndp::io::ParseNumberList(o.joints, "--joints");
-  if (int(q.size()) != dof)
-    throw UserError(
-        Format("--joints: the model's robot has %d joints, got %zu values", dof, q.size()));
-  const cv::Mat img = ReadImage(o.image, model->image().channels);
+  std::vector<double> q, state;  // q: the plan's start (the plot's zero)
+  cv::Mat img;
+  if (!o.state.empty()) {
+    if (!o.joints.empty()) throw UserError("--joints: a state model reads q from --state");
+    if (model->input_kind() != hndp::InputKind::kState)
+      throw UserError(
+          Format("--state: model '%s' takes an image (give --image and --joints)", model->name()));
+    state = hndp::io::ParseNumberList(o.state, "--state");
+    const hndp::StateInputInfo& in = model->state_input();
+    if (int(state.size()) != in.size)
+      throw UserError(Format("--state: the model takes %d values, got %zu", in.size, state.size()));
+    q.assign(state.begin() + in.joint_position_offset,
+             state.begin() + in.joint_position_offset + dof);
+  } else {
+    q = hndp::io::ParseNumberList(o.joints, "--joints");
+    if (int(q.size()) != dof)
+      throw UserError(
+          Format("--joints: the model's robot has %d joints, got %zu values", dof, q.size()));
+    img = ReadImage(o.image, model->image().channels);
+  }
   std::unique_ptr<hndp::Policy> policy;
   hndp::Status s = hndp::Policy::Create(model, &policy);
   if (!s.ok()) throw UserError(s.message());
   hndp::TrajectoryView t;
-  s = policy->Infer(hndp::ImageView{img.data, img.cols, img.rows, img.channels(), img.step[0]},
-                    hndp::JointState{q.data(), nullptr, dof}, &t);
+  s = state.empty() ? policy->Infer(hndp::ImageView{img.data, img.cols, img.rows, img.channels(),
+                                                    img.step[0]},
+                                    hndp::JointState{q.data(), nullptr, dof}, &t)
+                    : policy->InferState(hndp::StateView{state.data(), int(state.size())}, &t);
   if (s.code() == hndp::StatusCode::kUnsafeTrajectory) {
     const hndp::SafetyReport& r = policy->safety_report();
     std::fprintf(stderr, "hndp: unsafe: %d limit violation(s), nothing written; first %d:\n",
@@ -276,8 +295,10 @@ void RunInfer(const InferOptions& o) {
     const double v = r.peak_velocity[d] / robot.limits[d].v_max;
     if (v > worst) worst = v, worst_joint = d;
   }
-  std::printf("%d points x %d joints over %.2f s (image %dx%d, %s kernels) -> %s%s%s\n", t.points,
-              t.dof, t.points * t.period, img.cols, img.rows, policy->kernel_name(), o.out.c_str(),
+  const std::string input = state.empty() ? Format("image %dx%d", img.cols, img.rows)
+                                          : Format("state of %zu values", state.size());
+  std::printf("%d points x %d joints over %.2f s (%s, %s kernels) -> %s%s%s\n", t.points, t.dof,
+              t.points * t.period, input.c_str(), policy->kernel_name(), o.out.c_str(),
               o.plot.empty() ? "" : ", ", o.plot.c_str());
   std::printf("safety: ok; peak velocity %.1f%% of the limit (%s)\n", 100 * worst,
               model->joint_name(worst_joint));
@@ -308,13 +329,15 @@ hndp::cli::Registrar inspect_reg("inspect", [](CLI::App& app) {
 hndp::cli::Registrar infer_reg("infer", [](CLI::App& app) {
   auto o = std::make_shared<InferOptions>();
   auto* c = app.add_subcommand("infer",
-                               "run a model on one image at a joint state; write the "
-                               "checked trajectory as CSV (t,j1..jN)");
+                               "run a model on one image at a joint state (or a state model on "
+                               "one state vector); write the checked trajectory as CSV "
+                               "(t,j1..jN)");
   c->add_option("--model", o->model, ".hndp file")->required();
-  c->add_option("--image", o->image, "camera image (PNG/JPEG, any size up to the model's max)")
-      ->required();
-  c->add_option("--joints", o->joints, "measured joint positions q1,..,qN [rad] (robot at rest)")
-      ->required();
+  c->add_option("--image", o->image, "camera image (PNG/JPEG, any size up to the model's max)");
+  c->add_option("--joints", o->joints,
+                "measured joint positions q1,..,qN [rad] (robot at rest; with --image)");
+  c->add_option("--state", o->state,
+                "state model: the observation s1,..,sN (q and dq inside it; instead of --image)");
   c->add_option("--out", o->out, "trajectory CSV")->required();
   c->add_option("--plot", o->plot, "also draw the trajectory to this PNG");
   c->callback([o] { RunInfer(*o); });

@@ -22,6 +22,7 @@
 #include "hndp/kinematics.h"
 #include "hndp/model.h"
 #include "hndp/model_builder.h"
+#include "hndp/policy.h"
 
 namespace {
 
@@ -130,6 +131,63 @@ TEST_F(ModelCli, InspectShowsAStateInputModel) {
   EXPECT_EQ(i.code, 2) << i.out;
   EXPECT_TRUE(Contains(i.out, "takes a state vector of 30 values, not an image")) << i.out;
   EXPECT_TRUE(Contains(i.out, "[input_kind_mismatch]")) << i.out;
+}
+
+TEST_F(ModelCli, InferRunsAStateModelOnAStateVector) {
+  hndp::ModelSpec spec = hndp::StateModelSpec(hndp::PandaRobotSpec(), 30, 3, 12);
+  hndp::FillRandomWeights(&spec, 7);
+  ASSERT_TRUE(hndp::WriteModelFile(spec, P("infer_state.hndp")).ok());
+  // q at the Panda's home inside the observation (s[3..9]), dq = s[12..18] at rest.
+  std::vector<double> s(30, 0.1);
+  const double home[7] = {0, -0.785398163, 0, -2.35619449, 0, 1.570796327, 0.785398163};
+  for (int d = 0; d < 7; ++d) s[size_t(3 + d)] = home[d], s[size_t(12 + d)] = 0;
+  std::string list;
+  for (double v : s) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%s%.17g", list.empty() ? "" : ",", v);
+    list += buf;
+  }
+  const Result r = Hndp("infer --model " + P("infer_state.hndp") + " --state " + list + " --out " +
+                        P("state_plan.csv"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(Contains(r.out, "5 points x 7 joints over 0.25 s (state of 30 values")) << r.out;
+  // The CSV holds the runtime's plan for that state, to the printed float.
+  auto model = std::make_shared<hndp::Model>();
+  ASSERT_TRUE(hndp::Model::Load(P("infer_state.hndp").c_str(), model.get()).ok());
+  std::unique_ptr<hndp::Policy> policy;
+  ASSERT_TRUE(hndp::Policy::Create(model, &policy).ok());
+  hndp::TrajectoryView t;
+  ASSERT_TRUE(policy->InferState(hndp::StateView{s.data(), int(s.size())}, &t).ok());
+  std::istringstream csv(ReadFile(P("state_plan.csv")));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "t,j1,j2,j3,j4,j5,j6,j7");
+  int rows = 0;
+  double moved = 0;
+  for (; std::getline(csv, line); ++rows) {
+    std::istringstream cells(line);
+    std::string cell;
+    std::getline(cells, cell, ',');
+    EXPECT_NEAR(std::stod(cell), 0.05 * (rows + 1), 1e-9);
+    for (int d = 0; d < 7; ++d) {
+      std::getline(cells, cell, ',');
+      EXPECT_EQ(float(std::stod(cell)), t.q(rows, d)) << "row " << rows << " joint " << d;
+      moved = std::max(moved, std::abs(std::stod(cell) - home[d]));
+    }
+  }
+  EXPECT_EQ(rows, 5);
+  EXPECT_GT(moved, 1e-6);  // the plan moves: the comparison is not of constants
+  // Errors name the flag, exit 2.
+  Result e = Hndp("infer --model " + P("infer_state.hndp") + " --state 1,2,3 --out " + P("x.csv"));
+  EXPECT_EQ(e.code, 2) << e.out;
+  EXPECT_TRUE(Contains(e.out, "--state: the model takes 30 values, got 3")) << e.out;
+  e = Hndp("infer --model " + P("infer_state.hndp") + " --out " + P("x.csv"));
+  EXPECT_EQ(e.code, 2) << e.out;
+  EXPECT_TRUE(Contains(e.out, "give --image and --joints (image models) or --state")) << e.out;
+  e = Hndp("infer --model " + P("infer_state.hndp") + " --state " + list + " --joints " + kHome +
+           " --out " + P("x.csv"));
+  EXPECT_EQ(e.code, 2) << e.out;
+  EXPECT_TRUE(Contains(e.out, "--joints: a state model reads q from --state")) << e.out;
 }
 
 TEST_F(ModelCli, InitIsDeterministicPerSeed) {
