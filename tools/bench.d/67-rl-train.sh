@@ -2,7 +2,8 @@
 # RL training throughput end to end, one thread: env steps per CPU second of
 # the whole training loop (rollout collection with the policy, the
 # normalisers and Env::Step in MuJoCo, then the PPO update) for PPO and
-# NDP-PPO on each task (tests/bench/rl/rl_train_bench), beside raw mj_step x 5
+# NDP-PPO on each task and of one H-NDP iteration on throw
+# (tests/bench/rl/rl_train_bench), beside raw mj_step x 5
 # on the same model (rl_env_bench's BM_RawMjStep: the physics alone, the
 # limit). Run interleaved ours, limit, ours, limit ... HNDP_RL_ROUNDS times
 # (3); each row is the median over rounds; ratio = ours / limit.
@@ -46,4 +47,15 @@ for task in ("throw", "pick", "catch"):
             continue
         ratios = [o / l for o, l in zip(ours, limit)]
         print(f"| {task} {method} | {statistics.median(ours):,.0f} | {statistics.median(limit):,.0f} | {statistics.median(ratios):.2f} |")
+# One H-NDP iteration (4 x 10 local + 10 global updates, the L_BC fit), L_BC
+# minibatch capped (the default) and not (the loop before the cap).
+limit = raw.get("BM_RawMjStep/throw")
+for name, label in (("throw_hndp", "throw hndp (iteration)"),
+                    ("throw_hndp_bc_all", "throw hndp, L_BC uncapped")):
+    ours = train.get(f"BM_HndpIteration/{name}/iterations:2")
+    if not ours or not limit:
+        print(f"| {label} | (no result) | | |")
+        continue
+    ratios = [o / l for o, l in zip(ours, limit)]
+    print(f"| {label} | {statistics.median(ours):,.0f} | {statistics.median(limit):,.0f} | {statistics.median(ratios):.2f} |")
 PY
