@@ -1,6 +1,7 @@
 // The H-NDP and PPO-DnC loops (local_global.h) on the toy reaching task with
 // four regions (quarter circles of goals): the global policy learns the whole
-// task, the KL term pulls a local towards the global, DnC's distillation fits
+// task, the KL term pulls a local towards the global, the L_BC minibatch cap
+// binds only below its share, DnC's distillation fits
 // the global to the locals and restarts them from it, and the whole trainer
 // resumes bit for bit from its bytes.
 #include <gtest/gtest.h>
@@ -120,6 +121,32 @@ TEST(LocalGlobal, HndpLocalsStartFromTheGlobal) {
       EXPECT_NEAR(count, warm ? global_count + own : 2 * own, 1e-3) << "warm " << warm << " " << i;
     }
   }
+}
+
+TEST(LocalGlobal, HndpBcMinibatchCapsTheLBcStatesPerMinibatch) {
+  // 4 locals x 2 updates x 20 decisions = 160 L_BC states; the global's
+  // rollout of 20 decisions makes 6 minibatches, so 26 L_BC states each
+  // uncapped: a cap of 64 does not bind (the same bits), one of 4 does.
+  std::vector<std::vector<float>> globals;
+  for (const int cap : {0, 64, 4}) {
+    LocalGlobalOptions lg;
+    lg.local_updates = 2;
+    lg.global_updates = 2;
+    lg.bc_distill_epochs = 1;
+    lg.bc_minibatch = cap;
+    LocalGlobalTrainer t(Spec(PolicyKind::kNdp, 16), Options(PolicyKind::kNdp, 16, 2), lg, Toy(),
+                         Quadrants(), Arc(0, 2 * M_PI), 9);
+    const LocalGlobalStats s = t.Iterate();
+    EXPECT_GT(s.global_updates.at(0).bc_loss, 0) << cap;
+    globals.push_back(t.global().parameters());
+  }
+  EXPECT_EQ(globals[0], globals[1]);
+  EXPECT_NE(globals[0], globals[2]);
+  LocalGlobalOptions bad;
+  bad.bc_minibatch = -1;
+  EXPECT_THROW(LocalGlobalTrainer(Spec(PolicyKind::kNdp, 16), Options(PolicyKind::kNdp, 16, 2), bad,
+                                  Toy(), Quadrants(), Arc(0, 2 * M_PI), 9),
+               std::invalid_argument);
 }
 
 TEST(LocalGlobal, DncDistilsTheLocalsAndRestartsThemFromTheGlobal) {
