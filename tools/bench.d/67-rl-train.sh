@@ -38,24 +38,18 @@ def rates(name):
 train, raw = rates("train"), rates("raw")
 print(f"| RL training loop, env steps per CPU second, 1 thread ({cpu}), median of {rounds} | ours (collect + PPO update) | limit (raw mj_step x 5) | ours/limit |")
 print("|---|---|---|---|")
-for task in ("throw", "pick", "catch"):
-    limit = raw.get(f"BM_RawMjStep/{task}")
-    for method in ("ppo", "ndp"):
-        ours = train.get(f"BM_TrainLoop/{task}_{method}")
-        if not ours or not limit:
-            print(f"| {task} {method} | (no result) | | |")
-            continue
-        ratios = [o / l for o, l in zip(ours, limit)]
-        print(f"| {task} {method} | {statistics.median(ours):,.0f} | {statistics.median(limit):,.0f} | {statistics.median(ratios):.2f} |")
-# One H-NDP iteration (4 x 10 local + 10 global updates, the L_BC fit), L_BC
-# minibatch capped (the default) and not (the loop before the cap).
-limit = raw.get("BM_RawMjStep/throw")
-for name, label in (("throw_hndp", "throw hndp (iteration)"),
-                    ("throw_hndp_bc_all", "throw hndp, L_BC uncapped")):
-    ours = train.get(f"BM_HndpIteration/{name}/iterations:2")
+def row(label, ours, limit):
     if not ours or not limit:
         print(f"| {label} | (no result) | | |")
-        continue
+        return
     ratios = [o / l for o, l in zip(ours, limit)]
     print(f"| {label} | {statistics.median(ours):,.0f} | {statistics.median(limit):,.0f} | {statistics.median(ratios):.2f} |")
+for task in ("throw", "pick", "catch"):
+    for method in ("ppo", "ndp"):
+        row(f"{task} {method}", train.get(f"BM_TrainLoop/{task}_{method}"), raw.get(f"BM_RawMjStep/{task}"))
+# One H-NDP iteration (4 x 10 local + 10 global updates, the L_BC fit), L_BC
+# minibatch capped (the default) and not (the loop before the cap).
+for name, label in (("throw_hndp", "throw hndp (iteration)"),
+                    ("throw_hndp_bc_all", "throw hndp, L_BC uncapped")):
+    row(label, train.get(f"BM_HndpIteration/{name}/iterations:2"), raw.get("BM_RawMjStep/throw"))
 PY
