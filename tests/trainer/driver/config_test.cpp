@@ -39,7 +39,7 @@ TEST(TrainConfig, PresetThenFields) {
                        pour = TrainConfigForTaskJson(d, kPour);
   EXPECT_DOUBLE_EQ(write.at("lr").get<double>(), 3e-5);
   EXPECT_DOUBLE_EQ(pour.at("lr").get<double>(), BudgetPreset("small").lr);
-  EXPECT_EQ(write.at("writer_obs"), 60);
+  EXPECT_EQ(write.at("writer_obs"), 150);
   EXPECT_FALSE(pour.contains("writer_obs"));
   EXPECT_EQ(write.at("pretrain_digits"), nlohmann::json::array({"mnist"}));
   EXPECT_DOUBLE_EQ(write.at("real_digits").get<double>(), 0.75);
@@ -106,7 +106,13 @@ TEST(TrainConfig, WritingHasItsOwnRatesUnlessGiven) {
   const TrainConfig small = BudgetPreset("small");
   EXPECT_DOUBLE_EQ(ConfigForTask(small, kPour).lr, 3e-4);
   EXPECT_DOUBLE_EQ(ConfigForTask(small, kWrite).lr, 3e-5);
-  EXPECT_EQ(ConfigForTask(small, kWrite).writer_obs, 60);
+  EXPECT_EQ(ConfigForTask(small, kWrite).writer_obs, 150);
+  EXPECT_EQ(ConfigForTask(BudgetPreset("tiny"), kWrite).writer_obs, 2);
+  // Writing's trunk learns real hands from 3000 digits; tiny keeps its 24.
+  EXPECT_EQ(ConfigForTask(small, kWrite).pretrain_scenes, 3000);
+  EXPECT_EQ(ConfigForTask(BudgetPreset("paper"), kWrite).pretrain_scenes, 3000);
+  EXPECT_EQ(ConfigForTask(BudgetPreset("tiny"), kWrite).pretrain_scenes, 24);
+  EXPECT_EQ(ConfigForTask(small, kPour).pretrain_scenes, 1000);
   // Writing's later rounds keep its round-0 rate; the tabletop tasks fine-tune.
   const double write_lr[] = {5e-5, 3e-5, 1.5e-5};
   int b = 0;

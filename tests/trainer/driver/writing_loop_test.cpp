@@ -195,6 +195,11 @@ TEST(WritingLoop, SmallBudgetWritesDigitsOfWritersItNeverSaw) {
   SimExecutor sim(*task);
   TrainConfig c = BudgetPreset("small");
   c.rounds = 2;
+  // The writing defaults before real handwriting's 3000 pretraining digits
+  // and 150 writer_obs (docs/WRITING.md): a third of the time.
+  c.pretrain_scenes = 1000;
+  c.writer_obs = 60;
+  c.given.insert({"pretrain_scenes", "writer_obs"});
   HndpTrainer trainer(InputsFromTask(*task, c, 1), &images);
   std::vector<std::string> lines;
   RunOptions o;

@@ -396,11 +396,19 @@ class WriteTask final : public Task {
 // writers and 201/320 font photos, 1 wrote 31 and 233). writer_obs: images
 // of each digit in other writers' hands learning its expert from round 0
 // (small: 20 wrote 36/50 held-out writers, 60 wrote 40-43/50). alpha 1: L_g
-// weighs as much as L_BC.
+// weighs as much as L_BC. On real handwriting (docs/WRITING.md, small
+// budget, held-out MNIST digits) the head generalises from the writer_obs:
+// 150 instead of 60 wrote 57 % instead of 38 % after round 0 (150 epochs on
+// the 60: 51 %, a higher lr: 37 %); pretrain_scenes 3000 instead of 1000
+// lifts the trunk's classification from 91.2 % to 94.5 %.
 nlohmann::json WriteTrainingDefaults(const std::string& budget) {
   const double lr = budget == "tiny" ? 5e-5 : budget == "small" ? 3e-5 : 1.5e-5;
-  return {
-      {"lr", lr}, {"refine_lr", 1.0}, {"writer_obs", budget == "tiny" ? 2 : 60}, {"alpha", 1.0}};
+  if (budget == "tiny") return {{"lr", lr}, {"refine_lr", 1.0}, {"writer_obs", 2}, {"alpha", 1.0}};
+  return {{"lr", lr},
+          {"refine_lr", 1.0},
+          {"writer_obs", 150},
+          {"alpha", 1.0},
+          {"pretrain_scenes", 3000}};
 }
 
 }  // namespace
