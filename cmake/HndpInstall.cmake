@@ -38,6 +38,9 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/runtime/include/hndp
 install(FILES ${PROJECT_BINARY_DIR}/runtime/include/hndp/version.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hndp
         COMPONENT hndp_development)
+install(FILES ${PROJECT_SOURCE_DIR}/deploy/include/hndp/recording.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hndp
+        COMPONENT hndp_development)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/deploy/io/include/hndp/io
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hndp
         COMPONENT hndp_development

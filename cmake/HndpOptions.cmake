@@ -52,6 +52,7 @@ function(hndp_add_gtest)
   target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main Threads::Threads)
   target_compile_definitions(${T_NAME} PRIVATE
     HNDP_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+    HNDP_BRIDGE_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/firmware_bridge/config/panda_bus.json"
     HNDP_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
 endfunction()

@@ -31,10 +31,8 @@ target_include_directories(hndp_bridge SYSTEM PRIVATE ${HNDP_NLOHMANN_INCLUDE})
 target_link_libraries(hndp_bridge PUBLIC hndp::runtime hndp::io Threads::Threads)
 hndp_target_defaults(hndp_bridge)
 
-# The shipped Panda bus layout (nodes 1..7), found by tools at run time.
-set(HNDP_BRIDGE_CONFIG_DIR ${CMAKE_CURRENT_LIST_DIR}/config CACHE INTERNAL "")
-# Build tree only: installed programs find it under share/hndp (hndp_DATA_DIR).
-target_compile_definitions(hndp_bridge PUBLIC
-  $<BUILD_INTERFACE:HNDP_BRIDGE_DEFAULT_CONFIG="${CMAKE_CURRENT_LIST_DIR}/config/panda_bus.json">)
+# The shipped Panda bus layout (nodes 1..7). Programs find it beside
+# themselves, <bin>/../share/hndp (deploy/CMakeLists.txt mirrors that in the
+# build tree); tests read the source copy (HNDP_BRIDGE_DEFAULT_CONFIG).
 install(FILES ${CMAKE_CURRENT_LIST_DIR}/config/panda_bus.json
         DESTINATION ${CMAKE_INSTALL_DATADIR}/hndp)

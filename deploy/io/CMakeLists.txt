@@ -6,6 +6,8 @@ add_library(hndp_io
   src/atomic_file.cpp
   src/comma_list.cpp
   src/error.cpp
+  src/format.cpp
+  src/input_range.cpp
   src/utc_clock.cpp)
 add_library(hndp::io ALIAS hndp_io)
 set_target_properties(hndp_io PROPERTIES EXPORT_NAME io OUTPUT_NAME hndp_io)

@@ -29,8 +29,10 @@
 #include <string>
 #include <vector>
 
-#include "bus_spec.h"
-#include "drive_session.h"
+#include "hndp/deploy/bus_spec.h"
+#include "hndp/deploy/drive_session.h"
+#include "hndp/deploy/image_io.h"
+#include "hndp/deploy/model_message.h"
 #include "hndp/io/comma_list.h"
 #include "hndp/io/error.h"
 #include "hndp/io/utc_clock.h"
@@ -39,8 +41,6 @@
 #include "hndp/recording.h"
 #include "hndp/safety.h"
 #include "hndp/version.h"
-#include "image_io.h"
-#include "model_message.h"
 
 namespace {
 

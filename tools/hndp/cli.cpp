@@ -9,10 +9,10 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "hndp/deploy/model_message.h"
 #include "hndp/model.h"
 #include "hndp/trainer/comm.h"
 #include "hndp/trainer/nn/parallel.h"
-#include "model_message.h"
 
 namespace hndp::cli {
 
@@ -23,15 +23,6 @@ std::vector<std::pair<std::string, RegisterFn>>& Registry() {
 
 Registrar::Registrar(std::string group, RegisterFn fn) {
   Registry().emplace_back(std::move(group), std::move(fn));
-}
-
-std::string Format(const char* fmt, ...) {
-  char buf[512];
-  va_list args;
-  va_start(args, fmt);
-  std::vsnprintf(buf, sizeof buf, fmt, args);
-  va_end(args);
-  return buf;
 }
 
 std::shared_ptr<hndp::Model> LoadModel(const std::string& path) {

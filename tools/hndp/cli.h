@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "hndp/io/error.h"
+#include "hndp/io/format.h"
 
 namespace hndp {
 class Model;
@@ -68,6 +69,6 @@ void RunMpiJob(const std::function<void()>& command);
 void CheckOutputPath(const std::string& path, const std::string& flag);
 
 // printf into a std::string (report lines; at most 511 characters).
-std::string Format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
+using hndp::io::Format;
 
 }  // namespace hndp::cli

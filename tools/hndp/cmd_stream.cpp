@@ -16,7 +16,6 @@
 #include <string>
 #include <vector>
 
-#include "bus_spec.h"
 #include "cli.h"
 #include "hndp/bridge/bus_load.h"
 #include "hndp/bridge/candump_log.h"
@@ -27,6 +26,10 @@
 #include "hndp/bridge/sim_bus.h"
 #include "hndp/bridge/socketcan.h"
 #include "hndp/bridge/streamer.h"
+#include "hndp/deploy/bus_spec.h"
+#include "hndp/deploy/drive_session.h"
+#include "hndp/deploy/sim_fault.h"
+#include "hndp/deploy/trajectory_csv.h"
 #include "hndp/io/comma_list.h"
 #include "hndp/kinematics.h"
 #include "hndp/model.h"
@@ -39,6 +42,11 @@ namespace {
 
 using hndp::cli::UserError;
 namespace hb = hndp::bridge;
+using hndp::deploy::CsvTrajectory;
+using hndp::deploy::kMaxHoldSeconds;
+using hndp::deploy::kMaxPeriod;
+using hndp::deploy::kMinPeriod;
+using hndp::deploy::SimFault;
 
 struct StreamCliOptions {
   std::string model, image, trajectory, bus = "sim", config, log;
@@ -49,150 +57,11 @@ struct StreamCliOptions {
   std::vector<std::string> sim_faults;
 };
 
-// --sim-fault KIND:NODE:T — inject into the simulated drive NODE at T seconds
-// after streaming starts. KIND: emcy (EMCY 0x2310, drive goes to Fault),
-// heartbeat (stops its heartbeat), freeze (position stalls), drop (deaf and
-// mute); busoff:T takes the master's controller off the bus for 50 ms.
-struct SimFault {
-  std::string kind;
-  int joint = -1;
-  double at = 0;
-  bool done = false;
-};
-
-std::vector<SimFault> ParseSimFaults(const std::vector<std::string>& specs,
-                                     const hb::BusConfig& cfg) {
-  std::vector<SimFault> out;
-  for (const std::string& spec : specs) {
-    SimFault f;
-    std::vector<std::string> parts;
-    std::stringstream ss(spec);
-    std::string p;
-    while (std::getline(ss, p, ':')) parts.push_back(p);
-    const std::string bad = "--sim-fault '" + spec + "': ";
-    if (parts.empty()) throw UserError(bad + "expected KIND:NODE:T or busoff:T");
-    f.kind = parts[0];
-    std::string t;
-    if (f.kind == "busoff") {
-      if (parts.size() != 2) throw UserError(bad + "expected busoff:T");
-      t = parts[1];
-    } else if (f.kind == "emcy" || f.kind == "heartbeat" || f.kind == "freeze" ||
-               f.kind == "drop") {
-      if (parts.size() != 3) throw UserError(bad + "expected " + f.kind + ":NODE:T");
-      char* end = nullptr;
-      const long node = std::strtol(parts[1].c_str(), &end, 10);
-      for (int j = 0; j < cfg.joints; ++j)
-        if (end && *end == '\0' && cfg.joint[j].node_id == node) f.joint = j;
-      if (f.joint < 0) throw UserError(bad + "node '" + parts[1] + "' is not in the bus config");
-      t = parts[2];
-    } else {
-      throw UserError(bad + "unknown kind '" + f.kind +
-                      "' (emcy, heartbeat, freeze, drop, busoff)");
-    }
-    char* end = nullptr;
-    f.at = std::strtod(t.c_str(), &end);
-    if (t.empty() || *end != '\0' || !(f.at >= 0))
-      throw UserError(bad + "time '" + t + "' is not a number of seconds >= 0");
-    out.push_back(f);
-  }
-  return out;
-}
-
 std::atomic<hb::Streamer*> g_streamer{nullptr};
 std::atomic<bool> g_interrupted{false};
 extern "C" void OnSigint(int) {
   g_interrupted.store(true);
   if (hb::Streamer* s = g_streamer.load()) s->RequestStop();
-}
-
-// A trajectory CSV: header "t,<joints>" (seconds; point i at t_i) or
-// "k,q_0,..." (index; period from --period). One row per point.
-struct CsvTrajectory {
-  std::vector<float> q;
-  int points = 0, dof = 0;
-  double period = 0;
-};
-
-// Streaming ceilings: one point per 0.1 ms .. 1 s, a final hold of at most 10 min,
-// at most 1e6 points (a 5.5 h trajectory at 50 Hz).
-constexpr double kMinPeriod = 1e-4, kMaxPeriod = 1;
-constexpr double kMaxHoldSeconds = 600;
-constexpr int kMaxCsvPoints = 1000000;
-
-CsvTrajectory ReadTrajectoryCsv(const std::string& path, int dof, double k_period) {
-  std::ifstream in(path);
-  if (!in) throw UserError(path + ": cannot open the trajectory");
-  std::string line;
-  if (!std::getline(in, line))
-    throw UserError(path + ":1: empty file (expected a header 't,j1..' or 'k,q_0..')");
-  std::vector<std::string> header;
-  {
-    std::stringstream ss(line);
-    std::string c;
-    while (std::getline(ss, c, ',')) header.push_back(c);
-  }
-  if (header.empty() || (header[0] != "t" && header[0] != "k"))
-    throw UserError(path + ":1: first column must be 't' (seconds) or 'k' (point index), got '" +
-                    (header.empty() ? "" : header[0]) + "'");
-  const bool timed = header[0] == "t";
-  if (static_cast<int>(header.size()) - 1 != dof)
-    throw UserError(path + ":1: " + std::to_string(header.size() - 1) +
-                    " joint columns, the bus config has " + std::to_string(dof) + " joints");
-  CsvTrajectory t;
-  t.dof = dof;
-  std::vector<double> times;
-  int no = 1;
-  while (std::getline(in, line)) {
-    ++no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    std::stringstream ss(line);
-    std::string cell;
-    int col = 0;
-    std::vector<double> row;
-    while (std::getline(ss, cell, ',')) {
-      char* end = nullptr;
-      errno = 0;
-      const double v = std::strtod(cell.c_str(), &end);
-      if (cell.empty() || end != cell.c_str() + cell.size() || errno == ERANGE || !std::isfinite(v))
-        throw UserError(
-            path + ":" + std::to_string(no) + ": column " + std::to_string(col + 1) + " '" +
-            (col < static_cast<int>(header.size()) ? header[static_cast<size_t>(col)] : "?") +
-            "' is not a number ('" + cell + "')");
-      row.push_back(v);
-      ++col;
-    }
-    if (col != dof + 1)
-      throw UserError(path + ":" + std::to_string(no) + ": " + std::to_string(col) +
-                      " columns, expected " + std::to_string(dof + 1));
-    if (t.points >= kMaxCsvPoints)
-      throw UserError(path + ":" + std::to_string(no) + ": more than " +
-                      std::to_string(kMaxCsvPoints) + " trajectory points");
-    times.push_back(row[0]);
-    for (int j = 0; j < dof; ++j)
-      t.q.push_back(static_cast<float>(row[static_cast<size_t>(j + 1)]));
-    ++t.points;
-  }
-  if (t.points < 2)
-    throw UserError(path + ": need at least 2 trajectory points, got " + std::to_string(t.points));
-  t.period = timed ? times[1] - times[0] : k_period;
-  if (!(t.period > 0)) throw UserError(path + ":3: time must increase ('t' column)");
-  if (timed && (t.period < kMinPeriod || t.period > kMaxPeriod))
-    throw UserError(path + ":3: time step " + hndp::trainer::ShortNumber(t.period) +
-                    " s: must be in [" + hndp::trainer::ShortNumber(kMinPeriod) + ", " +
-                    hndp::trainer::ShortNumber(kMaxPeriod) + "] s");
-  if (timed) {
-    for (int i = 1; i < t.points; ++i) {
-      if (std::fabs((times[static_cast<size_t>(i)] - times[static_cast<size_t>(i - 1)]) -
-                    t.period) > 1e-6 * std::max(1.0, t.period * 1e3))
-        throw UserError(
-            path + ":" + std::to_string(i + 2) + ": time step " +
-            std::to_string(times[static_cast<size_t>(i)] - times[static_cast<size_t>(i - 1)]) +
-            " s differs from the first step " + std::to_string(t.period) +
-            " s (uniform sampling required)");
-    }
-  }
-  return t;
 }
 
 void PrintViolations(const hndp::SafetyReport& r, const char* const* names) {
@@ -221,7 +90,10 @@ void RunStream(const StreamCliOptions& o) {
 
   hb::BusConfig cfg;
   std::string err;
-  const std::string config_path = o.config.empty() ? HNDP_BRIDGE_DEFAULT_CONFIG : o.config;
+  const std::string config_path =
+      o.config.empty() ? hndp::deploy::DefaultBusConfigPath() : o.config;
+  if (config_path.empty())
+    throw UserError("no bus config: pass --config FILE (e.g. share/hndp/panda_bus.json)");
   if (!hb::LoadBusConfig(config_path, &cfg, &err)) throw UserError(err);
   if (o.max_bus_load > 0) cfg.max_bus_load = o.max_bus_load;
 
@@ -247,11 +119,12 @@ void RunStream(const StreamCliOptions& o) {
   hndp::deploy::BusSpec bus_spec;
   if (!hndp::deploy::ParseBusSpec(o.bus, &bus_spec, &err))
     throw UserError("--bus " + o.bus + ": " + err);
-  std::vector<SimFault> faults = ParseSimFaults(o.sim_faults, cfg);
+  std::vector<SimFault> faults = hndp::deploy::ParseSimFaults(o.sim_faults, cfg);
   if (!faults.empty() && bus_spec.kind != hndp::deploy::BusSpec::Kind::kSim)
     throw UserError("--sim-fault: only with --bus sim");
   CsvTrajectory csv;
-  if (!o.trajectory.empty()) csv = ReadTrajectoryCsv(o.trajectory, cfg.joints, o.period);
+  if (!o.trajectory.empty())
+    csv = hndp::deploy::ReadTrajectoryCsv(o.trajectory, cfg.joints, o.period);
   cv::Mat image;
   if (model) {
     const int ch = model->image().channels;

@@ -5,3 +5,6 @@ add_executable(stream_bench stream_bench.cpp)
 hndp_target_defaults(stream_bench)
 target_include_directories(stream_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/bridge)
 target_link_libraries(stream_bench PRIVATE hndp::firmware_bridge benchmark::benchmark)
+# The shipped bus layout, read from the source tree (as the bridge tests do).
+target_compile_definitions(stream_bench PRIVATE
+  HNDP_BRIDGE_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/firmware_bridge/config/panda_bus.json")

@@ -2,7 +2,7 @@
 # so it also runs in HNDP_RUNTIME_ONLY and cross (aarch64) builds.
 if(TARGET hndp-run)
   hndp_add_gtest(NAME hndp_run_test SOURCES hndp_run_test.cpp
-    LIBS hndp_deploy hndp::recording hndp_test_command hndp_test_scratch_dir LABELS bridge)
+    LIBS hndp::deploy hndp_test_command hndp_test_scratch_dir LABELS bridge)
   # Cross builds: hndp-run runs under the emulator too (qemu-aarch64 -L ...).
   list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " _hndp_run_emulator)
   target_compile_definitions(hndp_run_test PRIVATE HNDP_RUN_EXE="$<TARGET_FILE:hndp-run>"

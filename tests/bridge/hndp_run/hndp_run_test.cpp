@@ -15,15 +15,15 @@
 #include "run_command.h"
 #include "scratch_dir.h"
 
-#include "bus_spec.h"
 #include "hndp/bridge/candump_log.h"
 #include "hndp/bridge/canopen.h"
 #include "hndp/bridge/cia402.h"
+#include "hndp/deploy/bus_spec.h"
+#include "hndp/deploy/image_io.h"
 #include "hndp/model.h"
 #include "hndp/model_builder.h"
 #include "hndp/policy.h"
 #include "hndp/recording.h"
-#include "image_io.h"
 
 namespace {
 

@@ -16,9 +16,9 @@
 #include "run_command.h"
 #include "scratch_dir.h"
 
+#include "hndp/deploy/image_io.h"
 #include "hndp/model_builder.h"
 #include "hndp/recording.h"
-#include "image_io.h"
 
 namespace {
 

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "fuzz_scratch.h"
-#include "image_io.h"
+#include "hndp/deploy/image_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const hndp::fuzz::ScratchFolder scratch("image_stb");

@@ -1,16 +1,12 @@
-// Ceilings on every size a user types (config fields, CLI flags, dataset
-// fields), checked before any allocation or work. One message shape for all:
-// "must be in [lo, hi], got v" (docs/FORMATS.md, "Ceilings").
+// Ceilings on every size a user types: hndp::io's (deploy/io,
+// hndp/io/input_range.h); these names stay for the trainer's callers.
 #pragma once
 
-#include <string>
+#include "hndp/io/input_range.h"
 
 namespace hndp::trainer {
 
-// "" when lo <= v <= hi (and v is finite), else "must be in [lo, hi], got v".
-std::string OutOfRange(double v, double lo, double hi);
-
-// The fewest digits that read back as `v` ("0.02", "1e+06").
-std::string ShortNumber(double v);
+using io::OutOfRange;
+using io::ShortNumber;
 
 }  // namespace hndp::trainer

@@ -1,4 +1,4 @@
-#include "image_io.h"
+#include "hndp/deploy/image_io.h"
 
 #include <dlfcn.h>
 #include <unistd.h>

@@ -1,4 +1,4 @@
-#include "drive_session.h"
+#include "hndp/deploy/drive_session.h"
 
 #include <chrono>
 #include <cmath>
@@ -7,7 +7,6 @@
 
 #include <unistd.h>
 
-#include "bus_spec.h"
 #include "hndp/bridge/candump_log.h"
 #include "hndp/bridge/clock.h"
 #include "hndp/bridge/inproc_bus.h"
@@ -15,6 +14,7 @@
 #include "hndp/bridge/sim_bus.h"
 #include "hndp/bridge/socketcan.h"
 #include "hndp/bridge/streamer.h"
+#include "hndp/deploy/bus_spec.h"
 
 namespace hndp::deploy {
 
@@ -40,7 +40,8 @@ struct DriveSession::World {
 };
 
 std::string DefaultBusConfigPath() {
-  // Installed: <prefix>/bin/hndp-run -> <prefix>/share/hndp/panda_bus.json.
+  // Installed: <prefix>/bin/hndp-run -> <prefix>/share/hndp/panda_bus.json;
+  // the build tree has the same layout (build/tools/share/hndp).
   char exe[4096];
   const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
   if (n > 0) {
@@ -50,10 +51,6 @@ std::string DefaultBusConfigPath() {
     const std::string installed = dir + "/../share/hndp/panda_bus.json";
     if (::access(installed.c_str(), R_OK) == 0) return installed;
   }
-#ifdef HNDP_BRIDGE_DEFAULT_CONFIG
-  // Build tree: the shipped config in the source tree.
-  if (::access(HNDP_BRIDGE_DEFAULT_CONFIG, R_OK) == 0) return HNDP_BRIDGE_DEFAULT_CONFIG;
-#endif
   return "";
 }
 

@@ -1,10 +1,10 @@
-#include "hndp/trainer/input_range.h"
+#include "hndp/io/input_range.h"
 
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
-namespace hndp::trainer {
+namespace hndp::io {
 
 std::string ShortNumber(double v) {
   char buf[64];
@@ -26,4 +26,4 @@ std::string OutOfRange(double v, double lo, double hi) {
   return "must be in [" + ShortNumber(lo) + ", " + ShortNumber(hi) + "], got " + ShortNumber(v);
 }
 
-}  // namespace hndp::trainer
+}  // namespace hndp::io

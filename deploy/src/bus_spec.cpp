@@ -1,4 +1,4 @@
-#include "bus_spec.h"
+#include "hndp/deploy/bus_spec.h"
 
 #include <net/if.h>
 

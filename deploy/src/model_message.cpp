@@ -1,4 +1,4 @@
-#include "model_message.h"
+#include "hndp/deploy/model_message.h"
 
 namespace hndp::deploy {
 

@@ -83,8 +83,8 @@ class DriveSession {
   double hold_s_ = 0.5;
 };
 
-// The shipped Panda bus layout: <exe dir>/../share/hndp/panda_bus.json when
-// installed, else the source tree's copy; empty if neither exists.
+// The shipped Panda bus layout, <exe dir>/../share/hndp/panda_bus.json
+// (installed, and in the build tree); empty if it is not there.
 std::string DefaultBusConfigPath();
 
 // The sim bus layout for a robot: nodes 1..dof, joint names from the model,
