@@ -8,6 +8,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cinttypes>
 #include <climits>
@@ -22,6 +24,7 @@
 
 #include "hndp/fnv1a.h"
 #include "hndp/io/atomic_file.h"
+#include "hndp/io/input_range.h"
 #include "hndp/io/utc_clock.h"
 #include "hndp/version.h"
 
@@ -209,6 +212,29 @@ RecordingError CheckRun(const RecordedRun& r, const RecordingHeader& h) {
 
 // ---------------------------------------------------------------- reading
 
+// The line of the first number literal in `text` that overflows a double
+// ("1e400"), as a string; "1" if none is found.
+std::string NumberOverflowLine(const std::string& text) {
+  int line = 1;
+  for (size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '\n') ++line;
+    if (text[i] == '"') {  // skip strings: digits in them are not numbers
+      for (++i; i < text.size() && text[i] != '"'; ++i)
+        if (text[i] == '\\') ++i;
+      continue;
+    }
+    if ((text[i] == '-' || std::isdigit(static_cast<unsigned char>(text[i]))) &&
+        (i == 0 || std::strchr(" \t\r\n:,[", text[i - 1]))) {
+      const char* start = text.c_str() + i;
+      char* end = nullptr;
+      const double v = std::strtod(start, &end);
+      if (end != start && !std::isfinite(v)) return std::to_string(line);
+      i += size_t(end > start ? end - start - 1 : 0);
+    }
+  }
+  return "1";
+}
+
 // Small typed accessors that name the JSON path in their errors.
 struct Field {
   const std::string& file;
@@ -308,7 +334,10 @@ RecordingError ReadCsv(const std::string& path, const std::string& display,
   const size_t cols = expected.size();
   int rows = 0;
   values->clear();
-  values->reserve(size_t(expected_rows > 0 ? expected_rows : 0) * cols);
+  // A row is at least one character and a separator per column: never
+  // reserve more than the file can hold, whatever recording.json claims.
+  const size_t rows_fit = text.size() / (2 * cols) + 1;
+  values->reserve(std::min(size_t(expected_rows > 0 ? expected_rows : 0), rows_fit) * cols);
   while (std::getline(in, line)) {
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -396,6 +425,11 @@ RecordingError ReadRun(const std::string& dir, const std::string& file, const js
     f.Bad(p + "verdict.", "safety", "must be \"ok\" or \"unsafe\"");
   r->safety_ok = safety == "ok";
   if (!(r->period > 0)) f.Bad(p + "trajectory.", "period", "must be > 0");
+  // Ceilings before any file is read: the counts size the CSV buffers.
+  if (const std::string bad = io::OutOfRange(r->points, 1, kMaxRecordedPoints); !bad.empty())
+    f.Bad(p + "trajectory.", "points", bad.c_str());
+  if (const std::string bad = io::OutOfRange(cycles, 0, kMaxRecordedCycles); !bad.empty())
+    f.Bad(p + "stream.", "cycles", bad.c_str());
   if (size_t(r->dof) != header.joint_names.size())
     f.Bad(p + "trajectory.", "dof",
           ("must equal the robot's " + std::to_string(header.joint_names.size()) + " joints")
@@ -557,6 +591,10 @@ RecordingError ReadRecordingImpl(const std::string& dir, Recording* out) {
       why = pe.what();
       const size_t at = why.find("parse error");
       if (at != std::string::npos) why = why.substr(at);
+    } catch (const json::out_of_range&) {
+      // A number past double's range (1e400) is nlohmann's 406, not a parse_error.
+      return Err(Code::kBadJson,
+                 file + ":" + NumberOverflowLine(text) + ": a number past the range of a double");
     }
     return Err(Code::kBadJson, file + ": " + why);
   }

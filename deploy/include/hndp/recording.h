@@ -31,6 +31,13 @@ namespace hndp {
 // The recording format version this code writes and the newest it reads.
 inline constexpr int kRecordingSchemaVersion = 1;
 
+// Ceilings ReadRecording checks before it reads a run's CSVs (a typed
+// "points": 1073741824 is a kBadField naming the field, not an allocation):
+// as many points as a streamed trajectory CSV may have (docs/BRIDGE.md), and
+// that many bus cycles again for the final hold at any rate.
+inline constexpr int kMaxRecordedPoints = 1000000;
+inline constexpr int kMaxRecordedCycles = 2 * kMaxRecordedPoints;
+
 enum class RecordingErrorCode : int {
   kOk = 0,
   kIoError,           // cannot create/read/write/rename

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -330,6 +331,44 @@ TEST_F(Corrupted, ReplacedImageIsAHashMismatch) {
   RecordingError e = ReadBack();
   EXPECT_EQ(e.code, Code::kHashMismatch);
   EXPECT_NE(e.message.find("image.png"), std::string::npos) << e.message;
+}
+
+TEST_F(Corrupted, HugePointCountIsRefusedBeforeAnyAllocation) {
+  // 2^30 points once made ReadRecording reserve tens of GB and fail as bad_alloc.
+  Edit(dir + "/recording.json", "\"points\": 5", "\"points\": 1073741824");
+  RecordingError e = ReadBack();
+  EXPECT_EQ(e.code, Code::kBadField);
+  EXPECT_EQ(e.message, dir +
+                           "/recording.json: runs[0].trajectory.points: must be in [1, 1000000], "
+                           "got 1073741824");
+  Edit(dir + "/recording.json", "\"points\": 1073741824", "\"points\": 5");
+  Edit(dir + "/recording.json", "\"cycles\": 4", "\"cycles\": 1073741824");
+  e = ReadBack();
+  EXPECT_EQ(e.code, Code::kBadField);
+  EXPECT_EQ(e.message, dir +
+                           "/recording.json: runs[0].stream.cycles: must be in [0, 2000000], "
+                           "got 1073741824");
+}
+
+TEST_F(Corrupted, CountWithinTheCeilingButPastTheFileIsARowCountMismatch) {
+  Edit(dir + "/recording.json", "\"points\": 5", "\"points\": 1000000");
+  RecordingError e = ReadBack();
+  EXPECT_EQ(e.code, Code::kRowCountMismatch);
+  EXPECT_NE(e.message.find("5 data rows, recording.json says 1000000"), std::string::npos)
+      << e.message;
+}
+
+TEST_F(Corrupted, NumberPastDoubleRangeIsOneLineNamingTheFileAndLine) {
+  // nlohmann reports 1e400 as out_of_range (not a parse_error); its text must not leak.
+  const std::string text = Read(dir + "/recording.json");
+  const size_t at = text.find("\"period\": 0.02");
+  ASSERT_NE(at, std::string::npos);
+  const int line = 1 + int(std::count(text.begin(), text.begin() + long(at), '\n'));
+  Edit(dir + "/recording.json", "\"period\": 0.02", "\"period\": 1e400");
+  RecordingError e = ReadBack();
+  EXPECT_EQ(e.code, Code::kBadJson);
+  EXPECT_EQ(e.message, dir + "/recording.json:" + std::to_string(line) +
+                           ": a number past the range of a double");
 }
 
 TEST_F(Corrupted, AppendRefusesACorruptedRecordingAndLeavesItAlone) {
