@@ -29,6 +29,7 @@ add_library(hndp_deploy STATIC
   src/image_io.cpp
   src/image_io_stb.cpp
   src/model_message.cpp
+  src/program_dir.cpp
   src/replay.cpp
   src/sim_fault.cpp
   src/trajectory_csv.cpp)

@@ -1,4 +1,4 @@
-// Recording folder writer and reader (runtime/include/hndp/recording.h,
+// Recording folder writer and reader (deploy/include/hndp/recording.h,
 // format in docs/RECORDING.md). JSON through nlohmann/json (header only);
 // CSV by hand so that every bad cell can be reported by file, line and column.
 #include "hndp/recording.h"

@@ -1,11 +1,12 @@
 #include "hndp/deploy/image_io.h"
 
 #include <dlfcn.h>
-#include <unistd.h>
 
 #include <stb/stb_image.h>
 #include <stb/stb_image_write.h>
 #include <cstring>
+
+#include "hndp/deploy/program_dir.h"
 
 namespace hndp::deploy {
 namespace {
@@ -13,15 +14,6 @@ namespace {
 // Entry points of libhndp_camera_opencv.so (camera_opencv.cpp).
 using GrabFn = int (*)(const char*, int, int*, int*, unsigned char**, char*, int);
 using FreeFn = void (*)(unsigned char*);
-
-std::string ExeDir() {
-  char exe[4096];
-  const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
-  if (n <= 0) return ".";
-  exe[n] = '\0';
-  std::string dir(exe);
-  return dir.substr(0, dir.find_last_of('/'));
-}
 
 }  // namespace
 
@@ -53,7 +45,7 @@ bool LoadImageFile(const std::string& path, int channels, Image* out, std::strin
 bool GrabCameraFrame(const std::string& device, int channels, Image* out, std::string* error) {
   // The OpenCV camera plugin, loaded only now: next to the executable (build
   // tree) or in <prefix>/lib/hndp (installed).
-  const std::string dir = ExeDir();
+  const std::string dir = ProgramDir();
   void* lib = nullptr;
   std::string tried;
   for (const std::string& p :

@@ -185,7 +185,7 @@ RunResult ReplayRun(const Model& model, Policy& policy, const Recording& rec,
     dopt.bus = "sim";
     dopt.sim_start = run.q;
     if (!drives.Open(model.robot(), joints, 1.0 / now.period, dopt, &error) ||
-        !drives.Enable(&error)) {
+        !drives.BringUp(&error) || !drives.Enable(&error)) {
       r.reasons.push_back("sim drives: " + error);  // "drive bring-up failed: ..."
     } else {
       StreamLog log;

@@ -229,7 +229,8 @@ int Run(int argc, char** argv) {
     if (!drives.Close(&log_error)) std::fprintf(stderr, "hndp-run: error: %s\n", log_error.c_str());
     Fail(message);
   };
-  if (!drives.Open(model->robot(), names, 1.0 / model->head().control_period, dopt, &error))
+  if (!drives.Open(model->robot(), names, 1.0 / model->head().control_period, dopt, &error) ||
+      !drives.BringUp(&error))
     fail("--bus " + args.bus + ": " + error);
   const std::vector<double> q0 = drives.measured();
   Say("drives  %d on %s, joint state", drives.config().joints, args.bus.c_str());

@@ -5,38 +5,27 @@
 #include <opencv2/imgproc.hpp>
 
 #include <atomic>
-#include <cerrno>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
-#include <cstdlib>
-#include <fstream>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "cli.h"
 #include "hndp/bridge/bus_load.h"
-#include "hndp/bridge/candump_log.h"
-#include "hndp/bridge/canopen.h"
-#include "hndp/bridge/inproc_bus.h"
-#include "hndp/bridge/master.h"
 #include "hndp/bridge/realtime.h"
-#include "hndp/bridge/sim_bus.h"
-#include "hndp/bridge/socketcan.h"
-#include "hndp/bridge/streamer.h"
 #include "hndp/deploy/bus_spec.h"
 #include "hndp/deploy/drive_session.h"
 #include "hndp/deploy/sim_fault.h"
 #include "hndp/deploy/trajectory_csv.h"
 #include "hndp/io/comma_list.h"
+#include "hndp/io/input_range.h"
 #include "hndp/kinematics.h"
 #include "hndp/model.h"
 #include "hndp/policy.h"
 #include "hndp/safety.h"
 #include "hndp/trainer/image_file.h"
-#include "hndp/trainer/input_range.h"
 
 namespace {
 
@@ -57,11 +46,10 @@ struct StreamCliOptions {
   std::vector<std::string> sim_faults;
 };
 
-std::atomic<hb::Streamer*> g_streamer{nullptr};
-std::atomic<bool> g_interrupted{false};
+// Ctrl-C while streaming: quick stop (the session's stop is signal safe).
+std::atomic<hndp::deploy::DriveSession*> g_drives{nullptr};
 extern "C" void OnSigint(int) {
-  g_interrupted.store(true);
-  if (hb::Streamer* s = g_streamer.load()) s->RequestStop();
+  if (hndp::deploy::DriveSession* d = g_drives.load()) d->RequestStop();
 }
 
 void PrintViolations(const hndp::SafetyReport& r, const char* const* names) {
@@ -82,10 +70,9 @@ void RunStream(const StreamCliOptions& o) {
   if (!o.model.empty() && o.image.empty()) throw UserError("--model needs --image");
   if (!(o.rate >= 1.0 && o.rate <= 1000.0)) throw UserError("--rate: must be in 1..1000 Hz");
   // Ceilings before any work (docs/BRIDGE.md): a typed 1e9 is an error, not std::bad_alloc.
-  if (const std::string bad = hndp::trainer::OutOfRange(o.hold, 0, kMaxHoldSeconds); !bad.empty())
+  if (const std::string bad = hndp::io::OutOfRange(o.hold, 0, kMaxHoldSeconds); !bad.empty())
     throw UserError("--hold: " + bad + " s");
-  if (const std::string bad = hndp::trainer::OutOfRange(o.period, kMinPeriod, kMaxPeriod);
-      !bad.empty())
+  if (const std::string bad = hndp::io::OutOfRange(o.period, kMinPeriod, kMaxPeriod); !bad.empty())
     throw UserError("--period: " + bad + " s");
 
   hb::BusConfig cfg;
@@ -137,79 +124,54 @@ void RunStream(const StreamCliOptions& o) {
     if (ch == 3) cv::cvtColor(image, image, cv::COLOR_BGR2RGB);
   }
 
-  // ---- transport
-  hb::MonotonicClock mono;
-  hb::VirtualClock vclock(1000000000);
-  std::unique_ptr<hb::InProcBus> bus;
-  std::unique_ptr<hb::SimDriveBank> drives;
-  std::unique_ptr<hb::InProcBusClock> bus_clock;
-  hb::SocketCanEndpoint socket;
-  hb::CanEndpoint* port = nullptr;
-  hb::InProcPort* master_port = nullptr;  // --bus sim: the master's port on the in-process bus
-  hb::Clock* clock = &mono;
-  std::string iface = cfg.interface;
+  // ---- the drives: configured and read, still disabled (hndp::deploy)
+  if (o.virtual_time && bus_spec.kind != hndp::deploy::BusSpec::Kind::kSim)
+    throw UserError("--virtual-time: only with --bus sim");
+  hndp::deploy::DriveOptions dopt;
+  dopt.bus = o.bus;
+  dopt.config = &cfg;
+  dopt.can_log = o.log;
+  dopt.sim_wall_clock = !o.virtual_time;
+  dopt.sim_faults = faults;
+  dopt.hold_s = o.hold;
   if (bus_spec.kind == hndp::deploy::BusSpec::Kind::kSim) {
-    std::vector<double> q0(static_cast<size_t>(cfg.joints), 0.0);
+    dopt.sim_start.assign(static_cast<size_t>(cfg.joints), 0.0);
     if (!o.sim_start.empty()) {
-      q0 = hndp::io::ParseNumberList(o.sim_start, "--sim-start");
-      if (static_cast<int>(q0.size()) != cfg.joints)
+      dopt.sim_start = hndp::io::ParseNumberList(o.sim_start, "--sim-start");
+      if (static_cast<int>(dopt.sim_start.size()) != cfg.joints)
         throw UserError("--sim-start: expected " + std::to_string(cfg.joints) + " values, got " +
-                        std::to_string(q0.size()));
+                        std::to_string(dopt.sim_start.size()));
     } else if (!o.trajectory.empty()) {
-      for (int j = 0; j < cfg.joints; ++j)
-        q0[static_cast<size_t>(j)] = csv.q[static_cast<size_t>(j)];
+      dopt.sim_start.assign(csv.q.begin(), csv.q.begin() + cfg.joints);  // its first point
     } else {
       for (int j = 0; j < cfg.joints && j < hndp::kPandaDof; ++j)
-        q0[static_cast<size_t>(j)] = hndp::kPandaHome[j];
+        dopt.sim_start[static_cast<size_t>(j)] = hndp::kPandaHome[j];
     }
-    bus = std::make_unique<hb::InProcBus>();
-    drives = std::make_unique<hb::SimDriveBank>(*bus, cfg, robot.limits, q0.data());
-    if (o.virtual_time) {
-      bus->DriveWith(vclock);
-      clock = &vclock;
-    } else {
-      bus_clock = std::make_unique<hb::InProcBusClock>(mono, *bus);
-      clock = bus_clock.get();
-    }
-    drives->PowerOn(clock->Now());
-    master_port = bus->AddEndpoint();
-    port = master_port;
-  } else {
-    iface = bus_spec.interface;
-    if (o.virtual_time) throw UserError("--virtual-time: only with --bus sim");
-    if (!socket.Open(iface, {}, &err)) throw UserError("--bus " + o.bus + ": " + err);
-    port = &socket;
   }
-  hb::CandumpWriter log;
-  std::unique_ptr<hb::LoggingEndpoint> logged;
-  if (!o.log.empty()) {
-    if (!log.Open(o.log, iface, &err)) throw UserError(err);
-    logged = std::make_unique<hb::LoggingEndpoint>(*port, log, *clock);
-    port = logged.get();
+  hndp::deploy::DriveSession drives;
+  std::vector<std::string> joint_names(names.begin(), names.end());
+  if (!drives.Open(robot, joint_names, o.rate, dopt, &err)) {
+    if (drives.failed_stage() == hndp::deploy::DriveStage::kTransport)
+      throw UserError("--bus " + o.bus + ": " + err);
+    throw UserError(err);
   }
-
-  // ---- connect, read the joint state
-  hb::CanopenMaster master(*port, *clock, cfg, robot.limits, o.rate);
   const hb::BusLoad load = hb::EstimateBusLoad(cfg, o.rate);
   std::printf(
       "bus:        %s, %d nodes, %u kbit/s, %.0f Hz: estimated load %.1f%% (worst-case stuffing, "
       "limit %.0f%%)\n",
       o.bus.c_str(), cfg.joints, cfg.bitrate / 1000, o.rate, 100 * load.load,
       100 * cfg.max_bus_load);
+  // The master's fault in the words of `hndp stream`: "bring-up: <why> [<cause>]".
   auto fail = [&](const char* stage) {
-    const hb::FaultReport& f = master.fault();
-    std::string e;
-    log.Close(&e);
+    const hb::FaultReport& f = drives.fault();
     throw UserError(std::string(stage) + ": " + f.message + " [" + hb::FaultCauseName(f.cause) +
                     "]");
   };
-  if (!master.Connect()) fail("bring-up");
-  std::vector<double> q0(static_cast<size_t>(cfg.joints));
+  if (!drives.BringUp(&err)) fail("bring-up");
+  const std::vector<double>& q0 = drives.measured();
   std::printf("joint state:");
-  for (int j = 0; j < cfg.joints; ++j) {
-    q0[static_cast<size_t>(j)] = master.measured_rad(j);
+  for (int j = 0; j < cfg.joints; ++j)
     std::printf(" %s=%.4f", cfg.joint[j].name, q0[static_cast<size_t>(j)]);
-  }
   std::printf(" rad\n");
 
   // ---- the trajectory: infer or CSV, then the safety check
@@ -249,46 +211,25 @@ void RunStream(const StreamCliOptions& o) {
   // ---- enable, stream
   const hb::RealtimeResult rt = hb::EnterRealtime(o.priority, o.lock_memory);
   if (!rt.warnings.empty()) std::fprintf(stderr, "hndp: %s", rt.warnings.c_str());
-  if (!master.Enable()) fail("enable");
-  hb::TrajectoryFeed feed(traj);
-  hb::StreamOptions so;
-  so.hold_s = o.hold;
-  hb::Streamer streamer(master, *clock, so);
-  g_streamer.store(&streamer);
+  if (!drives.Enable(&err)) fail("enable");
+  g_drives.store(&drives);
   auto previous = std::signal(SIGINT, OnSigint);
-  streamer.Start(feed);
-  const int64_t t_start = clock->Now();
-  hb::StreamState end;
-  while ((end = streamer.Step()) == hb::StreamState::kRunning ||
-         end == hb::StreamState::kStopping) {
-    const double t = static_cast<double>(clock->Now() - t_start) * 1e-9;
-    for (SimFault& f : faults) {
-      if (f.done || t < f.at) continue;
-      f.done = true;
-      if (f.kind == "busoff") {
-        bus->InjectBusOff(master_port, 50 * hb::kNsPerMs);
-      } else {
-        hb::SimDrive& d = drives->drive(f.joint);
-        if (f.kind == "emcy") d.InjectEmcy(hb::canopen::kEmcyOverCurrent, clock->Now());
-        if (f.kind == "heartbeat") d.InjectStopHeartbeat(true);
-        if (f.kind == "freeze") d.InjectFreezePosition(true);
-        if (f.kind == "drop") d.InjectDropFrames(true);
-      }
-      std::printf("injected:   %s at t = %.3f s\n", f.kind.c_str(), t);
-    }
-  }
+  hndp::deploy::StreamLog streamed;
+  const bool done = drives.Stream(traj, &streamed);
   std::signal(SIGINT, previous);
-  g_streamer.store(nullptr);
+  g_drives.store(nullptr);
+  for (const SimFault& f : streamed.injected)
+    std::printf("injected:   %s at t = %.3f s\n", f.kind.c_str(), f.at);
   // Let the final controlword reach the drives before the summary.
-  clock->SleepUntil(clock->Now() + static_cast<int64_t>(2e9 / o.rate));
+  drives.Wait(static_cast<int64_t>(2e9 / o.rate));
 
   // ---- summary
-  const hb::JitterSummary js = streamer.jitter();
+  const hb::JitterSummary& js = streamed.jitter;
   std::printf(
       "streamed:   %llu cycles (%.2f s at %.0f Hz, cubic Hermite between %.0f Hz points), %llu "
       "clamped targets\n",
-      static_cast<unsigned long long>(streamer.cycle()), streamer.cycle() / o.rate, o.rate,
-      1.0 / traj.period, static_cast<unsigned long long>(master.clamped_targets()));
+      static_cast<unsigned long long>(streamed.bus_cycles), streamed.bus_cycles / o.rate, o.rate,
+      1.0 / traj.period, static_cast<unsigned long long>(drives.clamped_targets()));
   std::printf(
       "jitter:     wake-up lateness min %.1f us, median %.1f us, p99 %.1f us, max %.1f us, %lld "
       "overruns (%s%s)\n",
@@ -298,24 +239,23 @@ void RunStream(const StreamCliOptions& o) {
   double worst = 0;
   int worst_joint = 0;
   for (int j = 0; j < cfg.joints; ++j) {
-    const double e = std::fabs(master.actual_rad(j) - traj.q(traj.points - 1, j));
+    const double e = std::fabs(drives.actual_rad(j) - traj.q(traj.points - 1, j));
     if (e > worst) worst = e, worst_joint = j;
   }
-  if (end == hb::StreamState::kDone) {
+  if (done) {
     std::printf(
         "final:      all %d drives at the last point (largest error %.2e rad on %s = %.1f counts); "
         "drives switched off (0x06)\n",
         cfg.joints, worst, cfg.joint[worst_joint].name,
         worst * cfg.joint[worst_joint].counts_per_rad);
   }
-  if (!o.log.empty()) {
-    const uint64_t lines = log.lines();
-    if (!log.Close(&err)) throw UserError(err);
+  const uint64_t frames = drives.can_log_frames();
+  if (!drives.Close(&err)) throw UserError(err);
+  if (!o.log.empty())
     std::printf("log:        %s (%llu frames, candump -l format)\n", o.log.c_str(),
-                static_cast<unsigned long long>(lines));
-  }
-  if (end != hb::StreamState::kDone) {
-    const hb::FaultReport& f = master.fault();
+                static_cast<unsigned long long>(frames));
+  if (!done) {
+    const hb::FaultReport& f = drives.fault();
     std::fprintf(stderr,
                  "hndp: stream stopped at cycle %llu: %s [%s]; quick stop sent to all nodes, then "
                  "disable voltage\n",

@@ -123,4 +123,35 @@ if(EXISTS ${prefix}/bin/hndp)
     message(FATAL_ERROR "package test: hndp --version printed '${v}', expected ${VERSION}")
   endif()
 endif()
+
+# ---- 6. installed data is found beside the installed program ---------------------
+# `hndp stream` without --config reads <prefix>/share/hndp/panda_bus.json (via
+# <bin>/../share/hndp), and no program has a build-machine path compiled in.
+if(EXISTS ${prefix}/bin/hndp)
+  # Ten points holding the Panda's home pose ('k' rows: one per --period).
+  set(csv "k,q_0,q_1,q_2,q_3,q_4,q_5,q_6\n")
+  foreach(k RANGE 0 9)
+    string(APPEND csv "${k},0,-0.7854,0,-2.3562,0,1.5708,0.7854\n")
+  endforeach()
+  file(WRITE ${WORK_DIR}/hold.csv "${csv}")
+  run(WHAT "installed hndp stream without --config"
+      COMMAND ${prefix}/bin/hndp stream --trajectory ${WORK_DIR}/hold.csv --bus sim
+              --virtual-time --hold 0.1 OUTPUT out)
+  string(FIND "${out}" "final:      all 7 drives at the last point" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "package test: installed hndp stream printed:\n${out}")
+  endif()
+endif()
+foreach(b IN LISTS EXPECT_BINS)
+  file(STRINGS ${prefix}/bin/${b} paths REGEX "panda_bus\\.json")
+  foreach(line IN LISTS paths)
+    foreach(bad IN LISTS FORBIDDEN)
+      string(FIND "${line}" "${bad}" at)
+      if(NOT at EQUAL -1)
+        message(FATAL_ERROR "package test: bin/${b} has a build machine's path compiled in:\n"
+                            "  ${line}")
+      endif()
+    endforeach()
+  endforeach()
+endforeach()
 file(REMOVE_RECURSE ${WORK_DIR})

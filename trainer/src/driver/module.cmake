@@ -16,5 +16,5 @@ target_sources(hndp_trainer PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/progress.cpp
   ${CMAKE_CURRENT_LIST_DIR}/hndp_driver.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pretrain.cpp)
-# The robot driver reads recordings (runtime/src/recording, its own library).
+# The robot driver reads recordings (deploy/recording, its own library).
 target_link_libraries(hndp_trainer PUBLIC hndp::recording)
