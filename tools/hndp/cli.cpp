@@ -13,6 +13,7 @@
 #include "hndp/model.h"
 #include "hndp/trainer/comm.h"
 #include "hndp/trainer/nn/parallel.h"
+#include "hndp/trainer/task.h"
 
 namespace hndp::cli {
 
@@ -30,6 +31,19 @@ std::shared_ptr<hndp::Model> LoadModel(const std::string& path) {
   const hndp::Status s = hndp::Model::Load(path.c_str(), model.get());
   if (s.ok()) return model;
   throw UserError(hndp::deploy::ModelFileError(path, hndp::StatusCodeName(s.code()), s.message()));
+}
+
+std::unique_ptr<hndp::trainer::Task> TaskFromFlag(const std::string& name,
+                                                  const std::string& flag) {
+  if (!hndp::trainer::HasTask(name))
+    throw UserError(flag + ": " + hndp::trainer::UnknownTaskMessage(name));
+  return hndp::trainer::MakeTask(name);
+}
+
+hndp::trainer::Split SplitFromFlag(const std::string& text) {
+  const std::optional<hndp::trainer::Split> split = hndp::trainer::FindSplit(text);
+  if (!split) throw UserError("--split: " + hndp::trainer::UnknownSplitMessage(text));
+  return *split;
 }
 
 void CheckOutputPath(const std::string& path, const std::string& flag) {

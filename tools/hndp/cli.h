@@ -26,6 +26,10 @@
 namespace hndp {
 class Model;
 }  // namespace hndp
+namespace hndp::trainer {
+class Task;
+enum class Split;
+}  // namespace hndp::trainer
 
 namespace hndp::cli {
 
@@ -56,6 +60,14 @@ std::vector<std::pair<std::string, RegisterFn>>& Registry();
 // Loads and checks a model file. A bad one is a UserError in hndp-run's form,
 // "model.hndp: hash_mismatch: content_hash is ...": the file once, then the code.
 std::shared_ptr<hndp::Model> LoadModel(const std::string& path);
+
+// The simulated task a flag names ("--task: unknown task 'x' (known: pour,
+// scoop, write)" for any other name).
+std::unique_ptr<hndp::trainer::Task> TaskFromFlag(const std::string& name,
+                                                  const std::string& flag = "--task");
+
+// The split --split names ("--split: split 'x' is not one of: train, test").
+hndp::trainer::Split SplitFromFlag(const std::string& text);
 
 // Runs a command that distributes its work over MPI ranks when launched by
 // mpirun or srun (hndp::trainer::JobScope, docs/SCALE.md). With several

@@ -44,13 +44,8 @@ void RunTable1Cmd(const BenchOptions& o) {
   t.tasks.clear();
   std::stringstream ss(o.tasks);
   std::string name;
-  const std::vector<std::string> known = TaskNames();
   while (std::getline(ss, name, ',')) {
-    bool ok = false;
-    for (const auto& k : known) ok |= k == name;
-    if (!ok)
-      throw hndp::cli::UserError("--tasks: unknown task '" + name +
-                                 "' (known: write, scoop, pour)");
+    if (!HasTask(name)) throw hndp::cli::UserError("--tasks: " + UnknownTaskMessage(name));
     t.tasks.push_back(name);
   }
   if (t.tasks.empty()) throw hndp::cli::UserError("--tasks: empty");
@@ -62,11 +57,7 @@ void RunTable1Cmd(const BenchOptions& o) {
   }
   TrainConfig cfg;
   if (!o.config.empty()) {
-    try {
-      cfg = ReadTrainConfig(o.config);
-    } catch (const ConfigError& e) {
-      throw hndp::cli::UserError(e.what());
-    }
+    cfg = ReadTrainConfig(o.config);
     t.config = &cfg;
   }
   std::stringstream ms(o.methods);
@@ -93,12 +84,7 @@ void RunTable1Cmd(const BenchOptions& o) {
   // Under mpirun the cells are shared among the ranks; rank 0 prints the table.
   const bool lead = TrainingComm().lead();
   if (!lead) t.progress = false;
-  Table1Result r;
-  try {
-    r = RunTable1(t);
-  } catch (const Table1Error& e) {
-    throw hndp::cli::UserError(e.what());
-  }
+  const Table1Result r = RunTable1(t);
   if (!lead) return;
   std::printf("%s", FormatTable1(r, o.trials).c_str());
   if (!o.out.empty())

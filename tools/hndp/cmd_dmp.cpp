@@ -20,13 +20,12 @@ namespace {
 
 using namespace hndp::trainer;
 
-// Runs `fn`, turning file-format and argument errors into one-line user errors.
+// Runs `fn`, turning the fit's refusal of a flag value (a robust loss, a
+// negative weight) into a one-line user error.
 template <typename Fn>
-auto Guard(Fn&& fn) -> decltype(fn()) {
+auto FlagGuard(Fn&& fn) -> decltype(fn()) {
   try {
     return fn();
-  } catch (const FileFormatError& e) {
-    throw UserError(e.what());
   } catch (const std::invalid_argument& e) {
     throw UserError(e.what());
   }
@@ -57,18 +56,15 @@ struct RolloutArgs {
 };
 
 void RunRollout(const RolloutArgs& a) {
-  const DmpParams p = Guard([&] { return ReadDmpParamsJson(a.params); });
+  const DmpParams p = ReadDmpParamsJson(a.params);
+  CheckOutputPath(a.out, "--out");
   const DmpSettings& s = p.settings;
   const size_t n = static_cast<size_t>(s.points) * s.dof;
   std::vector<double> y(n), dy(n), ddy(n);
   DmpResponseMap<double> map(s);
   map.Rollout(p.w.data(), p.goal.data(), p.y0.data(), p.dy0.data(), y.data(), dy.data(),
               ddy.data());
-  try {
-    WriteFileAtomically(a.out, RolloutCsv(s, y, dy, ddy));
-  } catch (const std::runtime_error& e) {
-    throw UserError(e.what());
-  }
+  WriteFileAtomically(a.out, RolloutCsv(s, y, dy, ddy));
   std::printf("rollout: %d points x %d DoF (%d sub-steps, %s forcing) -> %s\n", s.points, s.dof,
               DmpSubsteps(s), ForcingModeName(s.forcing), a.out.c_str());
 }
@@ -117,7 +113,7 @@ Figure FitFigure(const Demo& demo, const DmpFitResult& r, const std::vector<doub
 
 void RunFit(const FitArgs& a) {
   // Read and validate every input before computing or writing anything.
-  const Demo demo = Guard([&] { return ReadDemoCsv(a.demo); });
+  const Demo demo = ReadDemoCsv(a.demo);
   DmpFitOptions o;
   o.settings.dof = demo.dof();
   o.settings.n_basis = a.basis;
@@ -127,7 +123,7 @@ void RunFit(const FitArgs& a) {
   o.settings.a_x = a.a_x;
   o.settings.forcing = a.forcing == "unscaled" ? ForcingMode::kUnscaled : ForcingMode::kScaled;
   if (const char* e = DmpSettingsError(o.settings)) throw UserError(e);
-  o.loss = Guard([&] { return ParseRobustLoss(a.robust); });
+  o.loss = FlagGuard([&] { return ParseRobustLoss(a.robust); });
   o.weight_penalty = a.weight_penalty;
   o.dy0_from_demo = a.dy0_from_demo;
   o.threads = a.threads;
@@ -140,7 +136,7 @@ void RunFit(const FitArgs& a) {
   CheckOutputPath(a.out, "--out");
   if (!a.plot.empty()) CheckOutputPath(a.plot, "--plot");
   if (!a.couple.empty()) {
-    const Demo g = Guard([&] { return ReadDemoCsv(a.couple); });
+    const Demo g = ReadDemoCsv(a.couple);
     if (g.dof() != demo.dof()) {
       throw UserError(a.couple + ": " + std::to_string(g.dof()) + " joint columns, but the demo " +
                       a.demo + " has " + std::to_string(demo.dof()));
@@ -148,16 +144,12 @@ void RunFit(const FitArgs& a) {
     o.couple = ResampleDemo(g, a.points);
     o.couple_weight = a.couple_weight;
   }
-  if (!a.limits.empty()) o.bounds = Guard([&] { return ReadGoalBoundsJson(a.limits, demo.dof()); });
+  if (!a.limits.empty()) o.bounds = ReadGoalBoundsJson(a.limits, demo.dof());
 
-  const DmpFitResult r = Guard([&] { return FitDmpToDemo(demo, o); });
+  const DmpFitResult r = FlagGuard([&] { return FitDmpToDemo(demo, o); });
 
-  try {
-    if (!a.plot.empty()) SaveFigurePng(FitFigure(demo, r, o.couple), a.plot);
-    WriteDmpParamsJson(a.out, r.params);
-  } catch (const std::runtime_error& e) {
-    throw UserError(e.what());
-  }
+  if (!a.plot.empty()) SaveFigurePng(FitFigure(demo, r, o.couple), a.plot);
+  WriteDmpParamsJson(a.out, r.params);
 
   const DmpSettings& s = r.params.settings;
   std::printf("fit: %s: %d rows over %.3f s -> T=%d points, N=%d, %s forcing, loss %s%s\n",
@@ -181,17 +173,11 @@ void RunFit(const FitArgs& a) {
 }
 
 void RunExample(const ExampleDemoOptions& a, const std::string& out) {
-  Demo demo;
-  try {
-    demo = ExampleDemo(a);
-  } catch (const std::invalid_argument& e) {
-    throw UserError(std::string("example-demo: ") + e.what());
-  }
-  try {
-    WriteDemoCsv(out, demo.joints, demo.t, demo.q);
-  } catch (const std::runtime_error& e) {
-    throw UserError(e.what());
-  }
+  if (const std::string bad = ExampleDemoOptionsError(a); !bad.empty())
+    throw UserError("example-demo: " + bad);
+  CheckOutputPath(out, "--out");
+  const Demo demo = ExampleDemo(a);
+  WriteDemoCsv(out, demo.joints, demo.t, demo.q);
   std::printf("example demo: %d rows, 7 joints, %.0f Hz, %.2f s, %d spikes -> %s\n", demo.rows(),
               a.rate, a.duration, a.spikes, out.c_str());
 }

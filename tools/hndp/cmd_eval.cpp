@@ -31,6 +31,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -131,6 +132,17 @@ hndp::cli::UserError RunFailure(const EvalOptions& o, const Task& task,
   return hndp::cli::UserError(msg);
 }
 
+// Runs the model through `evaluate`; the runtime's refusal becomes RunFailure.
+driver::EvalResult RunModel(const EvalOptions& o, const Task& task,
+                            const std::vector<uint8_t>& bytes,
+                            const std::function<driver::EvalResult()>& evaluate) {
+  try {
+    return evaluate();
+  } catch (const std::runtime_error& e) {
+    throw RunFailure(o, task, bytes, e);
+  }
+}
+
 // "test" or "test, scene seed 7": the summary line's name of the scenes.
 std::string SceneSetName(const EvalOptions& o, Split split) {
   std::string what = SplitName(split);
@@ -215,12 +227,9 @@ void WriteScenesCsv(const EvalOptions& o, const Task& task, const driver::EvalRe
 void EvalModel(const EvalOptions& o, const Task& task, Split split) {
   const std::vector<uint8_t> bytes = ReadModel(o.model);
   const int regions = task.RegionCount(split);
-  driver::EvalResult result;
-  try {
-    result = driver::EvaluateModel(task, bytes, split, o.trials * regions, o.scene_seed);
-  } catch (const std::runtime_error& e) {
-    throw RunFailure(o, task, bytes, e);
-  }
+  const driver::EvalResult result = RunModel(o, task, bytes, [&] {
+    return driver::EvaluateModel(task, bytes, split, o.trials * regions, o.scene_seed);
+  });
   std::vector<std::string> names;
   for (size_t t = 0; t < result.details.size(); ++t) {
     char name[64];
@@ -244,12 +253,8 @@ void EvalSceneSeeds(const EvalOptions& o, const Task& task, Split split) {
     throw hndp::cli::UserError(std::string("--scene-seeds: ") + e.what());
   }
   const std::vector<uint8_t> bytes = ReadModel(o.model);
-  driver::EvalResult result;
-  try {
-    result = driver::EvaluateSceneSeeds(task, bytes, split, seeds);
-  } catch (const std::runtime_error& e) {
-    throw RunFailure(o, task, bytes, e);
-  }
+  const driver::EvalResult result = RunModel(
+      o, task, bytes, [&] { return driver::EvaluateSceneSeeds(task, bytes, split, seeds); });
   std::map<int, int> seen;  // location -> scenes so far
   std::vector<std::string> names;
   for (size_t t = 0; t < result.details.size(); ++t) {
@@ -289,12 +294,8 @@ void EvalImages(const EvalOptions& o, const Task& task) {
     throw hndp::cli::UserError(std::string("--images: ") + e.what());
   }
   const std::vector<uint8_t> bytes = ReadModel(o.model);
-  driver::EvalResult result;
-  try {
-    result = driver::EvaluateScenes(task, bytes, scenes);
-  } catch (const std::runtime_error& e) {
-    throw RunFailure(o, task, bytes, e);
-  }
+  const driver::EvalResult result =
+      RunModel(o, task, bytes, [&] { return driver::EvaluateScenes(task, bytes, scenes); });
   Report(o, task, "images", result, names);
   if (result.successes < result.trials) throw hndp::cli::ExitWith{hndp::cli::kExitFailure};
 }
@@ -312,11 +313,7 @@ void EvalTrajectories(const EvalOptions& o, const Task& task, Split split) {
       // Printed, so `hndp sim render --split S --region R --seed N` draws the scene.
       const uint64_t seed = driver::EvalSceneSeed(o.scene_seed, r, t, regions);
       trial.scene = task.SampleScene(split, r, 0, seed);
-      try {
-        trial.executed = ReadTrajectoryCsv((fs::path(o.trajectories) / name).string(), trial.scene);
-      } catch (const FileFormatError& e) {
-        throw hndp::cli::UserError(e.what());
-      }
+      trial.executed = ReadTrajectoryCsv((fs::path(o.trajectories) / name).string(), trial.scene);
       trials.push_back(std::move(trial));
       names.push_back(std::string(name) + ", scene seed " + std::to_string(seed));
     }
@@ -327,19 +324,9 @@ void EvalTrajectories(const EvalOptions& o, const Task& task, Split split) {
 }
 
 void RunEval(const EvalOptions& o) {
-  std::unique_ptr<Task> task;
-  try {
-    task = MakeTask(o.task);
-  } catch (const std::invalid_argument& e) {
-    throw hndp::cli::UserError(std::string("--task: ") + e.what());
-  }
+  const std::unique_ptr<Task> task = hndp::cli::TaskFromFlag(o.task);
   task->SetRateLimitCheck(!o.ignore_rate_limits);
-  Split split;
-  try {
-    split = ParseSplit(o.split);
-  } catch (const std::invalid_argument& e) {
-    throw hndp::cli::UserError(std::string("--split: ") + e.what());
-  }
+  const Split split = hndp::cli::SplitFromFlag(o.split);
   if (o.trials < 1 || o.trials > 1000)
     throw hndp::cli::UserError("--trials: must be in [1, 1000], got " + std::to_string(o.trials));
   if (!o.scenes_csv.empty()) hndp::cli::CheckOutputPath(o.scenes_csv, "--scenes-csv");

@@ -167,13 +167,8 @@ struct InferOptions {
 };
 
 cv::Mat ReadImage(const std::string& path, int channels) {
-  cv::Mat img;
-  try {
-    img =
-        hndp::trainer::ReadImageFile(path, channels == 1 ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
-  } catch (const hndp::trainer::ImageFileError& e) {
-    throw UserError(e.what());
-  }
+  cv::Mat img =
+      hndp::trainer::ReadImageFile(path, channels == 1 ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
   if (channels == 3) cv::cvtColor(img, img, cv::COLOR_BGR2RGB);  // models take RGB order
   return img;
 }

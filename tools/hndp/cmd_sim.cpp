@@ -43,21 +43,9 @@ struct SimOptions {
   int obs_per_region = 1;
 };
 
-std::unique_ptr<Task> OpenTask(const SimOptions& o) {
-  try {
-    return MakeTask(o.task);
-  } catch (const std::invalid_argument& e) {
-    throw hndp::cli::UserError(std::string("--task: ") + e.what());
-  }
-}
+std::unique_ptr<Task> OpenTask(const SimOptions& o) { return hndp::cli::TaskFromFlag(o.task); }
 
-Split OpenSplit(const SimOptions& o) {
-  try {
-    return ParseSplit(o.split);
-  } catch (const std::invalid_argument& e) {
-    throw hndp::cli::UserError(std::string("--split: ") + e.what());
-  }
-}
+Split OpenSplit(const SimOptions& o) { return hndp::cli::SplitFromFlag(o.split); }
 
 Scene OpenScene(const Task& task, const SimOptions& o) {
   const Split split = OpenSplit(o);
@@ -104,12 +92,7 @@ void RunRender(const SimOptions& o) {
 void RunJudge(const SimOptions& o) {
   const auto task = OpenTask(o);
   const Scene scene = OpenScene(*task, o);
-  JointTrajectory traj;
-  try {
-    traj = ReadTrajectoryCsv(o.trajectory, scene);
-  } catch (const FileFormatError& e) {
-    throw hndp::cli::UserError(e.what());
-  }
+  const JointTrajectory traj = ReadTrajectoryCsv(o.trajectory, scene);
   const Verdict v = task->Judge(scene, traj);
   std::printf("%s %s region %d: %s\n", task->Name().c_str(), o.split.c_str(), o.region,
               v.success ? "SUCCESS" : "FAILURE");
@@ -165,12 +148,7 @@ void RunMnistHeldOut(const SimOptions& o) {
   namespace w = hndp::trainer::writing;
   if (o.per_digit < 1 || o.per_digit > w::kMnistHeldOut)
     throw hndp::cli::UserError("--per-digit must be 1.." + std::to_string(w::kMnistHeldOut));
-  const w::MnistDigits* m = nullptr;
-  try {
-    m = &w::CachedMnistDigits();
-  } catch (const std::runtime_error& e) {
-    throw hndp::cli::UserError(e.what());
-  }
+  const w::MnistDigits* m = &w::CachedMnistDigits();
   namespace fs = std::filesystem;
   for (int d = 0; d < 10; ++d) {
     const fs::path dir = fs::path(o.out) / std::to_string(d);

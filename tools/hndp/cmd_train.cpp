@@ -66,33 +66,23 @@ void RunTrain(const TrainOptions& o) {
   std::unique_ptr<Task> task;
   std::unique_ptr<Dataset> dataset;
   TrainingInputs inputs;
-  try {
-    cfg = o.config.empty() ? BudgetPreset("small") : ReadTrainConfig(o.config);
-    if (!o.pretrain_digits.empty()) cfg.pretrain_digits = o.pretrain_digits;
-    if (!o.task.empty()) {
-      try {
-        task = MakeTask(o.task);
-      } catch (const std::invalid_argument& e) {
-        throw hndp::cli::UserError(std::string("--task: ") + e.what());
-      }
-      inputs = InputsFromTask(*task, cfg, o.seed);
-    } else {
-      dataset = std::make_unique<Dataset>(LoadDataset(o.data));
-      inputs = InputsFromDataset(*dataset, cfg, o.seed);
-      size_t observations = 0;
-      for (const auto& r : dataset->regions) observations += r.observations.size();
-      // A simulated dataset: the simulator judges.
-      if (HasTask(dataset->task_name)) task = MakeTask(dataset->task_name);
-      if (lead)
-        std::printf("%s: %s %s, %zu regions, %zu observations, robot %s (%d joints)%s\n",
-                    o.data.c_str(), dataset->task_name.c_str(), dataset->split.c_str(),
-                    dataset->regions.size(), observations, dataset->robot_name.c_str(),
-                    dataset->robot.dof, task ? ", judged by the simulator" : "");
-    }
-  } catch (const ConfigError& e) {
-    throw hndp::cli::UserError(e.what());
-  } catch (const DatasetError& e) {
-    throw hndp::cli::UserError(e.what());
+  cfg = o.config.empty() ? BudgetPreset("small") : ReadTrainConfig(o.config);
+  if (!o.pretrain_digits.empty()) cfg.pretrain_digits = o.pretrain_digits;
+  if (!o.task.empty()) {
+    task = hndp::cli::TaskFromFlag(o.task);
+    inputs = InputsFromTask(*task, cfg, o.seed);
+  } else {
+    dataset = std::make_unique<Dataset>(LoadDataset(o.data));
+    inputs = InputsFromDataset(*dataset, cfg, o.seed);
+    size_t observations = 0;
+    for (const auto& r : dataset->regions) observations += r.observations.size();
+    // A simulated dataset: the simulator judges.
+    if (HasTask(dataset->task_name)) task = MakeTask(dataset->task_name);
+    if (lead)
+      std::printf("%s: %s %s, %zu regions, %zu observations, robot %s (%d joints)%s\n",
+                  o.data.c_str(), dataset->task_name.c_str(), dataset->split.c_str(),
+                  dataset->regions.size(), observations, dataset->robot_name.c_str(),
+                  dataset->robot.dof, task ? ", judged by the simulator" : "");
   }
   std::unique_ptr<ImageSource> sim_images;
   if (task) sim_images = std::make_unique<SimImageSource>(*task);
@@ -106,17 +96,11 @@ void RunTrain(const TrainOptions& o) {
     ckpt = (fs::path(o.checkpoint_dir) / "train.ckpt").string();
   }
   std::unique_ptr<HndpTrainer> trainer;
-  try {
-    if ((o.resume || robot_round) && !ckpt.empty() && fs::exists(ckpt)) {
-      trainer = HndpTrainer::Resume(ckpt, std::move(inputs), &images);
-    } else {
-      if (robot_round) throw hndp::cli::UserError(ckpt + ": no checkpoint (train round 0 first)");
-      trainer = std::make_unique<HndpTrainer>(std::move(inputs), &images);
-    }
-  } catch (const hndp::cli::UserError&) {
-    throw;
-  } catch (const std::runtime_error& e) {
-    throw hndp::cli::UserError(e.what());
+  if ((o.resume || robot_round) && !ckpt.empty() && fs::exists(ckpt)) {
+    trainer = HndpTrainer::Resume(ckpt, std::move(inputs), &images);
+  } else {
+    if (robot_round) throw hndp::cli::UserError(ckpt + ": no checkpoint (train round 0 first)");
+    trainer = std::make_unique<HndpTrainer>(std::move(inputs), &images);
   }
   const TrainingState& st = trainer->state();
   if (robot_round && (st.phase != driver::TrainingPhase::kJudge || st.round != o.round))
@@ -148,19 +132,12 @@ void RunTrain(const TrainOptions& o) {
     };
   }
   const int start_round = st.round;
-  bool finished = false;
-  try {
-    finished = trainer->Run(
-        [&](int round) -> RoundExecutor* {
-          if (robot_round) return round == start_round ? rec.get() : nullptr;
-          return sim.get();
-        },
-        ro);
-  } catch (const LabelsError& e) {
-    throw hndp::cli::UserError(e.what());
-  } catch (const std::runtime_error& e) {
-    throw hndp::cli::UserError(e.what());
-  }
+  const bool finished = trainer->Run(
+      [&](int round) -> RoundExecutor* {
+        if (robot_round) return round == start_round ? rec.get() : nullptr;
+        return sim.get();
+      },
+      ro);
   if (!lead) return;
   if (o.timings) {
     const PhaseTimes& t = trainer->times();

@@ -141,5 +141,21 @@ TEST_F(DmpCli, BadOptionsAndParamFilesAreRejected) {
   EXPECT_FALSE(fs::exists(P("y.csv")));
 }
 
+// An --out into a folder that does not exist is bad input named before any
+// work (exit 2), not a failed write after it (exit 3).
+TEST_F(DmpCli, OutputIntoAMissingFolderIsBadInputNamingTheFlag) {
+  const std::string golden = std::string(HNDP_TEST_DATA_DIR) + "/dmp_golden/dof3_n8_t200_dy0.json";
+  const std::string out = P("missing/y.csv");
+  for (const std::string& command :
+       {"dmp rollout --params " + golden + " --out " + out, "dmp example-demo --out " + out}) {
+    SCOPED_TRACE(command);
+    const CliResult r = Hndp(command);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_EQ(r.err,
+              "hndp: error: --out " + out + ": the folder " + P("missing") + " does not exist\n");
+    EXPECT_FALSE(fs::exists(P("missing")));
+  }
+}
+
 }  // namespace
 }  // namespace hndp::trainer

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "comm/comm_mpi.h"
+#include "hndp/io/error.h"
 #include "hndp/trainer/nn/parallel.h"
 
 namespace hndp::trainer {
@@ -54,7 +55,7 @@ void PutSize(std::vector<uint8_t>& out, uint64_t v) {
   for (int b = 0; b < 8; ++b) out.push_back(uint8_t(v >> (8 * b)));
 }
 uint64_t GetSize(const std::vector<uint8_t>& in, size_t* at) {
-  if (*at + 8 > in.size()) throw std::runtime_error("ShareIndexed: truncated message");
+  if (*at + 8 > in.size()) throw hndp::Error("ShareIndexed: truncated message");
   uint64_t v = 0;
   for (int b = 0; b < 8; ++b) v |= uint64_t(in[*at + b]) << (8 * b);
   *at += 8;
@@ -117,8 +118,7 @@ std::vector<std::vector<uint8_t>> ShareIndexed(
     size_t at = 0;
     for (int i = r; i < n; i += size) {
       const uint64_t len = GetSize(gathered[r], &at);
-      if (at + len > gathered[r].size())
-        throw std::runtime_error("ShareIndexed: truncated message");
+      if (at + len > gathered[r].size()) throw hndp::Error("ShareIndexed: truncated message");
       all[i].assign(gathered[r].begin() + long(at), gathered[r].begin() + long(at + len));
       at += len;
     }

@@ -13,6 +13,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "hndp/io/error.h"
+
 namespace hndp::trainer {
 
 namespace {
@@ -55,7 +57,7 @@ class MpiComm final : public Comm {
     unsigned long long total = 0;
     for (int r = 0; r < size_; ++r) {
       if (total + sizes[r] > (unsigned long long)INT_MAX)
-        throw std::runtime_error("AllGather: more than 2 GiB in one exchange");
+        throw hndp::Error("AllGather: more than 2 GiB in one exchange");
       counts[r] = int(sizes[r]);
       displs[r] = int(total);
       total += sizes[r];
@@ -125,7 +127,7 @@ MpiComm* g_mpi = nullptr;
 Comm* StartMpiWorld() {
   int provided = 0;
   if (MPI_Init_thread(nullptr, nullptr, MPI_THREAD_SERIALIZED, &provided) != MPI_SUCCESS)
-    throw std::runtime_error("MPI_Init_thread failed");
+    throw hndp::Error("MPI_Init_thread failed");
   g_mpi = new MpiComm();
   return g_mpi;
 }

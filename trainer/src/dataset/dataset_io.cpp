@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "hndp/io/error.h"
 #include "hndp/trainer/atomic_file.h"
 #include "hndp/trainer/dataset.h"
 #include "hndp/trainer/image_file.h"
@@ -399,7 +400,7 @@ void WriteImageAtomically(const std::string& path, const cv::Mat& image) {
   const std::vector<int> params =
       (ext == ".png") ? std::vector<int>{cv::IMWRITE_PNG_COMPRESSION, 6} : std::vector<int>{};
   if (!cv::imencode(ext.empty() ? ".png" : ext, out, bytes, params)) {
-    throw std::runtime_error(path + ": cannot encode image");
+    throw hndp::Error(path + ": cannot encode image");
   }
   WriteFileAtomically(path, std::string(bytes.begin(), bytes.end()));
 }

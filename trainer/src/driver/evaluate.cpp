@@ -3,16 +3,18 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "hndp/io/error.h"
+
 namespace hndp::trainer::driver {
 
 RuntimePolicy::RuntimePolicy(const std::vector<uint8_t>& bytes)
     : model_(std::make_shared<Model>()) {
   Status s = Model::LoadBytes(bytes.data(), bytes.size(), model_.get());
-  if (!s.ok()) throw std::runtime_error(std::string("model: ") + s.message());
+  if (!s.ok()) throw hndp::Error(std::string("model: ") + s.message());
   PolicyOptions o;
   o.check_safety = false;
   s = Policy::Create(model_, &policy_, o);
-  if (!s.ok()) throw std::runtime_error(std::string("policy: ") + s.message());
+  if (!s.ok()) throw hndp::Error(std::string("policy: ") + s.message());
 }
 
 JointTrajectory RuntimePolicy::Run(const cv::Mat& image, const double* q) {
@@ -28,7 +30,7 @@ JointTrajectory RuntimePolicy::Run(const cv::Mat& image, const double* q) {
   TrajectoryView t;
   Status s = policy_->Infer(v, st, &t);
   if (!s.ok() && s.code() != StatusCode::kUnsafeTrajectory)
-    throw std::runtime_error(s.message());  // the runtime's "infer: ..."
+    throw hndp::Error(s.message());  // the runtime's "infer: ..."
   JointTrajectory out;
   out.dof = t.dof;
   out.period = t.period;

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "hndp/io/error.h"
 #include "hndp/model_builder.h"
 #include "hndp/trainer/comm.h"
 #include "hndp/trainer/export/model_export.h"
@@ -49,7 +50,7 @@ std::unique_ptr<HndpTrainer> HndpTrainer::Resume(const std::string& path, Traini
       TrainConfigForTaskJson(saved.config, {saved.task, WritesDigits(saved)}) !=
           TrainConfigForTaskJson(fresh.config, {fresh.task, WritesDigits(fresh)}) ||
       saved.region_names != fresh.region_names)
-    throw std::runtime_error(path + ": checkpoint was made with another task, seed or config");
+    throw hndp::InputError(path + ": checkpoint was made with another task, seed or config");
   t->inputs_.state = std::move(saved);
   t->net_ = std::make_unique<nn::Network<float>>(nn::NetworkFromCheckpoint(ck));
   t->adam_steps_ = ck.has_adam ? ck.adam_steps : 0;

@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "hndp/io/error.h"
 #include "hndp/trainer/comm.h"
 #include "hndp/trainer/image_file.h"
 #include "hndp/trainer/nn/image_input.h"
@@ -29,11 +30,11 @@ cv::Mat SimImageSource::Load(const Observation& o) const {
 
 cv::Mat FileImageSource::Load(const Observation& o) const {
   if (o.image.empty() || (sim_ && o.round == kUserDigitRound)) {
-    if (!sim_) throw std::runtime_error("observation of a simulated scene but no simulated task");
+    if (!sim_) throw hndp::Error("observation of a simulated scene but no simulated task");
     return sim_->Load(o);
   }
   cv::Mat img = ReadImageFile(o.image, cv::IMREAD_UNCHANGED);
-  if (img.depth() != CV_8U) throw std::runtime_error(o.image + ": not an 8-bit image");
+  if (img.depth() != CV_8U) throw hndp::InputError(o.image + ": not an 8-bit image");
   cv::Mat rgb;
   if (img.channels() == 3)
     cv::cvtColor(img, rgb, cv::COLOR_BGR2RGB);

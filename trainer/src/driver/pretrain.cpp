@@ -10,6 +10,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "hndp/io/error.h"
 #include "hndp/trainer/comm.h"
 #include "hndp/trainer/driver/pretrain_cache.h"
 #include "hndp/trainer/nn/adam.h"
@@ -80,7 +81,7 @@ void HndpTrainer::Pretrain(const RunOptions& o, int* budget) {
   if (!kept.empty() && fs::exists(kept)) {
     const nn::Checkpoint ck = nn::LoadCheckpoint(kept);
     if (json(PretrainedPart(ck.spec)) != json(PretrainedPart(ps)))
-      throw std::runtime_error(kept + ": pretrained trunk of another network spec");
+      throw hndp::InputError(kept + ": pretrained trunk of another network spec");
     net_ = std::make_unique<nn::Network<float>>(nn::NetworkFromCheckpoint(ck));
     if (o.log) o.log(ck.meta.value("summary", std::string("pretrain")) + " (kept in " + kept + ")");
   } else if (!TrainTrunk(o, ps, set, kept, budget)) {
@@ -185,7 +186,10 @@ bool HndpTrainer::TrainTrunk(const RunOptions& o, const nn::NetworkSpec& ps, con
     inputs.push_back({pretrain_prepared_[k].data(), set.qs[k].data(), nullptr});
   net_->UnitScaleLastHiddenLayer(inputs);
   if (!kept.empty() && TrainingComm().lead()) {  // every rank has the trunk; one keeps it
-    fs::create_directories(o.pretrained_dir);
+    std::error_code ec;
+    fs::create_directories(o.pretrained_dir, ec);
+    if (ec)
+      throw hndp::InputError(o.pretrained_dir + ": cannot create the folder: " + ec.message());
     nn::SaveCheckpoint(kept, nn::MakeCheckpoint(*net_, nullptr,
                                                 {{"summary", summary},
                                                  {"trainer_source", TrainerSourceFingerprint()}}));

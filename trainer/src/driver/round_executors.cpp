@@ -5,6 +5,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "hndp/io/error.h"
 #include "hndp/recording.h"
 #include "hndp/trainer/comm.h"
 #include "hndp/trainer/driver/evaluate.h"
@@ -66,7 +67,7 @@ std::vector<RegionRun> RecordingExecutor::Execute(const TrainingState& state,
                                                   const std::vector<uint8_t>& bytes, int round) {
   Recording rec;
   const RecordingError e = ReadRecording(dir_, &rec);
-  if (!e.ok()) throw std::runtime_error(e.message);
+  if (!e.ok()) throw hndp::InputError(e.message);
   const std::vector<Label> all = ReadLabelsCsv(labels_, state.region_names);
   Model model;
   uint64_t hash = 0;
@@ -94,14 +95,14 @@ std::vector<RegionRun> RecordingExecutor::Execute(const TrainingState& state,
       throw LabelsError(where + ": run '" + r->id + "' is already labelled at line " +
                         std::to_string(it->second));
     if (r->points != state.points || r->dof != int(state.joint_names.size()))
-      throw std::runtime_error(dir_ + "/" + r->id + ": trajectory is " + std::to_string(r->points) +
-                               "x" + std::to_string(r->dof) + ", the model's is " +
-                               std::to_string(state.points) + "x" +
-                               std::to_string(state.joint_names.size()));
+      throw hndp::InputError(dir_ + "/" + r->id + ": trajectory is " + std::to_string(r->points) +
+                             "x" + std::to_string(r->dof) + ", the model's is " +
+                             std::to_string(state.points) + "x" +
+                             std::to_string(state.joint_names.size()));
     if (hash != 0 && r->model_hash != 0 && r->model_hash != hash)
-      throw std::runtime_error(dir_ + "/" + r->id + ": recorded with model hash " +
-                               std::to_string(r->model_hash) + ", but round " +
-                               std::to_string(round) + "'s model has " + std::to_string(hash));
+      throw hndp::InputError(dir_ + "/" + r->id + ": recorded with model hash " +
+                             std::to_string(r->model_hash) + ", but round " +
+                             std::to_string(round) + "'s model has " + std::to_string(hash));
     RegionRun run;
     run.region = l.region;
     run.success = l.success;

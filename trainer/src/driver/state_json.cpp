@@ -2,6 +2,7 @@
 // CBOR the ranks exchange (state_json.h).
 #include "driver/state_json.h"
 
+#include "hndp/io/error.h"
 #include "hndp/trainer/driver/training_state.h"
 
 namespace hndp::trainer::driver {
@@ -65,7 +66,7 @@ TrainingPhase ParsePhase(const std::string& text) {
   for (TrainingPhase p : {TrainingPhase::kPretrain, TrainingPhase::kDistill, TrainingPhase::kJudge,
                           TrainingPhase::kDone})
     if (text == PhaseName(p)) return p;
-  throw std::runtime_error("phase '" + text + "' is not one of pretrain, distill, judge, done");
+  throw hndp::InputError("phase '" + text + "' is not one of pretrain, distill, judge, done");
 }
 
 json StateToJson(const TrainingState& s) {

@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "hndp/io/error.h"
 #include "hndp/trainer/nn/vanilla_head.h"
 #include "hndp/trainer/utc_time.h"
 #include "hndp/version.h"
@@ -105,7 +106,7 @@ ModelSpec ToModelSpec(const nn::Network<float>& net, const ExportInfo& info) {
 void ExportModel(const nn::Network<float>& network, const ExportInfo& info,
                  const std::string& path) {
   const Status st = WriteModelFile(ToModelSpec(network, info), path);
-  if (!st.ok()) throw std::runtime_error("export " + path + ": " + st.message());
+  if (!st.ok()) throw hndp::Error("export " + path + ": " + st.message());
 }
 
 }  // namespace hndp::trainer

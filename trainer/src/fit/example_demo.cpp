@@ -8,11 +8,17 @@
 
 namespace hndp::trainer {
 
-Demo ExampleDemo(const ExampleDemoOptions& a) {
+std::string ExampleDemoOptionsError(const ExampleDemoOptions& a) {
   if (!(a.rate > 0) || !(a.duration > 0) || a.rate * a.duration < 3)
-    throw std::invalid_argument("--rate and --duration must give at least 3 samples");
+    return "--rate and --duration must give at least 3 samples";
   if (const std::string bad = OutOfRange(a.rate * a.duration, 3, 1e6); !bad.empty())
-    throw std::invalid_argument("--rate x --duration (samples) " + bad);
+    return "--rate x --duration (samples) " + bad;
+  return "";
+}
+
+Demo ExampleDemo(const ExampleDemoOptions& a) {
+  if (const std::string bad = ExampleDemoOptionsError(a); !bad.empty())
+    throw std::invalid_argument(bad);
   const double home[7] = {0, -M_PI / 4, 0, -3 * M_PI / 4, 0, M_PI / 2, M_PI / 4};
   const double move[7] = {0.6, 0.35, 0.0, 0.5, 0.0, -0.3, 0.4};  // net change
   const double bump[7] = {0.15, -0.2, 0.45, 0.25, -0.35, 0.2, 0.0};

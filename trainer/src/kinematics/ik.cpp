@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "hndp/io/error.h"
 #include "hndp/kinematics.h"
 
 namespace hndp::trainer {
@@ -172,7 +173,7 @@ JointTrajectory TrackCartesianPath(const RobotModel& robot, const double* start_
           << tool.position[1] << " " << tool.position[2] << ") with q = (";
       for (int j = 0; j < robot.dof; ++j) msg << (j ? " " : "") << q[j];
       msg << ")";
-      throw std::runtime_error(msg.str());
+      throw hndp::Error(msg.str());
     }
     x = Eigen::Map<const Eigen::VectorXd>(q, n);
   }

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "hndp/fnv1a.h"
+#include "hndp/io/error.h"
 #include "hndp/trainer/atomic_file.h"
 
 namespace hndp::trainer::nn {
@@ -34,7 +35,7 @@ struct Reader {
 
   void Need(size_t n, const char* what) {
     if (data.size() - pos < n)
-      throw std::runtime_error(path + ": truncated checkpoint (while reading " + what + ")");
+      throw hndp::InputError(path + ": truncated checkpoint (while reading " + what + ")");
   }
   template <typename T>
   T Get(const char* what) {
@@ -46,7 +47,7 @@ struct Reader {
   }
   std::vector<float> Floats(uint64_t n, const char* what) {
     if (n > (data.size() - pos) / sizeof(float))
-      throw std::runtime_error(path + ": truncated checkpoint (while reading " + what + ")");
+      throw hndp::InputError(path + ": truncated checkpoint (while reading " + what + ")");
     std::vector<float> v(n);
     std::memcpy(v.data(), data.data() + pos, n * sizeof(float));
     pos += n * sizeof(float);
@@ -73,7 +74,7 @@ Checkpoint MakeCheckpoint(const Network<float>& network, const Adam* adam, nlohm
 void SaveCheckpoint(const std::string& path, const Checkpoint& c) {
   const size_t n = c.parameters.size();
   if (c.has_adam && (c.adam_m.size() != n || c.adam_v.size() != n))
-    throw std::runtime_error(path + ": checkpoint optimiser state does not match the parameters");
+    throw hndp::Error(path + ": checkpoint optimiser state does not match the parameters");
   const std::string json = nlohmann::json{{"spec", c.spec}, {"meta", c.meta}}.dump();
   std::string out(kMagic, sizeof kMagic);
   Put(out, kVersion);
@@ -94,21 +95,21 @@ void SaveCheckpoint(const std::string& path, const Checkpoint& c) {
 
 Checkpoint LoadCheckpoint(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open checkpoint");
+  if (!in) throw hndp::InputError(path + ": cannot open checkpoint");
   const std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (data.size() < sizeof kMagic || std::memcmp(data.data(), kMagic, sizeof kMagic) != 0)
-    throw std::runtime_error(path + ": not an hndp checkpoint (bad magic)");
+    throw hndp::InputError(path + ": not an hndp checkpoint (bad magic)");
   if (data.size() < sizeof kMagic + 8 + sizeof(uint64_t))
-    throw std::runtime_error(path + ": truncated checkpoint");
+    throw hndp::InputError(path + ": truncated checkpoint");
   uint64_t stored;
   std::memcpy(&stored, data.data() + data.size() - sizeof stored, sizeof stored);
   if (Checksum(data.data(), data.size() - sizeof stored) != stored)
-    throw std::runtime_error(path + ": checkpoint checksum mismatch (corrupted or truncated)");
+    throw hndp::InputError(path + ": checkpoint checksum mismatch (corrupted or truncated)");
   Reader r{data, path, sizeof kMagic};
   const uint32_t version = r.Get<uint32_t>("version");
   if (version != kVersion)
-    throw std::runtime_error(path + ": checkpoint version " + std::to_string(version) +
-                             ", this trainer reads version " + std::to_string(kVersion));
+    throw hndp::InputError(path + ": checkpoint version " + std::to_string(version) +
+                           ", this trainer reads version " + std::to_string(kVersion));
   (void)r.Get<uint32_t>("reserved");
   const uint64_t json_bytes = r.Get<uint64_t>("json size");
   r.Need(json_bytes, "json");
@@ -118,7 +119,7 @@ Checkpoint LoadCheckpoint(const std::string& path) {
     c.spec = j.at("spec").get<NetworkSpec>();
     c.meta = j.at("meta");
   } catch (const std::exception& e) {
-    throw std::runtime_error(path + ": checkpoint header: " + e.what());
+    throw hndp::InputError(path + ": checkpoint header: " + e.what());
   }
   r.pos += json_bytes;
   const uint64_t n = r.Get<uint64_t>("parameter count");
@@ -130,11 +131,11 @@ Checkpoint LoadCheckpoint(const std::string& path) {
     c.adam_v = r.Floats(n, "optimiser second moments");
   }
   if (r.pos + sizeof stored != data.size())
-    throw std::runtime_error(path + ": trailing bytes after the checkpoint data");
+    throw hndp::InputError(path + ": trailing bytes after the checkpoint data");
   const int expected = Network<float>(c.spec).parameter_count();
   if (uint64_t(expected) != n)
-    throw std::runtime_error(path + ": checkpoint holds " + std::to_string(n) +
-                             " parameters, its network spec needs " + std::to_string(expected));
+    throw hndp::InputError(path + ": checkpoint holds " + std::to_string(n) +
+                           " parameters, its network spec needs " + std::to_string(expected));
   return c;
 }
 

@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "hndp/io/error.h"
 #include "hndp/trainer/atomic_file.h"
 
 namespace hndp::trainer {
@@ -269,7 +270,7 @@ cv::Mat RenderFigure(const Figure& fig) {
 void SaveFigurePng(const Figure& fig, const std::string& path) {
   const cv::Mat img = RenderFigure(fig);
   std::vector<uchar> png;
-  if (!cv::imencode(".png", img, png)) throw std::runtime_error(path + ": PNG encoding failed");
+  if (!cv::imencode(".png", img, png)) throw hndp::Error(path + ": PNG encoding failed");
   WriteFileAtomically(path, std::string(png.begin(), png.end()));
 }
 

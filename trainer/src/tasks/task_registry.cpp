@@ -10,10 +10,14 @@ namespace hndp::trainer {
 
 const char* SplitName(Split split) { return split == Split::kTrain ? "train" : "test"; }
 
-Split ParseSplit(std::string_view text) {
+std::optional<Split> FindSplit(std::string_view text) {
   if (text == "train") return Split::kTrain;
   if (text == "test") return Split::kTest;
-  throw std::invalid_argument("split '" + std::string(text) + "' is not one of: train, test");
+  return std::nullopt;
+}
+
+std::string UnknownSplitMessage(std::string_view text) {
+  return "split '" + std::string(text) + "' is not one of: train, test";
 }
 
 namespace {
@@ -39,9 +43,13 @@ bool HasTask(std::string_view name) { return Registry().count(name) > 0; }
 std::unique_ptr<Task> MakeTask(std::string_view name) {
   const auto it = Registry().find(name);
   if (it != Registry().end()) return it->second.make();
+  throw std::invalid_argument(UnknownTaskMessage(name));
+}
+
+std::string UnknownTaskMessage(std::string_view name) {
   std::string known;
   for (const auto& n : TaskNames()) known += (known.empty() ? "" : ", ") + n;
-  throw std::invalid_argument("unknown task '" + std::string(name) + "' (known: " + known + ")");
+  return "unknown task '" + std::string(name) + "' (known: " + known + ")";
 }
 
 nlohmann::json TaskTrainingDefaults(const std::string& name, bool digit_labels,

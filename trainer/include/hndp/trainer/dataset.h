@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "hndp/io/error.h"
 #include "hndp/robot.h"
 #include "hndp/trainer/demo_csv.h"
 #include "hndp/trainer/task.h"
@@ -31,8 +32,8 @@ inline constexpr int kMaxTrajectoryPoints = 10000;
 
 // A malformed dataset. The message is one line naming the item, e.g.
 // "data/x/dataset.json: regions[2].observations[0].joint_state: expected 7 numbers, got 6".
-struct DatasetError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+struct DatasetError : hndp::InputError {
+  using hndp::InputError::InputError;
 };
 
 struct DatasetObservation {

@@ -10,11 +10,13 @@
 #include <string>
 #include <vector>
 
+#include "hndp/io/error.h"
+
 namespace hndp::trainer {
 
 // Bad input file: the message is one line, starting with the file name.
-struct FileFormatError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+struct FileFormatError : hndp::InputError {
+  using hndp::InputError::InputError;
 };
 
 struct Demo {

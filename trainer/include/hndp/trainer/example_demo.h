@@ -19,7 +19,12 @@ struct ExampleDemoOptions {
 // kinesthetic demo would look: j3 and j5 go out and come back to their start
 // angle (what `scaled` forcing cannot represent), the others move to a new
 // goal through a via shape. round(rate * duration) + 1 rows at t = i / rate,
-// joints j1..j7. Throws std::invalid_argument unless that is 3..1e6 + 1 rows.
+// joints j1..j7. Throws std::invalid_argument unless that is 3..1e6 + 1 rows
+// (ExampleDemoOptionsError says so first).
 Demo ExampleDemo(const ExampleDemoOptions& options);
+
+// Why ExampleDemo would refuse `options` ("--rate and --duration must give at
+// least 3 samples"), or "" when it takes them.
+std::string ExampleDemoOptionsError(const ExampleDemoOptions& options);
 
 }  // namespace hndp::trainer

@@ -12,12 +12,13 @@
 
 #include <stdexcept>
 #include <string>
+#include "hndp/io/error.h"
 #include "hndp/model.h"
 
 namespace hndp::trainer {
 
-struct ImageFileError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+struct ImageFileError : hndp::InputError {
+  using hndp::InputError::InputError;
 };
 
 inline constexpr int kMaxImageFileSide = hndp::kMaxImageSide;  // pixels, either side (8192)

@@ -9,10 +9,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "hndp/io/error.h"
+
 namespace hndp::trainer {
 
-struct JsonFileError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+struct JsonFileError : hndp::InputError {
+  using hndp::InputError::InputError;
 };
 
 inline constexpr long long kMaxJsonFileBytes = 256LL << 20;

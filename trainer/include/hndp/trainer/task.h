@@ -24,6 +24,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -39,8 +40,10 @@ inline constexpr int kDemoPoints = 350;         // points per trajectory (7 s)
 
 enum class Split { kTrain, kTest };
 const char* SplitName(Split split);  // "train" | "test"
-// "train" | "test" → Split; throws std::invalid_argument naming the text.
-Split ParseSplit(std::string_view text);
+// "train" | "test" → Split; nothing for any other text.
+std::optional<Split> FindSplit(std::string_view text);
+// "split 'x' is not one of: train, test" (what a caller says when FindSplit finds nothing).
+std::string UnknownSplitMessage(std::string_view text);
 
 // A joint-space trajectory owned by the trainer. Row-major [point][joint].
 struct JointTrajectory {
@@ -197,11 +200,14 @@ class Task {
   bool check_rate_limits_ = true;
 };
 
-// "scoop" | "pour" | "write" → a new task; throws std::invalid_argument
-// listing the known names.
+// "scoop" | "pour" | "write" → a new task. A name no task registered is a
+// bug of the caller (user text is looked up with HasTask first): throws
+// std::invalid_argument with UnknownTaskMessage.
 std::unique_ptr<Task> MakeTask(std::string_view name);
 std::vector<std::string> TaskNames();  // sorted
 bool HasTask(std::string_view name);   // MakeTask(name) would make one
+// "unknown task 'x' (known: pour, scoop, write)", the names from the registry.
+std::string UnknownTaskMessage(std::string_view name);
 
 // What a task trains with unless the config says otherwise (docs/HNDP.md,
 // "Per-task defaults"): config fields, by their names in the config JSON,

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "hndp/io/error.h"
 #include "hndp/trainer/image_file.h"
 #include "hndp/trainer/path_inside.h"
 
@@ -137,7 +138,7 @@ cv::Mat LoadDigitObservation(const std::string& path, int size) {
   try {
     return DigitObservationFromImage(raw, size);
   } catch (const std::invalid_argument& e) {
-    throw std::runtime_error(path + ": " + e.what());
+    throw hndp::InputError(path + ": " + e.what());
   }
 }
 
@@ -176,28 +177,28 @@ int LeadingDigit(const std::string& name, bool whole) {
 std::vector<DigitImageFile> ListDigitImages(const std::string& dir) {
   namespace fs = std::filesystem;
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw std::runtime_error(dir + ": not a folder");
+  if (!fs::is_directory(dir, ec)) throw hndp::InputError(dir + ": not a folder");
   std::vector<DigitImageFile> out;
   long long entries = 0;
   for (const fs::directory_entry& e : fs::recursive_directory_iterator(dir, ec)) {
     if (++entries > kMaxDigitFolderEntries)
-      throw std::runtime_error(dir + ": more than " + std::to_string(kMaxDigitFolderEntries) +
-                               " files and folders; a digit folder may have at most that many");
+      throw hndp::InputError(dir + ": more than " + std::to_string(kMaxDigitFolderEntries) +
+                             " files and folders; a digit folder may have at most that many");
     if (!e.is_regular_file()) continue;
     if (IsRefusedImageFile(e.path()))
-      throw std::runtime_error(e.path().string() +
-                               ": TIFF and WebP images are not read (nothing checks them before "
-                               "decoding); convert to PNG");
+      throw hndp::InputError(e.path().string() +
+                             ": TIFF and WebP images are not read (nothing checks them before "
+                             "decoding); convert to PNG");
     if (!IsImageFile(e.path())) continue;
     // Lexically: fs::relative would resolve a symlink first and name its target.
     const fs::path rel = e.path().lexically_relative(dir);
     // A symlink may not lead the trainer out of the folder (docs/FORMATS.md, "Paths").
     if (ResolveInsideFolder(dir, rel.string()).empty())
-      throw std::runtime_error(e.path().string() + ": '" + rel.string() +
-                               "' must be a path inside the digit folder " + dir);
+      throw hndp::InputError(e.path().string() + ": '" + rel.string() +
+                             "' must be a path inside the digit folder " + dir);
     if (out.size() >= size_t(kMaxDigitImages))
-      throw std::runtime_error(dir + ": more than " + std::to_string(kMaxDigitImages) +
-                               " digit images; a digit folder may have at most that many");
+      throw hndp::InputError(dir + ": more than " + std::to_string(kMaxDigitImages) +
+                             " digit images; a digit folder may have at most that many");
     int digit = -1;
     if (rel.has_parent_path()) {
       const fs::path parent = rel.parent_path();
@@ -206,14 +207,14 @@ std::vector<DigitImageFile> ListDigitImages(const std::string& dir) {
       digit = LeadingDigit(rel.filename().string(), false);
     }
     if (digit < 0)
-      throw std::runtime_error(
-          e.path().string() + ": cannot tell which digit it shows: name it <digit>_<name>" +
-          e.path().extension().string() + " or put it in " + dir + "/<digit>/");
+      throw hndp::InputError(e.path().string() +
+                             ": cannot tell which digit it shows: name it <digit>_<name>" +
+                             e.path().extension().string() + " or put it in " + dir + "/<digit>/");
     out.push_back({e.path().string(), rel.string(), digit});
   }
-  if (ec) throw std::runtime_error(dir + ": " + ec.message());
+  if (ec) throw hndp::InputError(dir + ": " + ec.message());
   if (out.empty())
-    throw std::runtime_error(dir + ": no digit images (DIR/<digit>/*.png or DIR/<digit>_*.png)");
+    throw hndp::InputError(dir + ": no digit images (DIR/<digit>/*.png or DIR/<digit>_*.png)");
   std::sort(out.begin(), out.end(), [](const DigitImageFile& a, const DigitImageFile& b) {
     return a.relative < b.relative;
   });

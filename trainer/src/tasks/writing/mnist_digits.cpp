@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "hndp/io/error.h"
 #include "hndp/trainer/writing/digit_photo.h"
 
 namespace hndp::trainer::writing {
@@ -16,7 +17,7 @@ namespace {
 constexpr std::uintmax_t kMaxFileBytes = 8u << 20;  // the largest file (0.json) is 2.3 MB
 
 [[noreturn]] void Fail(const std::string& path, const std::string& why) {
-  throw std::runtime_error(path + ": " + why);
+  throw hndp::InputError(path + ": " + why);
 }
 
 // {"data": [v, v, ...]}: 784 grey values in 0..1 per digit, row by row.
@@ -89,7 +90,7 @@ std::string DataCacheDir() {
   if (const char* d = std::getenv("HNDP_DATA_CACHE"); d && *d) return d;
   if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return std::string(x) + "/hndp";
   if (const char* h = std::getenv("HOME"); h && *h) return std::string(h) + "/.cache/hndp";
-  throw std::runtime_error("no data cache: set HNDP_DATA_CACHE (or HOME) and run tools/bootstrap");
+  throw hndp::InputError("no data cache: set HNDP_DATA_CACHE (or HOME) and run tools/bootstrap");
 }
 
 std::string MnistCacheDir() { return DataCacheDir() + "/" + kMnistFolder; }

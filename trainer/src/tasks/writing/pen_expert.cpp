@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "hndp/io/error.h"
 #include "hndp/kinematics.h"
 #include "hndp/trainer/ik.h"
 #include "hndp/trainer/writing/pen_writing.h"
@@ -52,7 +53,7 @@ double Length(const std::vector<Eigen::Vector3d>& pts) {
 
 std::vector<CartesianSample> WritingPath(const WritingBoard& board, const DigitStrokes& strokes,
                                          const CartesianSample& start, const WritingStyle& st) {
-  if (strokes.empty()) throw std::runtime_error("writing expert: no strokes to write");
+  if (strokes.empty()) throw hndp::Error("writing expert: no strokes to write");
   // Unit box -> board (u, v): box centre at st.offset, side st.digit_height.
   const auto on_board = [&](const Eigen::Vector2d& p, double d) {
     const Eigen::Vector2d uv = st.offset + (p - Eigen::Vector2d(0.5, 0.5)) * st.digit_height;
@@ -65,7 +66,7 @@ std::vector<CartesianSample> WritingPath(const WritingBoard& board, const DigitS
   double wanted = 0;
   for (size_t k = 0; k < strokes.size(); ++k) {
     const Stroke& s = strokes[k];
-    if (s.points.empty()) throw std::runtime_error("writing expert: empty stroke");
+    if (s.points.empty()) throw hndp::Error("writing expert: empty stroke");
     std::vector<size_t> cuts = s.stops;
     cuts.push_back(s.points.size() - 1);
     size_t from = 0;
@@ -96,7 +97,7 @@ std::vector<CartesianSample> WritingPath(const WritingBoard& board, const DigitS
   double speedup = 1.0;
   if (fixed + wanted > total) {
     if (fixed >= total - 0.5)
-      throw std::runtime_error("writing expert: pen lifts and travel alone exceed 7 s");
+      throw hndp::Error("writing expert: pen lifts and travel alone exceed 7 s");
     speedup = wanted / (total - fixed);
   }
 

@@ -14,11 +14,13 @@
 #include <string>
 #include <vector>
 
+#include "hndp/io/error.h"
+
 namespace hndp::trainer::driver {
 
 // "L.csv:4: unknown region 'train-99' (known: train-00 .. train-17)".
-struct LabelsError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+struct LabelsError : hndp::InputError {
+  using hndp::InputError::InputError;
 };
 
 struct Label {

@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "hndp/io/error.h"
+
 namespace hndp::trainer::driver {
 
 struct SeedRange {
@@ -32,8 +34,8 @@ inline constexpr SeedRange kTestReserve{100000, 199999};
 // Ceiling on the scenes one list may name (an eval of 10000 scenes is hours).
 inline constexpr size_t kMaxSceneSeeds = 10000;
 
-struct SceneSeedError : std::invalid_argument {
-  using std::invalid_argument::invalid_argument;
+struct SceneSeedError : hndp::InputError {
+  using hndp::InputError::InputError;
 };
 
 // "test", "validation", or a comma-separated list of seeds and inclusive

@@ -29,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "hndp/io/error.h"
 #include "hndp/trainer/driver/evaluate.h"
 #include "hndp/trainer/driver/scene_seeds.h"
 #include "hndp/trainer/driver/train_config.h"
@@ -111,8 +112,8 @@ struct Table1Result {
 // Throws Table1Error for an unknown method key, a kept cell made with another
 // budget, config, seed or trials (naming the file and the field), or
 // train = false without an out_dir.
-struct Table1Error : std::runtime_error {
-  using std::runtime_error::runtime_error;
+struct Table1Error : hndp::InputError {
+  using hndp::InputError::InputError;
 };
 Table1Result RunTable1(const Table1Options& options);
 // Markdown in the paper's layout: test success rate with 95% CI per task, then

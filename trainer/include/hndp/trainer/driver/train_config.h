@@ -10,13 +10,14 @@
 #include <string>
 #include <vector>
 
+#include "hndp/io/error.h"
 #include "hndp/trainer/nn/network_spec.h"
 
 namespace hndp::trainer::driver {
 
 // One line naming the file and field: "cfg.json: field 'rounds': expected an integer >= 1".
-struct ConfigError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+struct ConfigError : hndp::InputError {
+  using hndp::InputError::InputError;
 };
 
 // Ceilings of the config fields (docs/HNDP.md, "Config JSON"): a typo such as
