@@ -27,6 +27,8 @@
 //     that the robot wrote that digit.
 //   Every form: exit 0 when every scene succeeded, 1 if any failed (the report
 //   is printed either way), 2 on bad input (docs/FORMATS.md).
+//   Under mpirun/srun the ranks share the scenes and rank 0 alone prints and
+//   writes (docs/SCALE.md); the verdicts are those of one process.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -39,6 +41,7 @@
 #include "cli.h"
 #include "hndp/model.h"
 #include "hndp/trainer/atomic_file.h"
+#include "hndp/trainer/comm.h"
 #include "hndp/trainer/dataset.h"
 #include "hndp/trainer/demo_csv.h"
 #include "hndp/trainer/driver/evaluate.h"
@@ -53,6 +56,9 @@ namespace {
 
 using namespace hndp::trainer;
 namespace fs = std::filesystem;
+
+// Rank 0 of an MPI job (or the one process) prints and writes.
+bool Lead() { return TrainingComm().lead(); }
 
 struct EvalOptions {
   std::string task = "scoop";
@@ -237,9 +243,11 @@ void EvalModel(const EvalOptions& o, const Task& task, Split split) {
                   result.details[t].scene.region, t / regions);
     names.push_back(name);
   }
-  Report(o, task, SceneSetName(o, split), result, names);
-  ReportPerLocation(task, result);
-  WriteScenesCsv(o, task, result);
+  if (Lead()) {
+    Report(o, task, SceneSetName(o, split), result, names);
+    ReportPerLocation(task, result);
+    WriteScenesCsv(o, task, result);
+  }
   if (result.successes < result.trials) throw hndp::cli::ExitWith{hndp::cli::kExitFailure};
 }
 
@@ -266,15 +274,17 @@ void EvalSceneSeeds(const EvalOptions& o, const Task& task, Split split) {
       std::string(SplitName(split)) + ", scene seeds " + driver::SceneSeedsText(seeds);
   if (o.scene_seeds == "test" || o.scene_seeds == "validation")
     what += " (" + o.scene_seeds + " set)";
-  Report(o, task, what, result, names);
-  ReportPerLocation(task, result);
-  WriteScenesCsv(o, task, result);
-  const size_t tuned = driver::CountValidationSeeds(seeds);
-  if (tuned > 0 && o.scene_seeds != "validation")
-    std::printf(
-        "note: %zu of these scenes have validation seeds (0-99999, what presets and A/B tests "
-        "tune on); a figure to report uses --scene-seeds test\n",
-        tuned);
+  if (Lead()) {
+    Report(o, task, what, result, names);
+    ReportPerLocation(task, result);
+    WriteScenesCsv(o, task, result);
+    const size_t tuned = driver::CountValidationSeeds(seeds);
+    if (tuned > 0 && o.scene_seeds != "validation")
+      std::printf(
+          "note: %zu of these scenes have validation seeds (0-99999, what presets and A/B tests "
+          "tune on); a figure to report uses --scene-seeds test\n",
+          tuned);
+  }
   if (result.successes < result.trials) throw hndp::cli::ExitWith{hndp::cli::kExitFailure};
 }
 
@@ -296,7 +306,7 @@ void EvalImages(const EvalOptions& o, const Task& task) {
   const std::vector<uint8_t> bytes = ReadModel(o.model);
   const driver::EvalResult result =
       RunModel(o, task, bytes, [&] { return driver::EvaluateScenes(task, bytes, scenes); });
-  Report(o, task, "images", result, names);
+  if (Lead()) Report(o, task, "images", result, names);
   if (result.successes < result.trials) throw hndp::cli::ExitWith{hndp::cli::kExitFailure};
 }
 
@@ -319,7 +329,7 @@ void EvalTrajectories(const EvalOptions& o, const Task& task, Split split) {
     }
   }
   const driver::EvalResult result = driver::JudgeTrials(task, std::move(trials));
-  Report(o, task, SceneSetName(o, split), result, names);
+  if (Lead()) Report(o, task, SceneSetName(o, split), result, names);
   if (result.successes < result.trials) throw hndp::cli::ExitWith{hndp::cli::kExitFailure};
 }
 
@@ -382,7 +392,7 @@ hndp::cli::Registrar reg("eval", [](CLI::App& app) {
   s->add_flag("--ignore-rate-limits", o->ignore_rate_limits,
               "diagnostic: do not fail trajectories for velocity, acceleration or jerk (the "
               "runtime and the bridge still refuse them)");
-  s->callback([o] { RunEval(*o); });
+  s->callback([o] { hndp::cli::RunMpiJob([&] { RunEval(*o); }); });
 });
 
 }  // namespace

@@ -6,6 +6,7 @@
 //              (--task T | --data DIR) [--config cfg.json] --out model-k+1.hndp
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -138,16 +139,48 @@ void RunTrain(const TrainOptions& o) {
         return sim.get();
       },
       ro);
+  const bool have_model = finished || trainer->state().phase == driver::TrainingPhase::kJudge;
+  // Collective parts first (every rank takes part), then rank 0 alone prints and writes.
+  // Per phase and rank: bytes sent and received in the optimiser steps (comm.h).
+  const PhaseTimes& times = trainer->times();
+  const std::pair<const char*, const PhaseTimes::StepTraffic*> phases[] = {
+      {"pretrain", &times.pretrain_traffic}, {"distill", &times.distill_traffic}};
+  std::vector<double> traffic(4 * size_t(comm.size()), 0.0);
+  if (o.timings) {
+    for (size_t k = 0; k < 2; ++k) {
+      traffic[4 * size_t(comm.rank()) + 2 * k] = double(phases[k].second->bytes.sent);
+      traffic[4 * size_t(comm.rank()) + 2 * k + 1] = double(phases[k].second->bytes.received);
+    }
+    SumInRankOrder(TrainingComm(), &traffic);
+  }
+  if (have_model && o.eval_trials > 0 && !task)
+    throw hndp::cli::UserError("--eval-trials needs a simulated task");
+  EvalResult held_out;
+  if (have_model && o.eval_trials > 0)
+    held_out =
+        EvaluateModel(*task, trainer->ModelBytes(), Split::kTest, o.eval_trials, kHeldOutSeed);
   if (!lead) return;
   if (o.timings) {
-    const PhaseTimes& t = trainer->times();
+    const PhaseTimes& t = times;
     std::printf(
         "timings: fit %.2f s, pretrain %.2f s, distill %.2f s, judge %.2f s, %lld optimiser "
         "steps, %d ranks, %d parameters\n",
         t.fit, t.pretrain, t.distill, t.judge, (long long)t.steps, comm.size(),
         trainer->network().parameter_count());
+    // Counted (comm.h), per rank and optimiser step: what docs/SCALE.md's model predicts.
+    for (size_t k = 0; k < 2; ++k) {
+      const PhaseTimes::StepTraffic& p = *phases[k].second;
+      if (p.steps == 0) continue;
+      std::printf("traffic per optimiser step, %s (%lld steps, %d parameters):", phases[k].first,
+                  (long long)p.steps, p.parameters);
+      for (int r = 0; r < comm.size(); ++r)
+        std::printf("%s rank %d sent %.0f B, received %.0f B", r ? ";" : "", r,
+                    traffic[4 * size_t(r) + 2 * k] / double(p.steps),
+                    traffic[4 * size_t(r) + 2 * k + 1] / double(p.steps));
+      std::printf("\n");
+    }
   }
-  if (!finished && trainer->state().phase != driver::TrainingPhase::kJudge) {
+  if (!have_model) {
     std::printf("stopped after %d epochs at round %d (%s epoch %d); continue with --resume\n",
                 o.max_epochs, trainer->state().round, driver::PhaseName(trainer->state().phase),
                 trainer->state().epoch);
@@ -158,8 +191,7 @@ void RunTrain(const TrainOptions& o) {
   std::printf("%s: model %d of %s (%zu bytes)\n", o.out.c_str(), trainer->state().round,
               trainer->state().task.c_str(), bytes.size());
   if (o.eval_trials > 0) {
-    if (!task) throw hndp::cli::UserError("--eval-trials needs a simulated task");
-    const EvalResult e = EvaluateModel(*task, bytes, Split::kTest, o.eval_trials, kHeldOutSeed);
+    const EvalResult& e = held_out;
     double lo, hi;
     WilsonInterval(e.successes, e.trials, &lo, &hi);
     std::printf(

@@ -2,7 +2,8 @@
 // model is the one process's, byte for byte, on 2 and 3 ranks with other
 // thread counts; a rank killed mid-run ends the job with mpirun's message
 // naming the rank and host (a timeout guards against a hang), and --resume
-// on 2 ranks finishes with the same bytes (docs/SCALE.md).
+// on 2 ranks finishes with the same bytes (docs/SCALE.md). The bytes counted
+// per optimiser step; `hndp eval` with the scenes shared by the ranks.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/types.h>
@@ -13,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <future>
+#include <regex>
 #include <string>
 #include <thread>
 
@@ -54,15 +56,38 @@ TEST(MpiTrain, TwoAndThreeRanksGiveTheModelOfOneProcess) {
   SKIP_WITHOUT_MPI();
   hndp::test::ScratchDir dir("mpi_train");
   WriteConfig(dir / "tiny.json", R"({"budget": "tiny"})");
-  const CommandResult one = RunCommand("HNDP_THREADS=2 " + Train(dir, "tiny.json", "one.hndp"));
+  const CommandResult one =
+      RunCommand("HNDP_THREADS=2 " + Train(dir, "tiny.json", "one.hndp", "--timings"));
   ASSERT_EQ(one.code, 0) << one.out;
+  EXPECT_TRUE(Contains(one.out, "parameters): rank 0 sent 0 B, received 0 B\n")) << one.out;
   const std::string bytes = ReadFile(dir / "one.hndp");
   ASSERT_GT(bytes.size(), 1000u);
 
-  const CommandResult two =
-      RunCommand("HNDP_THREADS=1 " + kMpirun + "-np 2 " + Train(dir, "tiny.json", "two.hndp"));
+  const CommandResult two = RunCommand("HNDP_THREADS=1 " + kMpirun + "-np 2 " +
+                                       Train(dir, "tiny.json", "two.hndp", "--timings"));
   ASSERT_EQ(two.code, 0) << two.out;
   EXPECT_TRUE(Contains(two.out, "mpi: 2 ranks")) << two.out;
+  // The bytes counted per step are docs/SCALE.md's: rank 0 sends the fold's P floats and
+  // receives the broadcast's P, rank 1 the other way round, plus the sizes and the
+  // per-sample losses gathered (1 double a sample in pretraining, 3 in distillation);
+  // what one sends the other receives.
+  const std::regex traffic(
+      "traffic per optimiser step, (pretrain|distill) \\(\\d+ steps, (\\d+) parameters\\): "
+      "rank 0 sent (\\d+) B, received (\\d+) B; rank 1 sent (\\d+) B, received (\\d+) B\n");
+  int phases = 0;
+  for (std::sregex_iterator m(two.out.begin(), two.out.end(), traffic), end; m != end; ++m) {
+    ++phases;
+    const long p = std::stol((*m)[2]), sent0 = std::stol((*m)[3]), got0 = std::stol((*m)[4]),
+               sent1 = std::stol((*m)[5]), got1 = std::stol((*m)[6]);
+    const long per_sample = (*m)[1] == "pretrain" ? 8 : 24;
+    EXPECT_EQ(sent0, got1) << m->str();
+    EXPECT_EQ(sent1, got0) << m->str();
+    for (const long step : {sent0, sent1}) {
+      EXPECT_GE(step, 4 * p + 8) << m->str();
+      EXPECT_LE(step, 4 * p + 8 + per_sample * 32) << m->str();  // batches of up to 32
+    }
+  }
+  EXPECT_EQ(phases, 2) << two.out;
   // Rank 0 alone prints: one summary per round, not two.
   EXPECT_EQ(two.out.find("round 3/3: "), two.out.rfind("round 3/3: ")) << two.out;
   EXPECT_TRUE(ReadFile(dir / "two.hndp") == bytes) << "2 ranks x 1 thread differ from 1 x 2";
@@ -72,6 +97,40 @@ TEST(MpiTrain, TwoAndThreeRanksGiveTheModelOfOneProcess) {
   ASSERT_EQ(three.code, 0) << three.out;
   EXPECT_TRUE(Contains(three.out, "mpi: 3 ranks")) << three.out;
   EXPECT_TRUE(ReadFile(dir / "three.hndp") == bytes) << "3 ranks x 2 threads differ from 1 x 2";
+}
+
+// hndp eval under mpirun: the ranks share the scenes, rank 0 prints; the
+// report, the per-scene CSV and the exit code are one process's.
+TEST(MpiEval, RanksShareTheScenesAndReportWhatOneProcessReports) {
+  SKIP_WITHOUT_MPI();
+  hndp::test::ScratchDir dir("mpi_eval");
+  const std::string model = dir / "m.hndp";
+  ASSERT_EQ(
+      RunCommand(std::string(HNDP_EXE) + " model init --task scoop --seed 3 --out " + model).code,
+      0);
+  // stdout only: mpirun adds its own lines to stderr when ranks exit 1. Each run in its
+  // own folder, so that the CSV's name in the output is the same.
+  auto eval = [&](const std::string& launcher, const std::string& run) {
+    fs::create_directories(dir / run);
+    return RunCommand("{ cd " + (dir / run) + " && " + launcher + HNDP_EXE +
+                      " eval --task scoop --model " + model +
+                      " --scene-seeds 100000-100010 --scenes-csv scenes.csv 2>/dev/null; }");
+  };
+  const CommandResult one = eval("", "one");
+  ASSERT_EQ(one.code, 1) << one.out;  // a model holding still fails every scene
+  ASSERT_TRUE(Contains(one.out, "0/11 succeeded")) << one.out;
+  const std::string csv = ReadFile(dir / "one/scenes.csv");
+  ASSERT_TRUE(Contains(csv, "100010")) << csv;
+  for (const int n : {2, 3}) {
+    const std::string run = "ranks" + std::to_string(n);
+    CommandResult r = eval(kMpirun + "-np " + std::to_string(n) + " ", run);
+    EXPECT_EQ(r.code, one.code) << r.out;
+    const std::string banner = "mpi: " + std::to_string(n) + " ranks";
+    ASSERT_TRUE(Contains(r.out, banner)) << r.out;
+    r.out.erase(0, r.out.find('\n') + 1);  // the banner is the first line
+    EXPECT_EQ(r.out, one.out) << n << " ranks";
+    EXPECT_EQ(ReadFile(dir / (run + "/scenes.csv")), csv) << n << " ranks";
+  }
 }
 
 TEST(MpiTrain, AnErrorOnTheRanksEndsTheJobNamingRankAndHost) {

@@ -11,6 +11,7 @@
 #include <iterator>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <optional>
 
 #include "hndp/trainer/atomic_file.h"
 #include "hndp/trainer/comm.h"
@@ -392,6 +393,7 @@ Table1Result RunTable1(const Table1Options& o) {
   std::vector<TaskKind> kinds;  // per task: its own training defaults
   for (const std::string& tn : res.tasks) kinds.push_back({tn, WritesDigits(*MakeTask(tn))});
   Comm& comm = TrainingComm();
+  std::optional<ScopedTrainingComm> alone;
   if (comm.size() > 1 && o.train && !cells_dir.empty() && o.max_epochs == 0) {
     auto task_index = [&](const std::string& tn) {
       return size_t(std::find(res.tasks.begin(), res.tasks.end(), tn) - res.tasks.begin());
@@ -410,8 +412,10 @@ Table1Result RunTable1(const Table1Options& o) {
             !LoadCell(stem_of(m, tn) + ".json", signature(m, tn)).done)
           todo.push_back({&m, tn});
     TrainCellsOnRanks(todo, base, o, signature, stem_of);
-    // The table, its JSON and figures: rank 0 alone, from the kept cells.
+    // The table, its JSON and figures: rank 0 alone, from the kept cells
+    // (anything it still computes, it computes alone: no rank waits for it).
     if (!comm.lead()) return res;
+    alone.emplace(SelfComm());
   }
   for (const Table1Method& m : res.methods) {
     const bool method_wanted =

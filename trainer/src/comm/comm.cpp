@@ -30,6 +30,7 @@ class LocalComm final : public Comm {
   }
   void Broadcast(std::vector<uint8_t>*, int) override {}
   void Barrier() override {}
+  Traffic traffic() const override { return {}; }
   void FoldInRankOrder(float* acc, size_t n, const SegmentFn<float>& add) override {
     add(0, n, acc);
   }

@@ -62,6 +62,8 @@ class MpiComm final : public Comm {
       displs[r] = int(total);
       total += sizes[r];
     }
+    traffic_.sent += sizeof n + n;
+    traffic_.received += (sizeof n) * (size_ - 1) + (total - n);
     std::vector<uint8_t> all(size_t(total) + 1);
     MPI_Allgatherv(mine.data(), int(n), MPI_BYTE, all.data(), counts.data(), displs.data(),
                    MPI_BYTE, MPI_COMM_WORLD);
@@ -75,6 +77,7 @@ class MpiComm final : public Comm {
     unsigned long long n = bytes->size();
     MPI_Bcast(&n, 1, MPI_UNSIGNED_LONG_LONG, root, MPI_COMM_WORLD);
     bytes->resize(size_t(n));
+    Count(root, sizeof n + n);
     for (unsigned long long at = 0; at < n; at += INT_MAX) {
       const int len = int(std::min<unsigned long long>(INT_MAX, n - at));
       MPI_Bcast(bytes->data() + at, len, MPI_BYTE, root, MPI_COMM_WORLD);
@@ -82,6 +85,7 @@ class MpiComm final : public Comm {
   }
 
   void Barrier() override { MPI_Barrier(MPI_COMM_WORLD); }
+  Traffic traffic() const override { return traffic_; }
 
   void FoldInRankOrder(float* acc, size_t n, const SegmentFn<float>& add) override {
     Fold(acc, n, add);
@@ -106,18 +110,30 @@ class MpiComm final : public Comm {
     for (size_t lo = 0; lo < n; lo += kFoldSegment) {
       const size_t hi = std::min(n, lo + kFoldSegment);
       const int len = int(hi - lo);
-      if (rank_ > 0)
+      if (rank_ > 0) {
         MPI_Recv(acc + lo, len, Type<S>(), rank_ - 1, 0, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+        traffic_.received += sizeof(S) * size_t(len);
+      }
       add(lo, hi, acc);
-      if (rank_ + 1 < size_) MPI_Send(acc + lo, len, Type<S>(), rank_ + 1, 0, MPI_COMM_WORLD);
+      if (rank_ + 1 < size_) {
+        MPI_Send(acc + lo, len, Type<S>(), rank_ + 1, 0, MPI_COMM_WORLD);
+        traffic_.sent += sizeof(S) * size_t(len);
+      }
     }
+    Count(size_ - 1, sizeof(S) * n);
     for (size_t lo = 0; lo < n; lo += size_t(INT_MAX))
       MPI_Bcast(acc + lo, int(std::min(n - lo, size_t(INT_MAX))), Type<S>(), size_ - 1,
                 MPI_COMM_WORLD);
   }
 
+  // A broadcast of `bytes` from `root`: sent by the root, received by the rest.
+  void Count(int root, uint64_t bytes) {
+    (rank_ == root ? traffic_.sent : traffic_.received) += bytes;
+  }
+
   int rank_ = 0, size_ = 1;
   std::string host_;
+  Traffic traffic_;
 };
 
 MpiComm* g_mpi = nullptr;

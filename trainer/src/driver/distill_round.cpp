@@ -147,6 +147,9 @@ void HndpTrainer::Distill(const RunOptions& o, int* budget, bool last) {
     if (adam_steps_ > 0) dist.optimizer().Restore(adam_steps_, adam_m_, adam_v_);
     const DistillStats st = dist.RunEpoch(samples);
     times_.steps += st.steps;
+    times_.distill_traffic.bytes += dist.step_traffic();
+    times_.distill_traffic.steps += st.steps;
+    times_.distill_traffic.parameters = net_->parameter_count();
     adam_steps_ = dist.optimizer().steps();
     adam_m_ = dist.optimizer().first_moment();
     adam_v_ = dist.optimizer().second_moment();

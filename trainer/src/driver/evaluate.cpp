@@ -1,9 +1,13 @@
 #include "hndp/trainer/driver/evaluate.h"
 
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 
 #include "hndp/io/error.h"
+#include "hndp/trainer/comm.h"
+
+#include "driver/state_json.h"
 
 namespace hndp::trainer::driver {
 
@@ -66,12 +70,18 @@ void WilsonInterval(int k, int n, double* lo, double* hi) {
   *hi = std::min(1.0, c + h);
 }
 
-EvalResult JudgeTrials(const Task& task, std::vector<EvalTrial> trials) {
+namespace {
+
+void Judge(const Task& task, EvalTrial* trial) {
+  trial->verdict = task.Judge(trial->scene, trial->executed);
+  trial->rms_jerk = RmsJerk(trial->executed, trial->scene.start_q.data());
+}
+
+// The counts over judged trials, in their order.
+EvalResult Tally(std::vector<EvalTrial> trials) {
   EvalResult r;
   double jerk = 0;
   for (EvalTrial& trial : trials) {
-    trial.verdict = task.Judge(trial.scene, trial.executed);
-    trial.rms_jerk = RmsJerk(trial.executed, trial.scene.start_q.data());
     jerk += trial.rms_jerk;
     r.successes += trial.verdict.success ? 1 : 0;
     for (const auto& [name, value] : trial.verdict.metrics)
@@ -84,17 +94,69 @@ EvalResult JudgeTrials(const Task& task, std::vector<EvalTrial> trials) {
   return r;
 }
 
+// A trial's outcome as bytes between ranks (CBOR keeps every double's bits):
+// the result gathered from the ranks is the one a single process computes.
+std::vector<uint8_t> PackOutcome(const EvalTrial& t) {
+  return ToBytes({{"dof", t.executed.dof},
+                  {"period", t.executed.period},
+                  {"q", t.executed.q},
+                  {"success", t.verdict.success},
+                  {"reasons", t.verdict.reasons},
+                  {"metrics", t.verdict.metrics},
+                  {"rms_jerk", t.rms_jerk}});
+}
+
+void UnpackOutcome(const std::vector<uint8_t>& bytes, EvalTrial* t) {
+  const nlohmann::json j = FromBytes(bytes);
+  t->executed.dof = j.at("dof");
+  t->executed.period = j.at("period");
+  t->executed.q = j.at("q").get<std::vector<double>>();
+  t->verdict.success = j.at("success");
+  t->verdict.reasons = j.at("reasons").get<std::vector<std::string>>();
+  t->verdict.metrics = j.at("metrics").get<std::vector<std::pair<std::string, double>>>();
+  t->rms_jerk = j.at("rms_jerk");
+}
+
+// Trial i = judged(i) for the trials this rank owns among the ranks of
+// TrainingComm() (comm.h); every rank ends with all n, scenes from `scene(i)`.
+std::vector<EvalTrial> JudgedOnRanks(int n, const std::function<const Scene&(int)>& scene,
+                                     const std::function<EvalTrial(int)>& judged) {
+  // One thread per rank: a RuntimePolicy's arena is not shared between threads.
+  const auto outcomes =
+      ShareIndexed(TrainingComm(), n, 1, [&](int i) { return PackOutcome(judged(i)); });
+  std::vector<EvalTrial> trials(size_t(std::max(n, 0)));
+  for (int i = 0; i < n; ++i) {
+    trials[size_t(i)].scene = scene(i);
+    UnpackOutcome(outcomes[size_t(i)], &trials[size_t(i)]);
+  }
+  return trials;
+}
+
+}  // namespace
+
+EvalResult JudgeTrials(const Task& task, std::vector<EvalTrial> trials) {
+  return Tally(JudgedOnRanks(
+      int(trials.size()), [&](int i) -> const Scene& { return trials[size_t(i)].scene; },
+      [&](int i) {
+        EvalTrial t = trials[size_t(i)];
+        Judge(task, &t);
+        return t;
+      }));
+}
+
+// The scenes are shared among the ranks: each renders, runs and judges its own.
 EvalResult EvaluateScenes(const Task& task, const std::vector<uint8_t>& bytes,
                           const std::vector<Scene>& scenes) {
   RuntimePolicy policy(bytes);
-  std::vector<EvalTrial> trials;
-  for (const Scene& scene : scenes) {
-    EvalTrial trial;
-    trial.scene = scene;
-    trial.executed = policy.Run(task.RenderObservation(scene), scene.start_q.data());
-    trials.push_back(std::move(trial));
-  }
-  return JudgeTrials(task, std::move(trials));
+  return Tally(JudgedOnRanks(
+      int(scenes.size()), [&](int i) -> const Scene& { return scenes[size_t(i)]; },
+      [&](int i) {
+        EvalTrial t;
+        t.scene = scenes[size_t(i)];
+        t.executed = policy.Run(task.RenderObservation(t.scene), t.scene.start_q.data());
+        Judge(task, &t);
+        return t;
+      }));
 }
 
 EvalResult EvaluateModel(const Task& task, const std::vector<uint8_t>& bytes, Split split,

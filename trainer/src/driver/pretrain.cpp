@@ -129,8 +129,9 @@ bool HndpTrainer::TrainTrunk(const RunOptions& o, const nn::NetworkSpec& ps, con
   ao.max_grad_norm = c.max_grad_norm;
   nn::MinibatchTrainer<float> mt(net_.get(), c.threads);
   Progress bar(o.progress, c.pretrain_epochs);
-  int here = 0;         // epochs in this call (a resumed run starts at s.epoch > 0)
-  std::string summary;  // pretraining's log line
+  Comm::Traffic traffic_seen;  // mt's traffic already in times_
+  int here = 0;                // epochs in this call (a resumed run starts at s.epoch > 0)
+  std::string summary;         // pretraining's log line
   while (s.epoch < c.pretrain_epochs) {
     if (o.max_epochs > 0 && *budget <= 0) return false;
     nn::Adam adam(net_->parameter_count(), ao);
@@ -156,8 +157,12 @@ bool HndpTrainer::TrainTrunk(const RunOptions& o, const nn::NetworkSpec& ps, con
       loss += mt.ComputeGradient(n, input, lossf) * n;
       adam.Step(net_->parameters().data(), mt.gradient().data());
       ++times_.steps;
+      ++times_.pretrain_traffic.steps;
     }
     adam_steps_ = adam.steps();
+    times_.pretrain_traffic.bytes += mt.step_traffic() - traffic_seen;
+    traffic_seen = mt.step_traffic();
+    times_.pretrain_traffic.parameters = net_->parameter_count();
     adam_m_ = adam.first_moment();
     adam_v_ = adam.second_moment();
     ++s.epoch;

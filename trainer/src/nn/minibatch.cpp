@@ -47,6 +47,7 @@ double MinibatchTrainer<S>::ComputeGradient(int batch_size, const InputFn& input
     network_->Backward(in, ws, slots_.data() + size_t(j) * p);
   });
   // Every sample's loss and terms, in sample order (the shares are contiguous).
+  const Comm::Traffic before = comm.traffic();
   std::vector<double> all = losses_;
   if (comm.size() > 1) {
     std::vector<uint8_t> bytes(losses_.size() * sizeof(double));
@@ -72,6 +73,7 @@ double MinibatchTrainer<S>::ComputeGradient(int batch_size, const InputFn& input
       }
     });
   });
+  step_traffic_ += comm.traffic() - before;
   const S inv = S(1) / S(std::max(batch_size, 1));
   for (S& g : gradient_) g *= inv;
   double total = 0;

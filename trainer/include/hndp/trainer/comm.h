@@ -20,6 +20,19 @@ class Comm {
   template <typename S>
   using SegmentFn = std::function<void(size_t lo, size_t hi, S* acc)>;
 
+  // Payload this rank handed to and got from the other ranks through the
+  // operations below, counted at this interface (MPI's own forwarding inside
+  // a collective, e.g. a broadcast tree, is not counted).
+  struct Traffic {
+    uint64_t sent = 0, received = 0;
+    uint64_t total() const { return sent + received; }
+    Traffic& operator+=(const Traffic& o) {
+      sent += o.sent, received += o.received;
+      return *this;
+    }
+    Traffic operator-(const Traffic& o) const { return {sent - o.sent, received - o.received}; }
+  };
+
   virtual ~Comm() = default;
   virtual int rank() const = 0;
   virtual int size() const = 0;
@@ -31,6 +44,8 @@ class Comm {
   // `root`'s bytes on every rank.
   virtual void Broadcast(std::vector<uint8_t>* bytes, int root) = 0;
   virtual void Barrier() = 0;
+  // Since the start of the job (one process: nothing).
+  virtual Traffic traffic() const = 0;
 
   // A left fold through the ranks: rank 0 starts from its acc[0, n), rank r
   // calls add(lo, hi, acc) on each segment after ranks 0..r-1 did, and every

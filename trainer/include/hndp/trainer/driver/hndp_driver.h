@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "hndp/trainer/comm.h"
 #include "hndp/trainer/driver/image_source.h"
 #include "hndp/trainer/driver/round_executor.h"
 #include "hndp/trainer/driver/train_config.h"
@@ -61,6 +62,14 @@ struct RunOptions {
 struct PhaseTimes {
   double fit = 0, pretrain = 0, distill = 0, judge = 0;  // [s]; judge includes the refits
   int64_t steps = 0;                                     // optimiser steps (pretrain + distill)
+  // This rank's bytes exchanged with the others in those steps, per phase
+  // (docs/SCALE.md): the network differs (pretraining has its own head).
+  struct StepTraffic {
+    int64_t steps = 0;
+    int parameters = 0;
+    Comm::Traffic bytes;
+  };
+  StepTraffic pretrain_traffic, distill_traffic;
 };
 
 class HndpTrainer {

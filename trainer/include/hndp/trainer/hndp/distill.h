@@ -62,6 +62,8 @@ class Distiller {
   DistillStats Evaluate(const std::vector<DistillSample>& samples);
 
   nn::Adam& optimizer() { return adam_; }
+  // Bytes this rank exchanged in its optimiser steps (comm.h).
+  const Comm::Traffic& step_traffic() const { return trainer_.step_traffic(); }
 
  private:
   double SampleLoss(const DistillSample& s, nn::Network<float>::Workspace& ws, double* bc,

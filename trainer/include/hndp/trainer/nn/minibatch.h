@@ -10,6 +10,7 @@
 #include <functional>
 #include <vector>
 
+#include "hndp/trainer/comm.h"
 #include "hndp/trainer/nn/adam.h"
 #include "hndp/trainer/nn/network.h"
 
@@ -38,6 +39,9 @@ class MinibatchTrainer {
   double ComputeGradient(int batch_size, const InputFn& input, const LossTermsFn& loss, int terms,
                          std::vector<double>* per_sample);
   const std::vector<S>& gradient() const { return gradient_; }
+  // What this rank exchanged with the others in the ComputeGradient calls so
+  // far (the losses gathered, the gradient folded and broadcast; docs/SCALE.md).
+  const Comm::Traffic& step_traffic() const { return step_traffic_; }
 
   // Forward only (e.g. evaluation): calls `visit(index, ws)` after each sample's forward.
   void ForwardEach(int count, const InputFn& input,
@@ -50,6 +54,7 @@ class MinibatchTrainer {
   std::vector<S> slots_;               // this rank's samples x parameters
   std::vector<double> losses_;
   std::vector<S> gradient_;
+  Comm::Traffic step_traffic_;
 };
 
 extern template class MinibatchTrainer<float>;
