@@ -8,8 +8,11 @@ target_include_directories(hndp_trainer PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(hndp_trainer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src
                                                 ${CMAKE_CURRENT_BINARY_DIR}/generated)
+# zlib: PNG image data is checked before OpenCV/libpng decode it (src/io/png_pixel_data.h).
+find_package(ZLIB REQUIRED)
 target_link_libraries(hndp_trainer PUBLIC hndp::runtime hndp::io Ceres::ceres ${OpenCV_LIBS}
                                           nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(hndp_trainer PRIVATE ZLIB::ZLIB)
 hndp_target_defaults(hndp_trainer)
 
 # The trainer's source fingerprint (TrainerSourceFingerprint()), recomputed at

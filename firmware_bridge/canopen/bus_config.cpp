@@ -12,6 +12,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "hndp/io/read_file.h"
+
 namespace hndp::bridge {
 
 namespace {
@@ -53,7 +55,11 @@ bool ParseBusConfig(const std::string& text, const std::string& source, BusConfi
   try {
     j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
-    *error = source + ": not valid JSON (" + e.what() + ")";
+    // Without nlohmann's "[json.exception.parse_error.101] " prefix.
+    const std::string what = e.what();
+    const size_t cut = what.find("] ");
+    *error = source + ": not valid JSON (" +
+             (cut == std::string::npos ? what : what.substr(cut + 2)) + ")";
     return false;
   } catch (const nlohmann::json::out_of_range& e) {  // 1e400: nlohmann's 406, not a parse_error
     const std::string what = e.what();
@@ -128,14 +134,10 @@ bool ParseBusConfig(const std::string& text, const std::string& source, BusConfi
 }
 
 bool LoadBusConfig(const std::string& path, BusConfig* out, std::string* error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    *error = path + ": cannot open bus config";
-    return false;
-  }
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ParseBusConfig(ss.str(), path, out, error);
+  std::string text;
+  *error = hndp::io::TryReadFile(path, hndp::io::kMaxTextFileBytes, &text);
+  if (!error->empty()) return false;
+  return ParseBusConfig(text, path, out, error);
 }
 
 int32_t RadToCounts(const JointMapping& j, double q) {

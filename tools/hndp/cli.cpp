@@ -10,6 +10,9 @@
 #include <filesystem>
 
 #include "hndp/deploy/model_message.h"
+#include "hndp/io/atomic_file.h"
+#include "hndp/io/decimal.h"
+#include "hndp/io/quoted.h"
 #include "hndp/model.h"
 #include "hndp/trainer/comm.h"
 #include "hndp/trainer/nn/parallel.h"
@@ -52,12 +55,37 @@ void CheckOutputPath(const std::string& path, const std::string& flag) {
   if (path.empty()) throw UserError(flag + ": empty path");
   std::error_code ec;
   if (fs::is_directory(path, ec)) throw UserError(what + "is a folder, expected a file name");
+  const fs::file_status st = fs::symlink_status(path, ec);
+  if (fs::exists(st) && !fs::is_regular_file(st) && !fs::is_symlink(st))
+    throw UserError(what + hndp::io::kNotARegularFile);
   fs::path parent = fs::path(path).parent_path();
   if (parent.empty()) parent = ".";
   if (!fs::is_directory(parent, ec))
     throw UserError(what + "the folder " + parent.string() + " does not exist");
   if (::access(parent.c_str(), W_OK) != 0)
     throw UserError(what + "the folder " + parent.string() + " is not writable");
+}
+
+void RequireDecimalNumbers(CLI::App& app) {
+  for (CLI::Option* opt : app.get_options()) {
+    const std::string type = opt->get_type_name();
+    const bool whole = type.rfind("INT", 0) == 0, unsigned_whole = type.rfind("UINT", 0) == 0;
+    if (!whole && !unsigned_whole && type.rfind("FLOAT", 0) != 0) continue;
+    opt->check(CLI::Validator(
+        [whole, unsigned_whole](std::string& text) -> std::string {
+          double v = 0;
+          const bool blank = text.find_first_of(" \t") != std::string::npos;
+          if (blank || !hndp::io::ParseDecimal(text, &v))
+            return hndp::io::Quoted(text) + " is not a finite decimal number";
+          if ((whole || unsigned_whole) && text.find_first_of(".eE") != std::string::npos)
+            return hndp::io::Quoted(text) + " is not a whole number";
+          if (unsigned_whole && text[0] == '-') return hndp::io::Quoted(text) + " is negative";
+          return "";
+        },
+        ""));
+  }
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+    RequireDecimalNumbers(*sub);
 }
 
 void RunMpiJob(const std::function<void()>& command) {

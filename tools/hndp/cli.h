@@ -76,9 +76,14 @@ hndp::trainer::Split SplitFromFlag(const std::string& text);
 // other ranks waiting.
 void RunMpiJob(const std::function<void()>& command);
 
-// Checks before any work that `path` can be written: not a folder, its parent
-// folder exists and is writable. Throws UserError "<flag> <path>: ...".
+// Checks before any work that `path` can be written: not a folder, device,
+// FIFO or socket, its parent folder exists and is writable. Throws UserError "<flag> <path>: ...".
 void CheckOutputPath(const std::string& path, const std::string& flag);
+
+// One rule for every number flag of `app` and its subcommands: a finite
+// decimal (CLI11 alone reads "" as 0, "0x10" as 16, "-1" as 2^64-1 for an
+// unsigned flag, and lets "nan" through a Range). Whole numbers for INT/UINT.
+void RequireDecimalNumbers(CLI::App& app);
 
 // printf into a std::string (report lines; at most 511 characters).
 using hndp::io::Format;

@@ -49,6 +49,9 @@ Split OpenSplit(const SimOptions& o) { return hndp::cli::SplitFromFlag(o.split);
 
 Scene OpenScene(const Task& task, const SimOptions& o) {
   const Split split = OpenSplit(o);
+  // The same ceiling as `sim dataset --round` (-1 drew a scene silently).
+  if (const std::string bad = OutOfRange(o.round, 0, 1000); !bad.empty())
+    throw hndp::cli::UserError("--round: " + bad);
   if (o.region < 0 || o.region >= task.RegionCount(split)) {
     throw hndp::cli::UserError("--region: " + task.Name() + " has " +
                                std::to_string(task.RegionCount(split)) + " " + o.split +

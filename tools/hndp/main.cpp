@@ -22,11 +22,15 @@ int main(int argc, char** argv) {
   std::stable_sort(registry.begin(), registry.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
   for (auto& [name, fn] : registry) fn(app);
+  RequireDecimalNumbers(app);
 
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? kExitOk : kExitUsage;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    // One line, as every other bad input (CLI11 adds "Run with --help ...").
+    std::fprintf(stderr, "hndp: error: %s\n", e.what());
+    return kExitUsage;
   } catch (const hndp::InputError& e) {  // UserError too
     std::fprintf(stderr, "hndp: error: %s\n", e.what());
     return kExitUsage;

@@ -31,6 +31,14 @@ bool SyncFolder(const std::string& dir) {
 bool AtomicFile::Open(const std::string& path, std::string* error) {
   Discard();
   path_ = path;
+  // rename(2) would put a regular file where a device or FIFO was: run as
+  // root, `--out /dev/null` would replace /dev/null for the whole machine.
+  struct stat st;
+  if (::lstat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISLNK(st.st_mode) &&
+      !S_ISDIR(st.st_mode)) {
+    *error = path + ": " + kNotARegularFile;
+    return false;
+  }
   tmp_ = path + ".tmp.XXXXXX";
   const int fd = ::mkostemp(tmp_.data(), O_CLOEXEC);
   if (fd < 0) {
@@ -114,7 +122,10 @@ std::string TryWriteFileAtomic(const std::string& path, std::string_view bytes) 
 
 void WriteFileAtomic(const std::string& path, std::string_view bytes) {
   const std::string error = TryWriteFileAtomic(path, bytes);
-  if (!error.empty()) throw Error(error);
+  if (error.empty()) return;
+  // A device or FIFO as the output is the user's path, not a failed write.
+  if (error.find(kNotARegularFile) != std::string::npos) throw InputError(error);
+  throw Error(error);
 }
 
 }  // namespace hndp::io

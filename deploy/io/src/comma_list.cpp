@@ -1,9 +1,6 @@
 #include "hndp/io/comma_list.h"
 
-#include <cerrno>
-#include <cmath>
-#include <cstdlib>
-
+#include "hndp/io/decimal.h"
 #include "hndp/io/error.h"
 
 namespace hndp::io {
@@ -22,10 +19,8 @@ std::vector<std::string> SplitCommaList(const std::string& text) {
 std::vector<double> ParseNumberList(const std::string& text, const std::string& what) {
   std::vector<double> out;
   for (const std::string& item : SplitCommaList(text)) {
-    char* stop = nullptr;
-    errno = 0;
-    const double v = std::strtod(item.c_str(), &stop);
-    if (item.empty() || stop != item.c_str() + item.size() || errno == ERANGE || !std::isfinite(v))
+    double v = 0;
+    if (!ParseDecimal(item, &v))
       throw InputError(what + ": item " + std::to_string(out.size() + 1) + " ('" + item +
                        "') is not a finite number");
     out.push_back(v);

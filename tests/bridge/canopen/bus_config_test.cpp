@@ -47,7 +47,7 @@ void ExpectError(const std::string& json, const std::string& message) {
 
 TEST(BusConfig, ErrorsNameTheFileAndField) {
   ExpectError("{",
-              "bus.json: not valid JSON ([json.exception.parse_error.101] parse error at line 1, "
+              "bus.json: not valid JSON (parse error at line 1, "
               "column 2: syntax error while parsing object key - unexpected end of input; "
               "expected string literal)");
   ExpectError(R"({"joints": []})", "bus.json: joints: need 1..16 entries, got 0");

@@ -101,7 +101,8 @@ TEST_F(DmpCli, BadDemoFilesGiveOneLineErrorsAndWriteNothing) {
   } cases[] = {
       {"empty.csv", "", ": empty file"},
       {"missing_col.csv", "t,j1,j2\n0,1,2\n0.1,1\n0.2,1,2\n", ":3: expected 3 columns, found 2"},
-      {"nan.csv", "t,j1\n0,1\n0.1,nan\n0.2,1\n", ":3: column 2 'j1' is not finite ('nan')"},
+      {"nan.csv", "t,j1\n0,1\n0.1,nan\n0.2,1\n",
+       ":3: column 2 'j1' is not a finite decimal number ('nan')"},
       {"time.csv", "t,j1\n0,1\n0.2,1\n0.1,1\n", ":4: t = 0.1 is not greater than the previous"},
       {"short.csv", "t,j1\n0,1\n0.1,1\n", ": 2 data rows; a demo needs at least 3"},
   };

@@ -3,6 +3,7 @@
 // the exit code it must end with and the words its one error line must hold.
 // Shared inputs (a model, a dataset, a recording) are made once per suite;
 // every case gets a fresh folder.
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstdint>
@@ -56,6 +57,44 @@ std::string PngHeaderOnly(uint32_t w, uint32_t h) {
   return std::string("\x89PNG\r\n\x1a\n", 8) +
          chunk("IHDR", Be32(w) + Be32(h) + std::string("\x08\x02\x00\x00\x00", 5)) +
          chunk("IEND", "");
+}
+
+std::string Chunk(const std::string& type, const std::string& data) {
+  return Be32(uint32_t(data.size())) + type + data + Be32(Crc32(type + data));
+}
+
+// zlib stream of stored (uncompressed) blocks: PNG image data without zlib.
+std::string ZlibStored(const std::string& raw) {
+  std::string z("\x78\x01", 2);
+  size_t at = 0;
+  do {
+    const size_t n = std::min<size_t>(raw.size() - at, 65535);
+    const bool last = at + n == raw.size();
+    z += char(last ? 1 : 0);
+    z += char(n & 0xFF), z += char(n >> 8), z += char(~n & 0xFF), z += char((~n >> 8) & 0xFF);
+    z += raw.substr(at, n);
+    at += n;
+  } while (at < raw.size());
+  uint32_t a = 1, b = 0;
+  for (unsigned char c : raw) a = (a + c) % 65521, b = (b + a) % 65521;
+  return z + Be32(b << 16 | a);
+}
+
+// A PNG with the given IHDR fields, chunks before the image data and the
+// filtered rows `raw` (CRCs right).
+std::string Png(uint32_t w, uint32_t h, int depth, int colour, const std::string& raw,
+                const std::string& before_idat = "", int interlace = 0) {
+  const std::string ihdr =
+      Be32(w) + Be32(h) + char(depth) + char(colour) + '\0' + '\0' + char(interlace);
+  return std::string("\x89PNG\r\n\x1a\n", 8) + Chunk("IHDR", ihdr) + before_idat +
+         Chunk("IDAT", ZlibStored(raw)) + Chunk("IEND", "");
+}
+
+// `rows` rows of filter type `filter` and `bytes` pixel bytes each.
+std::string Rows(int rows, int bytes, char filter = 0) {
+  std::string out;
+  for (int r = 0; r < rows; ++r) out += filter + std::string(size_t(bytes), '\x80');
+  return out;
 }
 
 class Hostile : public ::testing::Test {
@@ -803,6 +842,175 @@ const Case kMessages[] = {
      2, "loop.png: missing (or a broken symlink)"},
 };
 INSTANTIATE_TEST_SUITE_P(Messages, HostileCase, ::testing::ValuesIn(kMessages),
+                         [](const auto& i) { return std::string(i.param.name); });
+
+// ------------------------------------ special files, numbers CLI11 lets by
+
+// A FIFO where a file is expected (made fresh per case).
+std::string Fifo(H h, const std::string& name) {
+  const std::string path = Of(h).D(name);
+  EXPECT_EQ(::mkfifo(path.c_str(), 0644), 0) << path;
+  return path;
+}
+
+// Still a FIFO afterwards: an atomic write renamed a regular file over it
+// (as root, `--out /dev/null` replaced /dev/null).
+void StillAFifo(H h) {
+  struct stat st;
+  ASSERT_EQ(::lstat(Of(h).D("fifo").c_str(), &st), 0);
+  EXPECT_TRUE(S_ISFIFO(st.st_mode));
+}
+
+const char* const kFifoRefused = "fifo: not a regular file (a device, FIFO or socket)";
+const char* const kFifoKept =
+    "fifo: exists and is not a regular file (a device, FIFO or socket): never replaced";
+
+const Case kSpecial[] = {
+    {"InferOutIsAFifo",
+     [](H h) {
+       return "infer --model " + Of(h).S("m.hndp") + " --image " + Of(h).S("scene.png") +
+              " --joints 0,-0.785,0,-2.356,0,1.571,0.785 --out " + Fifo(h, "fifo");
+     },
+     2, kFifoKept, "", StillAFifo},
+    {"TrainOutIsAFifoFailsFirst",
+     [](H h) {
+       return "train --task scoop --config " + Of(h).S("tiny.json") + " --out " + Fifo(h, "fifo");
+     },
+     2, kFifoKept, "round 1", StillAFifo},
+    {"SimRenderOutIsAFifo",  // no check before work: the writer itself refuses, exit 2
+     [](H h) { return "sim render --out " + Fifo(h, "fifo"); }, 2, kFifoKept, "", StillAFifo},
+    {"StreamBusConfigIsAFifo",
+     [](H h) {
+       return "stream --trajectory " + Of(h).S("demo.csv") + " --bus sim --virtual-time --config " +
+              Fifo(h, "fifo");
+     },
+     2, kFifoRefused},
+    {"TrainConfigIsAFifo",
+     [](H h) {
+       return "train --task scoop --config " + Fifo(h, "fifo") + " --out " + Of(h).D("x.hndp");
+     },
+     2, kFifoRefused},
+    {"DmpRolloutParamsIsAFifo",
+     [](H h) { return "dmp rollout --params " + Fifo(h, "fifo") + " --out " + Of(h).D("r.csv"); },
+     2, kFifoRefused},
+    {"DmpFitDemoIsAFifo",
+     [](H h) { return "dmp fit --demo " + Fifo(h, "fifo") + " --out " + Of(h).D("f.json"); }, 2,
+     kFifoRefused},
+    {"DmpFitLimitsIsAFifo",
+     [](H h) {
+       return "dmp fit --demo " + Of(h).S("demo.csv") + " --limits " + Fifo(h, "fifo") + " --out " +
+              Of(h).D("f.json");
+     },
+     2, kFifoRefused},
+    {"StreamBusLoadNan",  // CLI11's Range let NaN by: the config's limit was used
+     [](H h) {
+       return "stream --trajectory " + Of(h).S("demo.csv") +
+              " --bus sim --virtual-time --max-bus-load nan";
+     },
+     2, "hndp: error: --max-bus-load: 'nan' is not a finite decimal number", "bus:"},
+    {"DmpFitWeightPenaltyInf",
+     [](H h) {
+       return "dmp fit --demo " + Of(h).S("demo.csv") + " --weight-penalty inf --out " +
+              Of(h).D("f.json");
+     },
+     2, "hndp: error: --weight-penalty: 'inf' is not a finite decimal number\n"},
+    {"DmpFitThreadsAboveTheCoresNoCeresLine",
+     [](H h) {
+       return "dmp fit --demo " + Of(h).S("demo.csv") + " --threads 256 --max-iterations 2 --out " +
+              Of(h).D("f.json");
+     },
+     0, "wrote ", "InitGoogleLogging"},
+    {"InferJointHex",  // strtod read 0x10 as 16 rad
+     [](H h) {
+       return "infer --model " + Of(h).S("m.hndp") + " --image " + Of(h).S("scene.png") +
+              " --joints 0x10,-0.785,0,-2.356,0,1.571,0.785 --out " + Of(h).D("o.csv");
+     },
+     2, "--joints: item 1 ('0x10') is not a finite number"},
+    {"StreamHoldEmpty",  // CLI11 read "" as 0 s
+     [](H h) {
+       return "stream --trajectory " + Of(h).S("demo.csv") + " --bus sim --virtual-time --hold ''";
+     },
+     2, "--hold: '' is not a finite decimal number", "bus:"},
+    {"SimDemoRegionHex", [](H h) { return "sim demo --region 0x10 --out " + Of(h).D("d.csv"); }, 2,
+     "--region: '0x10' is not a finite decimal number"},
+    {"ModelInitSeedNegative",  // -1 became 2^64-1
+     [](H h) { return "model init --task scoop --seed -1 --out " + Of(h).D("m.hndp"); }, 2,
+     "--seed: '-1' is negative"},
+    {"EvalTrialsFraction",
+     [](H h) { return "eval --task scoop --model " + Of(h).S("m.hndp") + " --trials 1.5"; }, 2,
+     "--trials: '1.5' is not a whole number"},
+    {"SimDemoRoundNegative", [](H h) { return "sim demo --round -1 --out " + Of(h).D("d.csv"); }, 2,
+     "--round: must be in [0, 1000], got -1"},
+    {"ExampleDemoSpikesNegative",
+     [](H h) { return "dmp example-demo --spikes -1 --out " + Of(h).D("e.csv"); }, 2,
+     "--spikes (at most one per row) must be in [0, 701], got -1"},
+    {"DemoCsvUtf16IsOnePrintableLine",
+     [](H h) {
+       WriteText(Of(h).D("u16.csv"), std::string("\xFF\xFEt\0,\0j\0", 8));
+       return "dmp fit --demo " + Of(h).D("u16.csv") + " --out " + Of(h).D("f.json");
+     },
+     2, "found '\xff\xfet\\x00'"},
+};
+INSTANTIATE_TEST_SUITE_P(Special, HostileCase, ::testing::ValuesIn(kSpecial),
+                         [](const auto& i) { return std::string(i.param.name); });
+
+// ------------------------- PNG and JPEG damage libpng/libjpeg printed about
+
+// `infer` on an image file with these bytes.
+std::string InferOn(H h, const std::string& name, const std::string& bytes) {
+  WriteText(Of(h).D(name), bytes);
+  return "infer --model " + Of(h).S("m.hndp") + " --image " + Of(h).D(name) +
+         " --joints 0,-0.785,0,-2.356,0,1.571,0.785 --out " + Of(h).D("o.csv");
+}
+
+// The header of a real JPEG with its first frame marker and precision changed.
+std::string JpegWithFrame(H h, uint8_t marker, uint8_t precision) {
+  std::string j = ReadFile(Of(h).S("scene.jpg"));
+  const size_t sof = j.find("\xFF\xC0");
+  j[sof + 1] = char(marker);
+  j[sof + 4] = char(precision);
+  return j;
+}
+
+void NoOutput(H h) { EXPECT_FALSE(fs::exists(Of(h).D("o.csv"))); }
+
+const Case kImageBytes[] = {
+    {"PngValidRgb16AndInterlacedAreRead",  // the checks refuse nothing valid
+     [](H h) {
+       // Adam7 of 8x8 RGB 8-bit: passes of 1x1, 1x1, 2x1, 2x2, 4x2, 4x4, 8x4 pixels.
+       std::string adam7;
+       for (auto [w, r] : {std::pair{1, 1}, {1, 1}, {2, 1}, {2, 2}, {4, 2}, {4, 4}, {8, 4}})
+         adam7 += Rows(r, 3 * w);
+       return std::string("!") + HNDP_EXE + " " +
+              InferOn(h, "rgb16.png", Png(16, 8, 16, 2, Rows(8, 6 * 16))) + " && " + HNDP_EXE +
+              " " + InferOn(h, "i.png", Png(8, 8, 8, 2, adam7, "", 1));
+     },
+     0, "(image 8x8"},
+    {"PngPaletteWithoutPlte",  // "libpng error: IDAT: Missing PLTE before IDAT"
+     [](H h) { return InferOn(h, "p.png", Png(8, 8, 8, 3, Rows(8, 8))); }, 2,
+     "p.png: corrupt PNG (a palette image without PLTE before its image data)", "", NoOutput},
+    {"PngBadDepthForColourType",
+     [](H h) { return InferOn(h, "d.png", Png(8, 8, 3, 0, Rows(8, 3))); }, 2,
+     "d.png: corrupt PNG (IHDR: bit depth 3 with colour type 0)", "", NoOutput},
+    {"PngTooMuchImageData",  // libpng warned and decoded it: exit 0
+     [](H h) { return InferOn(h, "m.png", Png(8, 8, 8, 2, Rows(16, 24))); }, 2,
+     "m.png: corrupt PNG (more image data than its header's 8x8 (200 bytes))", "", NoOutput},
+    {"PngNotEnoughImageData", [](H h) { return InferOn(h, "s.png", Png(8, 8, 8, 2, Rows(4, 24))); },
+     2, "s.png: corrupt PNG (image data ends after 100 of 200 bytes)", "", NoOutput},
+    {"PngBadRowFilter",  // "libpng error: bad adaptive filter value"
+     [](H h) { return InferOn(h, "f.png", Png(8, 8, 8, 2, Rows(8, 24, 9))); }, 2,
+     "f.png: corrupt PNG (bad row filter type 9 at image data byte 0)", "", NoOutput},
+    {"PngWidthZero", [](H h) { return InferOn(h, "w.png", Png(0, 8, 8, 2, "")); }, 2,
+     "w.png: image header says 0x8", "", NoOutput},
+    {"Jpeg12Bit", [](H h) { return InferOn(h, "p12.jpg", JpegWithFrame(h, 0xC1, 12)); }, 2,
+     "p12.jpg: 12-bit JPEGs are not read (8-bit only); convert to PNG", "", NoOutput},
+    {"JpegArithmeticCoded",  // "Corrupt JPEG data: ... extraneous bytes", then exit 0
+     [](H h) { return InferOn(h, "a.jpg", JpegWithFrame(h, 0xC9, 8)); }, 2,
+     "a.jpg: arithmetic-coded JPEGs are not read; convert to PNG", "Corrupt JPEG", NoOutput},
+    {"JpegLossless", [](H h) { return InferOn(h, "l.jpg", JpegWithFrame(h, 0xC3, 8)); }, 2,
+     "l.jpg: lossless JPEGs are not read; convert to PNG", "", NoOutput},
+};
+INSTANTIATE_TEST_SUITE_P(ImageBytes, HostileCase, ::testing::ValuesIn(kImageBytes),
                          [](const auto& i) { return std::string(i.param.name); });
 
 }  // namespace

@@ -219,8 +219,8 @@ TEST(StreamCli, BadInputIsANamedOneLineError) {
   }
   Result r = Hndp("stream --trajectory " + P("bad.csv") + " --bus sim --virtual-time");
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(
-      Contains(r.out, "hndp: error: " + P("bad.csv") + ":3: column 3 'j2' is not a number ('abc')"))
+  EXPECT_TRUE(Contains(r.out, "hndp: error: " + P("bad.csv") +
+                                  ":3: column 3 'j2' is not a finite decimal number ('abc')"))
       << r.out;
   {
     std::ofstream f(P("six.csv"));

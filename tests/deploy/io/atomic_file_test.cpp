@@ -106,6 +106,30 @@ TEST(AtomicFile, ARenameOntoAFolderFailsAndRemovesTheTemp) {
   EXPECT_EQ(Names(dir.path()), std::vector<std::string>{"taken"});
 }
 
+TEST(AtomicFile, NeverReplacesAFifoOrDevice) {
+  // As root, `--out /dev/null` renamed a regular file over /dev/null.
+  hndp::test::ScratchDir dir("atomic_fifo");
+  const std::string fifo = dir / "fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+  EXPECT_EQ(hndp::io::TryWriteFileAtomic(fifo, "x"),
+            fifo + ": exists and is not a regular file (a device, FIFO or socket): never replaced");
+  struct stat st;
+  ASSERT_EQ(::lstat(fifo.c_str(), &st), 0);
+  EXPECT_TRUE(S_ISFIFO(st.st_mode));
+  EXPECT_EQ(Names(dir.path()), std::vector<std::string>{"fifo"});
+  EXPECT_THROW(hndp::io::WriteFileAtomic(fifo, "x"), hndp::InputError);  // the user's path
+}
+
+TEST(AtomicFile, ASymlinkIsReplacedNotItsTarget) {
+  hndp::test::ScratchDir dir("atomic_link");
+  { std::ofstream(dir / "target") << "old"; }
+  fs::create_symlink(dir / "target", dir / "link");
+  EXPECT_EQ(hndp::io::TryWriteFileAtomic(dir / "link", "new"), "");
+  EXPECT_EQ(Slurp(dir / "target"), "old");
+  EXPECT_EQ(Slurp(dir / "link"), "new");
+  EXPECT_FALSE(fs::is_symlink(dir / "link"));
+}
+
 TEST(AtomicFile, CommitWithoutOpenIsAnError) {
   AtomicFile f;
   std::string error;

@@ -70,7 +70,7 @@ TEST(LabelsCsv, MissingFileNamed) {
     ReadLabelsCsv("/nonexistent/L.csv", kRegions);
     FAIL();
   } catch (const LabelsError& e) {
-    EXPECT_STREQ(e.what(), "/nonexistent/L.csv: cannot open");
+    EXPECT_STREQ(e.what(), "/nonexistent/L.csv: missing (or a broken symlink)");
   }
 }
 

@@ -49,10 +49,25 @@ TEST(DemoCsv, BadFilesGiveOneLineErrorsNamingFileAndLine) {
   EXPECT_EQ(ErrorOf("t\n0\n1\n2\n"), "d.csv:1: no joint columns: expected header 't,j1,...,jD'");
   EXPECT_EQ(ErrorOf("t,j1,j2\n0,1,2\n1,2\n"), "d.csv:3: expected 3 columns, found 2");
   EXPECT_EQ(ErrorOf("t,j1,j2\n0,1,2\n1,2,3,4\n"), "d.csv:3: expected 3 columns, found 4");
-  EXPECT_EQ(ErrorOf("t,j1,j2\n0,1,2\n1,x,3\n"), "d.csv:3: column 2 'j1' is not a number ('x')");
-  EXPECT_EQ(ErrorOf("t,j1,j2\n0,1,2\n1,2,\n"), "d.csv:3: column 3 'j2' is not a number ('')");
-  EXPECT_EQ(ErrorOf("t,j1,j2\n0,1,2\n1,nan,3\n"), "d.csv:3: column 2 'j1' is not finite ('nan')");
-  EXPECT_EQ(ErrorOf("t,j1\n0,1\n1,inf\n"), "d.csv:3: column 2 'j1' is not finite ('inf')");
+  EXPECT_EQ(ErrorOf("t,j1,j2\n0,1,2\n1,x,3\n"),
+            "d.csv:3: column 2 'j1' is not a finite decimal number ('x')");
+  EXPECT_EQ(ErrorOf("t,j1,j2\n0,1,2\n1,2,\n"),
+            "d.csv:3: column 3 'j2' is not a finite decimal number ('')");
+  EXPECT_EQ(ErrorOf("t,j1,j2\n0,1,2\n1,nan,3\n"),
+            "d.csv:3: column 2 'j1' is not a finite decimal number ('nan')");
+  EXPECT_EQ(ErrorOf("t,j1\n0,1\n1,inf\n"),
+            "d.csv:3: column 2 'j1' is not a finite decimal number ('inf')");
+  // strtod alone read 0x10 as 16 rad.
+  EXPECT_EQ(ErrorOf("t,j1\n0,1\n1,0x10\n"),
+            "d.csv:3: column 2 'j1' is not a finite decimal number ('0x10')");
+  // A 10 MB cell is named, not printed.
+  EXPECT_EQ(ErrorOf("t,j1\n0,1\n1," + std::string(1000, '1') + "\n"),
+            "d.csv:3: column 2 'j1' is not a finite decimal number ('" + std::string(40, '1') +
+                "...' (1000 bytes))");
+  // More joint columns than a DMP has, refused at the header.
+  std::string wide = "t";
+  for (int j = 1; j <= 65; ++j) wide += ",j" + std::to_string(j);
+  EXPECT_EQ(ErrorOf(wide + "\n"), "d.csv:1: 65 joint columns; a demo has 1..64");
   EXPECT_EQ(ErrorOf("t,j1\n0,1\n0.5,1\n0.5,2\n"),
             "d.csv:4: t = 0.5 is not greater than the previous t = 0.5 (time must increase "
             "strictly)");
@@ -65,7 +80,7 @@ TEST(DemoCsv, MissingFileIsNamed) {
     ReadDemoCsv("/nonexistent/demo.csv");
     FAIL();
   } catch (const FileFormatError& e) {
-    EXPECT_STREQ(e.what(), "/nonexistent/demo.csv: cannot open file");
+    EXPECT_STREQ(e.what(), "/nonexistent/demo.csv: missing (or a broken symlink)");
   }
 }
 

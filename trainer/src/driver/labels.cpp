@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "hndp/io/read_file.h"
 #include "hndp/trainer/byte_order_mark.h"
 
 namespace hndp::trainer::driver {
@@ -107,11 +108,10 @@ std::vector<Label> ParseLabelsCsv(const std::string& text, const std::string& so
 
 std::vector<Label> ReadLabelsCsv(const std::string& path,
                                  const std::vector<std::string>& region_names) {
-  std::ifstream in(path);
-  if (!in) throw LabelsError(path + ": cannot open");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ParseLabelsCsv(ss.str(), path, region_names);
+  std::string text;
+  const std::string why = hndp::io::TryReadFile(path, hndp::io::kMaxTextFileBytes, &text);
+  if (!why.empty()) throw LabelsError(why);
+  return ParseLabelsCsv(text, path, region_names);
 }
 
 }  // namespace hndp::trainer::driver

@@ -8,6 +8,7 @@
 #include <limits>
 #include <memory>
 #include <stdexcept>
+#include <thread>
 #include <utility>
 
 namespace hndp::trainer {
@@ -161,8 +162,10 @@ DmpFitResult FitDmp(const std::vector<double>& target, const std::vector<double>
   if (!o.couple.empty() && o.couple.size() != TD) {
     throw std::invalid_argument("DMP fit: coupling trajectory must be points x dof");
   }
-  if (!(o.couple_weight >= 0) || !(o.weight_penalty >= 0)) {
-    throw std::invalid_argument("DMP fit: couple_weight and weight_penalty must be >= 0");
+  if (!(o.couple_weight >= 0) || !(o.weight_penalty >= 0) || !std::isfinite(o.couple_weight) ||
+      !std::isfinite(o.weight_penalty)) {
+    throw std::invalid_argument(
+        "DMP fit: couple_weight and weight_penalty must be finite and >= 0");
   }
   const bool bounded = !o.bounds.q_min.empty() || !o.bounds.q_max.empty();
   if (bounded) {
@@ -200,7 +203,9 @@ DmpFitResult FitDmp(const std::vector<double>& target, const std::vector<double>
   so.function_tolerance = 1e-10;
   so.gradient_tolerance = 1e-12;
   so.parameter_tolerance = 1e-10;
-  so.num_threads = std::max(1, o.threads);
+  // Ceres bounds the count to the cores itself, but says so in a glog line
+  // around our output ("Logging before InitGoogleLogging()").
+  so.num_threads = std::clamp(o.threads, 1, std::max(1, int(std::thread::hardware_concurrency())));
   so.logging_type = ceres::SILENT;
   so.minimizer_progress_to_stdout = false;
   // The worst fit: one that did not converge, then the highest final cost.

@@ -8,6 +8,10 @@
 #include <fstream>
 #include <sstream>
 
+#include "hndp/dmp.h"
+#include "hndp/io/decimal.h"
+#include "hndp/io/quoted.h"
+#include "hndp/io/read_file.h"
 #include "hndp/trainer/atomic_file.h"
 #include "hndp/trainer/byte_order_mark.h"
 
@@ -62,8 +66,8 @@ Demo ParseDemoCsv(const std::string& text, const std::string& source) {
   const std::string where = source + ":" + std::to_string(line_no) + ": ";
   const bool rollout = header[0] == "k";
   if (header[0] != "t" && !rollout) {
-    throw FileFormatError(where + "header must start with column 't' (time in s), found '" +
-                          header[0] + "'");
+    throw FileFormatError(where + "header must start with column 't' (time in s), found " +
+                          hndp::io::Quoted(header[0]));
   }
   // Columns kept: all after t, or only y_* of a rollout CSV.
   Demo demo;
@@ -80,6 +84,11 @@ Demo ParseDemoCsv(const std::string& text, const std::string& source) {
   if (keep.empty()) {
     throw FileFormatError(where + "no joint columns: expected header 't,j1,...,jD'");
   }
+  // Before any row is read: a 10^6-column header was parsed whole first.
+  if (keep.size() > static_cast<size_t>(kMaxDmpDof)) {
+    throw FileFormatError(where + std::to_string(keep.size()) + " joint columns; a demo has 1.." +
+                          std::to_string(kMaxDmpDof));
+  }
   std::vector<double> row(header.size());
   while (std::getline(in, line)) {
     ++line_no;
@@ -92,15 +101,11 @@ Demo ParseDemoCsv(const std::string& text, const std::string& source) {
     }
     for (size_t c = 0; c < cells.size(); ++c) {
       const std::string& cell = cells[c];
-      const std::string col = "column " + std::to_string(c + 1) + " '" + header[c] + "'";
-      char* end = nullptr;
-      errno = 0;
-      const double v = std::strtod(cell.c_str(), &end);
-      if (cell.empty() || end != cell.c_str() + cell.size()) {
-        throw FileFormatError(at + col + " is not a number ('" + cell + "')");
-      }
-      if (!std::isfinite(v) || errno == ERANGE) {
-        throw FileFormatError(at + col + " is not finite ('" + cell + "')");
+      const std::string col = "column " + std::to_string(c + 1) + " " + hndp::io::Quoted(header[c]);
+      double v = 0;
+      if (!hndp::io::ParseDecimal(cell, &v)) {
+        throw FileFormatError(at + col + " is not a finite decimal number (" +
+                              hndp::io::Quoted(cell) + ")");
       }
       row[c] = v;
     }
@@ -120,11 +125,10 @@ Demo ParseDemoCsv(const std::string& text, const std::string& source) {
 }
 
 Demo ReadDemoCsv(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw FileFormatError(path + ": cannot open file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ParseDemoCsv(ss.str(), path);
+  std::string text;
+  const std::string why = hndp::io::TryReadFile(path, hndp::io::kMaxTextFileBytes, &text);
+  if (!why.empty()) throw FileFormatError(why);
+  return ParseDemoCsv(text, path);
 }
 
 std::vector<double> SampleDemo(const Demo& demo, const std::vector<double>& s) {

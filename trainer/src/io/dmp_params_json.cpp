@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "hndp/io/read_file.h"
 #include "hndp/trainer/atomic_file.h"
 #include "hndp/trainer/json_file.h"
 
@@ -137,11 +138,10 @@ DmpParams ParseDmpParamsJson(const std::string& text, const std::string& source)
 }
 
 DmpParams ReadDmpParamsJson(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw FileFormatError(path + ": cannot open file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ParseDmpParamsJson(ss.str(), path);
+  std::string text;
+  const std::string why = hndp::io::TryReadFile(path, hndp::io::kMaxTextFileBytes, &text);
+  if (!why.empty()) throw FileFormatError(why);
+  return ParseDmpParamsJson(text, path);
 }
 
 std::string DmpParamsToJson(const DmpParams& p) {

@@ -3,19 +3,19 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "hndp/io/read_file.h"
 #include "hndp/trainer/dmp_fit.h"
 #include "hndp/trainer/json_file.h"
 
 namespace hndp::trainer {
 
 GoalBounds ReadGoalBoundsJson(const std::string& path, int dof) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw FileFormatError(path + ": cannot open file");
-  std::ostringstream ss;
-  ss << in.rdbuf();
+  std::string text;
+  const std::string why = hndp::io::TryReadFile(path, hndp::io::kMaxTextFileBytes, &text);
+  if (!why.empty()) throw FileFormatError(why);
   nlohmann::json j;
   try {
-    j = ParseJsonText(ss.str(), path);
+    j = ParseJsonText(text, path);
   } catch (const JsonFileError& e) {
     throw FileFormatError(e.what());
   }

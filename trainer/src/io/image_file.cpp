@@ -10,6 +10,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <vector>
 
+#include "png_pixel_data.h"
+
 namespace hndp::trainer {
 
 namespace fs = std::filesystem;
@@ -39,11 +41,17 @@ uint32_t Crc32(const uint8_t* p, size_t n) {
   return c ^ 0xFFFFFFFFu;
 }
 
-// Every chunk inside the file with a good CRC, IHDR first, IEND last.
+// Every chunk inside the file with a good CRC, IHDR first, IEND last; a
+// valid IHDR, PLTE before the image data of a palette image, and the image
+// data exactly the header's rows (png_pixel_data.h).
 ImageFileHeader CheckPng(const std::string& path, const std::vector<uint8_t>& b) {
   size_t at = 8;
   ImageFileHeader size;
-  bool first = true;
+  PngHeader header;
+  bool first = true, palette = false;
+  std::vector<uint8_t> idat;
+  int idat_runs = 0;  // separate runs of IDAT chunks
+  std::string previous;
   while (true) {
     if (at + 12 > b.size()) Fail(path, "truncated PNG (no IEND chunk)");
     const uint32_t len = Be32(&b[at]);
@@ -51,17 +59,47 @@ ImageFileHeader CheckPng(const std::string& path, const std::vector<uint8_t>& b)
     const std::string type(reinterpret_cast<const char*>(&b[at + 4]), 4);
     if (Crc32(&b[at + 4], len + 4) != Be32(&b[at + 8 + len]))
       Fail(path, "corrupt PNG (bad CRC in chunk " + type + ")");
+    const uint8_t* data = &b[at + 8];
     if (first) {
-      if (type != "IHDR" || len < 8) Fail(path, "corrupt PNG (IHDR is not the first chunk)");
-      size.width = int(std::min<uint32_t>(Be32(&b[at + 8]), 1u << 30));
-      size.height = int(std::min<uint32_t>(Be32(&b[at + 12]), 1u << 30));
-      const uint8_t colour_type = len >= 10 ? b[at + 17] : 0;  // 0 gray, 4 gray+alpha
-      size.channels = (colour_type == 0 || colour_type == 4) ? 1 : 3;
+      if (type != "IHDR") Fail(path, "corrupt PNG (IHDR is not the first chunk)");
+      if (len != 13) Fail(path, "corrupt PNG (IHDR has " + std::to_string(len) + " bytes, not 13)");
+      header.width = Be32(data);
+      header.height = Be32(data + 4);
+      header.bit_depth = data[8];
+      header.colour_type = data[9];
+      header.interlace = data[12];
+      if (data[10] != 0 || data[11] != 0)
+        Fail(path, "corrupt PNG (IHDR: unknown compression or filter method)");
+      if (const std::string bad = PngHeaderError(header); !bad.empty())
+        Fail(path, "corrupt PNG (IHDR: " + bad + ")");
+      size.width = int(std::min<uint32_t>(header.width, 1u << 30));
+      size.height = int(std::min<uint32_t>(header.height, 1u << 30));
+      size.channels = (header.colour_type == 0 || header.colour_type == 4) ? 1 : 3;
       first = false;
+    } else if (type == "PLTE") {
+      if (!idat.empty()) Fail(path, "corrupt PNG (PLTE after the image data)");
+      if (len == 0 || len % 3 != 0 || len > 768) Fail(path, "corrupt PNG (PLTE size)");
+      palette = true;
+    } else if (type == "IDAT") {
+      if (header.colour_type == 3 && !palette)
+        Fail(path, "corrupt PNG (a palette image without PLTE before its image data)");
+      if (previous != "IDAT") ++idat_runs;
+      idat.insert(idat.end(), data, data + len);
     }
+    previous = type;
     at += 12 + len;
-    if (type == "IEND") return size;
+    if (type == "IEND") break;
   }
+  // The size ceiling first: the caller names a 100000x100000 header.
+  if (size.width < 1 || size.height < 1 || size.width > kMaxImageFileSide ||
+      size.height > kMaxImageFileSide ||
+      static_cast<long long>(size.width) * size.height > kMaxImagePixels)
+    return size;
+  if (idat_runs == 0) Fail(path, "corrupt PNG (no image data, IDAT)");
+  if (idat_runs > 1) Fail(path, "corrupt PNG (IDAT chunks not one after another)");
+  if (const std::string bad = PngPixelDataError(header, idat.data(), idat.size()); !bad.empty())
+    Fail(path, "corrupt PNG (" + bad + ")");
+  return size;
 }
 
 // Dimensions from the first SOFn segment; the file must end with EOI (FF D9).
@@ -82,6 +120,15 @@ ImageFileHeader CheckJpeg(const std::string& path, const std::vector<uint8_t>& b
     const bool sof = m >= 0xC0 && m <= 0xCF && m != 0xC4 && m != 0xC8 && m != 0xCC;
     if (sof) {
       if (len < 8 || at + 2 + len > b.size()) break;
+      // What libjpeg decodes without its own stderr lines: 8-bit Huffman
+      // baseline, extended and progressive frames.
+      if (m == 0xC3 || m == 0xC7 || m == 0xCB || m == 0xCF)
+        Fail(path, "lossless JPEGs are not read; convert to PNG");
+      if (m >= 0xC9) Fail(path, "arithmetic-coded JPEGs are not read; convert to PNG");
+      if (m == 0xC5 || m == 0xC6) Fail(path, "hierarchical JPEGs are not read; convert to PNG");
+      if (b[at + 4] != 8)
+        Fail(path,
+             std::to_string(b[at + 4]) + "-bit JPEGs are not read (8-bit only); convert to PNG");
       ImageFileHeader h;
       h.width = int(b[at + 7]) << 8 | b[at + 8];
       h.height = int(b[at + 5]) << 8 | b[at + 6];

@@ -6,6 +6,8 @@
 #include <sstream>
 #include <vector>
 
+#include "hndp/io/read_file.h"
+
 namespace hndp::trainer {
 
 namespace fs = std::filesystem;
@@ -66,16 +68,10 @@ json ParseJsonText(const std::string& text, const std::string& name) {
 json ReadJsonFile(const std::string& path) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) throw JsonFileError(path + ": is a folder, expected a JSON file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw JsonFileError(path + ": cannot open");
-  const auto bytes = fs::file_size(path, ec);
-  if (!ec && bytes > uintmax_t(kMaxJsonFileBytes))
-    throw JsonFileError(path + ": " + std::to_string(bytes) +
-                        " bytes; a JSON file may have at most " +
-                        std::to_string(kMaxJsonFileBytes));
-  std::stringstream text;
-  text << in.rdbuf();
-  return ParseJsonText(text.str(), path);
+  std::string text;
+  const std::string why = hndp::io::TryReadFile(path, kMaxJsonFileBytes, &text);
+  if (!why.empty()) throw JsonFileError(why);
+  return ParseJsonText(text, path);
 }
 
 }  // namespace hndp::trainer

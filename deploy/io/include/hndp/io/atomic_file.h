@@ -18,6 +18,11 @@
 
 namespace hndp::io {
 
+// Why a device, FIFO or socket is never written over (AtomicFile::Open and
+// the command lines' output checks say the same).
+inline constexpr const char* kNotARegularFile =
+    "exists and is not a regular file (a device, FIFO or socket): never replaced";
+
 // A file written in pieces (e.g. a CAN log during streaming) and put in
 // place by Commit(). Destroying it without Commit() removes the temp file.
 class AtomicFile {
@@ -27,7 +32,8 @@ class AtomicFile {
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
 
-  // Creates "<path>.tmp.XXXXXX". False and *error ("<path>: ...") on failure.
+  // Creates "<path>.tmp.XXXXXX". False and *error ("<path>: ...") on failure,
+  // also when `path` is a device, FIFO or socket (kNotARegularFile).
   bool Open(const std::string& path, std::string* error);
   // Buffered (stdio); a failure is reported by Commit().
   void Write(const void* data, std::size_t size);
@@ -55,7 +61,8 @@ bool SyncFolder(const std::string& dir);
 // naming the path and the reason.
 std::string TryWriteFileAtomic(const std::string& path, std::string_view bytes);
 
-// The same; throws hndp::Error with that message.
+// The same; throws hndp::Error with that message (hndp::InputError when the
+// path is a device, FIFO or socket).
 void WriteFileAtomic(const std::string& path, std::string_view bytes);
 
 }  // namespace hndp::io
