@@ -13,6 +13,10 @@ std::string ExampleDemoOptionsError(const ExampleDemoOptions& a) {
     return "--rate and --duration must give at least 3 samples";
   if (const std::string bad = OutOfRange(a.rate * a.duration, 3, 1e6); !bad.empty())
     return "--rate x --duration (samples) " + bad;
+  // -1 was written as "-1 spikes"; 2e9 looped for seconds.
+  const int rows = static_cast<int>(std::lround(a.rate * a.duration)) + 1;
+  if (const std::string bad = OutOfRange(a.spikes, 0, rows); !bad.empty())
+    return "--spikes (at most one per row) " + bad;
   return "";
 }
 
@@ -23,9 +27,6 @@ Demo ExampleDemo(const ExampleDemoOptions& a) {
   const double move[7] = {0.6, 0.35, 0.0, 0.5, 0.0, -0.3, 0.4};  // net change
   const double bump[7] = {0.15, -0.2, 0.45, 0.25, -0.35, 0.2, 0.0};
   const int rows = static_cast<int>(std::lround(a.rate * a.duration)) + 1;
-  // -1 was written as "-1 spikes"; 2e9 looped for seconds.
-  if (const std::string bad = OutOfRange(a.spikes, 0, rows); !bad.empty())
-    throw std::invalid_argument("--spikes (at most one per row) " + bad);
   Demo demo;
   demo.source = "example demo";
   demo.joints = {"j1", "j2", "j3", "j4", "j5", "j6", "j7"};
