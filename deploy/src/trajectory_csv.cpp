@@ -1,20 +1,23 @@
 #include "hndp/deploy/trajectory_csv.h"
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
-#include <fstream>
 #include <sstream>
 
+#include "hndp/io/decimal.h"
 #include "hndp/io/error.h"
 #include "hndp/io/input_range.h"
+#include "hndp/io/quoted.h"
+#include "hndp/io/read_file.h"
 
 namespace hndp::deploy {
 
 CsvTrajectory ReadTrajectoryCsv(const std::string& path, int dof, double k_period) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open the trajectory");
+  // One regular file under the text ceiling: a FIFO would wait for a writer forever.
+  std::string text;
+  if (const std::string why = io::TryReadFile(path, io::kMaxTextFileBytes, &text); !why.empty())
+    throw InputError(why);
+  std::istringstream in(text);
   std::string line;
   if (!std::getline(in, line))
     throw InputError(path + ":1: empty file (expected a header 't,j1..' or 'k,q_0..')");
@@ -25,8 +28,8 @@ CsvTrajectory ReadTrajectoryCsv(const std::string& path, int dof, double k_perio
     while (std::getline(ss, c, ',')) header.push_back(c);
   }
   if (header.empty() || (header[0] != "t" && header[0] != "k"))
-    throw InputError(path + ":1: first column must be 't' (seconds) or 'k' (point index), got '" +
-                     (header.empty() ? "" : header[0]) + "'");
+    throw InputError(path + ":1: first column must be 't' (seconds) or 'k' (point index), got " +
+                     io::Quoted(header.empty() ? "" : header[0]));
   const bool timed = header[0] == "t";
   if (static_cast<int>(header.size()) - 1 != dof)
     throw InputError(path + ":1: " + std::to_string(header.size() - 1) +
@@ -44,14 +47,13 @@ CsvTrajectory ReadTrajectoryCsv(const std::string& path, int dof, double k_perio
     int col = 0;
     std::vector<double> row;
     while (std::getline(ss, cell, ',')) {
-      char* end = nullptr;
-      errno = 0;
-      const double v = std::strtod(cell.c_str(), &end);
-      if (cell.empty() || end != cell.c_str() + cell.size() || errno == ERANGE || !std::isfinite(v))
+      double v = 0;
+      if (!io::ParseDecimal(cell, &v))  // decimal only: strtod also reads hex, inf and nan
         throw InputError(
-            path + ":" + std::to_string(no) + ": column " + std::to_string(col + 1) + " '" +
-            (col < static_cast<int>(header.size()) ? header[static_cast<size_t>(col)] : "?") +
-            "' is not a number ('" + cell + "')");
+            path + ":" + std::to_string(no) + ": column " + std::to_string(col + 1) + " " +
+            io::Quoted(col < static_cast<int>(header.size()) ? header[static_cast<size_t>(col)]
+                                                             : "?") +
+            " is not a finite decimal number (" + io::Quoted(cell) + ")");
       row.push_back(v);
       ++col;
     }

@@ -1,6 +1,7 @@
 #include "hndp/deploy/trajectory_csv.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <fstream>
 #include <string>
@@ -51,7 +52,12 @@ TEST_F(TrajectoryCsv, BadFilesNameTheLine) {
   EXPECT_EQ(ErrorOf("x,a,b\n"),
             ":1: first column must be 't' (seconds) or 'k' (point index), got 'x'");
   EXPECT_EQ(ErrorOf("t,a\n"), ":1: 1 joint columns, the bus config has 2 joints");
-  EXPECT_EQ(ErrorOf("t,a,b\n0.02,1,x\n"), ":2: column 3 'b' is not a number ('x')");
+  EXPECT_EQ(ErrorOf("t,a,b\n0.02,1,x\n"), ":2: column 3 'b' is not a finite decimal number ('x')");
+  // strtod would read these as 16 rad and infinity.
+  EXPECT_EQ(ErrorOf("t,a,b\n0.02,1,0x10\n"),
+            ":2: column 3 'b' is not a finite decimal number ('0x10')");
+  EXPECT_EQ(ErrorOf("t,a,b\n0.02,inf,1\n"),
+            ":2: column 2 'a' is not a finite decimal number ('inf')");
   EXPECT_EQ(ErrorOf("t,a,b\n0.02,1\n"), ":2: 2 columns, expected 3");
   EXPECT_EQ(ErrorOf("t,a,b\n0.02,1,2\n"), ": need at least 2 trajectory points, got 1");
   EXPECT_EQ(ErrorOf("t,a,b\n0.02,1,2\n0.01,1,2\n"), ":3: time must increase ('t' column)");
@@ -63,6 +69,18 @@ TEST_F(TrajectoryCsv, BadFilesNameTheLine) {
 
 TEST_F(TrajectoryCsv, AMissingFileIsNamed) {
   EXPECT_THROW(ReadTrajectoryCsv(dir_ / "none.csv", 2, 0.02), hndp::InputError);
+}
+
+// A FIFO would block the read until someone writes to it: refused unopened.
+TEST_F(TrajectoryCsv, AFifoIsRefusedNotWaitedOn) {
+  const std::string fifo = dir_ / "t.csv";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  try {
+    ReadTrajectoryCsv(fifo, 2, 0.02);
+    ADD_FAILURE() << "read a FIFO";
+  } catch (const hndp::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
