@@ -18,13 +18,13 @@
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "hndp/fnv1a.h"
 #include "hndp/io/atomic_file.h"
 #include "hndp/io/input_range.h"
+#include "hndp/io/read_file.h"
 #include "hndp/io/utc_clock.h"
 #include "hndp/version.h"
 
@@ -76,16 +76,13 @@ bool IsDir(const std::string& path) {
   return ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
 }
 
+// Through the project's one whole-file reader (hndp/io/read_file.h): a FIFO
+// or device inside a recording is refused, not waited on. 1 GiB: the largest
+// stream CSV the ceilings allow (2e6 cycles) stays under it.
 RecordingError ReadAll(const std::string& path, std::string* out) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    if (!Exists(path)) return Err(Code::kMissingFile, path + ": missing");
-    return Err(Code::kIoError, path + ": cannot read: " + std::strerror(errno));
-  }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  *out = ss.str();
-  return Ok();
+  if (!Exists(path)) return Err(Code::kMissingFile, path + ": missing");
+  const std::string why = io::TryReadFile(path, std::size_t(1) << 30, out);
+  return why.empty() ? Ok() : Err(Code::kIoError, why);
 }
 
 // Any failure is an io error naming the file (hndp/io/atomic_file.h).
